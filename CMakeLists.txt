@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.25)
+project(cloudtools
+    VERSION 0.1.0
+    DESCRIPTION "Physically based cloud pictures: generator, renderer, fly-through"
+    LANGUAGES C)
+
+if(CMAKE_SOURCE_DIR STREQUAL CMAKE_BINARY_DIR)
+    message(FATAL_ERROR "Build outside the source tree: cmake -S . -B build (or cmake --preset dev)")
+endif()
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(CLOUD_WERROR "Treat warnings as errors (CI)" OFF)
+option(CLOUD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CLOUD_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+option(CLOUD_MAN_PAGES "Generate man pages with help2man" ON)
+
+include(GNUInstallDirs)
+include(CTest)
+include(cmake/CloudWarnings.cmake)
+
+if(CLOUD_FUZZ)
+    if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+        message(FATAL_ERROR "CLOUD_FUZZ needs clang (cmake --preset fuzz)")
+    endif()
+    # Coverage for libFuzzer in every library the targets link, sanitizers everywhere.
+    add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+    add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Dependencies: Debian packages, found the standard way. Later parts add GLFW, OSMesa and
+# OpenEXR here in the same pattern.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CGLM REQUIRED IMPORTED_TARGET cglm)
+find_package(OpenMP COMPONENTS C)
+find_library(MATH_LIBRARY m REQUIRED)
+
+add_subdirectory(src/core)
+add_subdirectory(src/parsers)
+add_subdirectory(src/generator)
+
+if(BUILD_TESTING)
+    add_subdirectory(tests)
+endif()
+add_subdirectory(fuzz)
+add_subdirectory(bench)
+add_subdirectory(man)

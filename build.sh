@@ -1,0 +1,90 @@
+#!/usr/bin/env bash
+# build.sh — set up, build and run on a fresh Debian/Ubuntu machine.
+#
+#   ./build.sh demo   install what is missing, build, and generate a bundled example cloud
+#   ./build.sh test   install what is missing, build, and run the whole test suite:
+#                     warnings-as-errors build + CTest, ASan/UBSan build + CTest,
+#                     a short libFuzzer run over every parser, and an install check
+#
+# Packages are installed with apt-get (through sudo when not root) only when missing.
+set -euo pipefail
+cd "$(dirname "$0")"
+
+packages=(build-essential cmake ninja-build pkg-config libcglm-dev help2man
+          clang libclang-rt-14-dev)
+fuzz_seconds=${FUZZ_SECONDS:-20}
+
+install_missing() {
+    local missing=()
+    for p in "${packages[@]}"; do
+        dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
+    done
+    [ ${#missing[@]} -eq 0 ] && return
+    echo "==> installing: ${missing[*]}"
+    local sudo=""
+    [ "$(id -u)" -ne 0 ] && sudo=sudo
+    $sudo apt-get update -q
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
+}
+
+build() {
+    echo "==> building preset $1"
+    cmake --preset "$1" >/dev/null
+    cmake --build --preset "$1"
+}
+
+demo() {
+    install_missing
+    build release
+    mkdir -p build/demo
+    echo "==> build/release/src/generator/cloudgen examples/cumulus.cloud -o build/demo/cumulus.txt --summary"
+    build/release/src/generator/cloudgen examples/cumulus.cloud -o build/demo/cumulus.txt --summary
+    echo "==> the density grid is in build/demo/cumulus.txt"
+}
+
+fuzz_smoke() {
+    build fuzz
+    for target in cloud_desc render_params density; do
+        echo "==> fuzzing $target for ${fuzz_seconds} s"
+        local scratch
+        scratch=$(mktemp -d)
+        # New inputs go to a scratch folder; the kept corpus in fuzz/corpus is only read.
+        build/fuzz/fuzz/fuzz_"$target" -max_total_time="$fuzz_seconds" -max_len=4096 \
+            -print_final_stats=1 -artifact_prefix="$scratch/" "$scratch" "fuzz/corpus/$target" \
+            2>&1 | tail -n 4
+        if ls "$scratch"/crash-* "$scratch"/leak-* "$scratch"/timeout-* >/dev/null 2>&1; then
+            echo "fuzzer found a problem in $target: $(ls "$scratch"/crash-* "$scratch"/leak-* "$scratch"/timeout-* 2>/dev/null)"
+            exit 1
+        fi
+        rm -rf "$scratch"
+    done
+}
+
+install_check() {
+    local prefix
+    prefix=$(mktemp -d)
+    cmake --install build/ci --prefix "$prefix" >/dev/null
+    for f in bin/cloudgen share/man/man1/cloudgen.1; do
+        [ -e "$prefix/$f" ] || { echo "install check: $f is missing"; exit 1; }
+    done
+    "$prefix/bin/cloudgen" --version
+    rm -rf "$prefix"
+    echo "==> install check passed"
+}
+
+run_tests() {
+    install_missing
+    build ci
+    ctest --preset ci -j "$(nproc)"
+    build asan
+    ctest --preset asan -j "$(nproc)"
+    fuzz_smoke
+    install_check
+    echo "==> all tests passed"
+}
+
+case "${1:-}" in
+demo) demo ;;
+test) run_tests ;;
+*) echo "usage: $0 demo|test" >&2; exit 2 ;;
+esac

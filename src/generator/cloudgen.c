@@ -1,0 +1,147 @@
+/* cloudgen — turns a cloud description into a voxel density grid (SPEC §3–4).
+ *
+ * A thin front: arguments in, library calls, exit code out (0 success, 1 input or
+ * runtime error, 2 usage error).
+ */
+#include <errno.h>
+#include <getopt.h>
+#include <limits.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cloud_desc.h"
+#include "diag.h"
+#include "generator.h"
+#include "grid.h"
+#include "version.h"
+
+static void print_usage(FILE *stream)
+{
+    fputs("Usage: cloudgen [OPTION]... DESCRIPTION.cloud\n"
+          "Generate the voxel density grid of a cloud described as ellipsoids plus noise.\n"
+          "DESCRIPTION may be '-' for standard input. The grid goes to standard output in\n"
+          "the density text format (nx, ny, nz, then one value per line, x fastest)\n"
+          "unless -o names a file.\n"
+          "\n"
+          "Options:\n"
+          "  -o, --output=FILE   write the grid to FILE ('-' for standard output); the file\n"
+          "                      appears only when the whole grid was written\n"
+          "  -s, --seed=N        noise seed (0..4294967295), overriding the file's\n"
+          "  -j, --threads=N     worker threads (default: all cores); the output does not\n"
+          "                      depend on it\n"
+          "      --summary       print a short summary of the grid on standard error\n"
+          "  -h, --help          show this help and exit\n"
+          "  -V, --version       show the version and exit\n"
+          "\n"
+          "Exit status: 0 on success, 1 on bad input or a failed write, 2 on a usage error.\n"
+          "Example:\n"
+          "  cloudgen examples/cumulus.cloud -o cumulus.txt --summary\n",
+          stream);
+}
+
+static int parse_unsigned(const char *text, unsigned long long max, unsigned long long *out)
+{
+    if (!text[0] || text[0] == '-' || text[0] == '+')
+        return 0;
+    char *end;
+    errno = 0;
+    unsigned long long v = strtoull(text, &end, 10);
+    if (errno || *end || v > max)
+        return 0;
+    *out = v;
+    return 1;
+}
+
+static void print_summary(const char *name, const CloudDesc *desc, const VoxelGrid *grid)
+{
+    GridSummary s = grid_summarize(grid);
+    fprintf(stderr, "%s: %d x %d x %d grid (%zu voxels), %zu ellipsoid%s", name, grid->nx,
+            grid->ny, grid->nz, s.voxel_count, desc->ellipsoid_count,
+            desc->ellipsoid_count == 1 ? "" : "s");
+    if (desc->noise.factor_percent > 0.0)
+        fprintf(stderr, ", cloud noise %g %% (seed %u)", desc->noise.factor_percent,
+                (unsigned)desc->noise.seed);
+    fputc('\n', stderr);
+    if (s.occupied_count == 0) {
+        fputs("  empty: no voxel has a density above 0\n", stderr);
+        return;
+    }
+    fprintf(stderr, "  occupied: %zu voxels (%.1f %%), voxels (%d,%d,%d) to (%d,%d,%d)\n",
+            s.occupied_count, 100.0 * (double)s.occupied_count / (double)s.voxel_count,
+            s.occupied_min[0], s.occupied_min[1], s.occupied_min[2], s.occupied_max[0],
+            s.occupied_max[1], s.occupied_max[2]);
+    fprintf(stderr, "  density: max %.4g, mean %.4g over occupied voxels, total %.6g\n",
+            (double)s.max_density, s.mean_occupied, s.total_density);
+}
+
+int main(int argc, char **argv)
+{
+    static const struct option options[] = {
+        {"output", required_argument, NULL, 'o'},
+        {"seed", required_argument, NULL, 's'},
+        {"threads", required_argument, NULL, 'j'},
+        {"summary", no_argument, NULL, 'S'},
+        {"help", no_argument, NULL, 'h'},
+        {"version", no_argument, NULL, 'V'},
+        {NULL, 0, NULL, 0},
+    };
+    const char *output = "-";
+    int have_seed = 0, summary = 0;
+    unsigned long long seed = 0, threads = 0;
+    int c;
+    while ((c = getopt_long(argc, argv, "o:s:j:hV", options, NULL)) != -1) {
+        switch (c) {
+        case 'o': output = optarg; break;
+        case 's':
+            if (!parse_unsigned(optarg, 4294967295ULL, &seed)) {
+                fprintf(stderr, "cloudgen: --seed wants an integer from 0 to 4294967295, not '%s'\n", optarg);
+                return 2;
+            }
+            have_seed = 1;
+            break;
+        case 'j':
+            if (!parse_unsigned(optarg, 1024, &threads) || threads == 0) {
+                fprintf(stderr, "cloudgen: --threads wants an integer from 1 to 1024, not '%s'\n", optarg);
+                return 2;
+            }
+            break;
+        case 'S': summary = 1; break;
+        case 'h': print_usage(stdout); return 0;
+        case 'V': printf("cloudgen (cloudtools) %s\n", CLOUD_VERSION); return 0;
+        default:
+            fputs("Try 'cloudgen --help' for more information.\n", stderr);
+            return 2;
+        }
+    }
+    if (optind != argc - 1) {
+        fprintf(stderr, "cloudgen: %s\nTry 'cloudgen --help' for more information.\n",
+                optind == argc ? "missing the cloud description file" : "more than one description file given");
+        return 2;
+    }
+    const char *input = argv[optind];
+
+    Diagnostic diag;
+    diag_clear(&diag);
+    CloudDesc desc;
+    if (cloud_desc_load(input, &desc, &diag) != CLOUD_OK) {
+        diag_write(stderr, &diag);
+        return 1;
+    }
+    if (have_seed)
+        desc.noise.seed = (uint32_t)seed;
+
+    GeneratorOptions gen = {.threads = (int)threads};
+    VoxelGrid grid;
+    int exit_code = 0;
+    if (generator_build_grid(&desc, &gen, &grid, &diag) != CLOUD_OK ||
+        grid_save_text(&grid, output, &diag) != CLOUD_OK) {
+        diag_write(stderr, &diag);
+        exit_code = 1;
+    } else if (summary) {
+        print_summary(strcmp(input, "-") == 0 ? "<stdin>" : input, &desc, &grid);
+    }
+    grid_free(&grid);
+    cloud_desc_free(&desc);
+    return exit_code;
+}

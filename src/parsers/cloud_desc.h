@@ -1,0 +1,67 @@
+/* cloud_desc.h — the cloud description (`.cloud`, SPEC §3) and its parser.
+ *
+ * Grammar: grammars/cloud.ebnf (the thesis grammar of appendix B.1 and this project's
+ * extensions). All coordinates are object coordinates: one unit is one voxel edge.
+ */
+#ifndef CLOUD_CLOUD_DESC_H
+#define CLOUD_CLOUD_DESC_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "diag.h"
+
+typedef enum NoiseInterpolation {
+    NOISE_INTERP_COSINE = 0, /* thesis fig. 3.6: lattice values, cosine-eased blend (default) */
+    NOISE_INTERP_CUBIC,      /* thesis fig. 3.7: the four-point cubic through lattice values */
+    NOISE_INTERP_GRADIENT    /* Perlin's improved gradient noise (2002), an extension */
+} NoiseInterpolation;
+
+/* Cloud-wide noise settings; the defaults are what a file without them means. */
+typedef struct NoiseSettings {
+    double factor_percent;             /* n in ρ' = ρ·(1 + n/100·N); 0 = no cloud-wide noise */
+    uint32_t seed;                     /* default 1 */
+    int octaves;                       /* default 5; 1..12 */
+    double scale_voxels;               /* lattice spacing of the first octave; default 32 */
+    NoiseInterpolation interpolation;  /* default cosine */
+    int smoothing;                     /* 1: lattice values smoothed (thesis 3.2.2); default 0 */
+} NoiseSettings;
+
+typedef struct Ellipsoid {
+    double center[3];             /* object coordinates */
+    double semiaxis[3];           /* > 0 */
+    double center_density;        /* [0,1], default 1 */
+    double border_density;        /* [0,1], default 0 */
+    double noise_factor_percent;  /* this ellipsoid's own noise, default 0 */
+    int line;                     /* where `ellipsoid` stands in the file, for messages */
+} Ellipsoid;
+
+typedef struct CloudDesc {
+    int min[3], max[3];           /* grid spans min..max inclusive: n = max − min + 1 */
+    NoiseSettings noise;
+    Ellipsoid *ellipsoids;        /* owned */
+    size_t ellipsoid_count;
+} CloudDesc;
+
+enum {
+    CLOUD_DESC_MAX_FILE_BYTES = 16 << 20,
+    CLOUD_DESC_MAX_ELLIPSOIDS = 100000,
+    CLOUD_DESC_MAX_EXTENT = 4096 /* voxels per axis */
+};
+
+/* The defaults of everything optional (no ellipsoids). */
+void cloud_desc_init(CloudDesc *desc);
+
+/* Parses `text` (length bytes; need not be NUL-terminated) shown as `path` in messages.
+ * On success fills *out (free with cloud_desc_free); on failure *out is empty and d
+ * holds the first error with its line and column. */
+CloudStatus cloud_desc_parse(const char *path, const char *text, size_t length, CloudDesc *out,
+                             Diagnostic *d);
+
+/* Reads `path` ("-" for standard input) and parses it. */
+CloudStatus cloud_desc_load(const char *path, CloudDesc *out, Diagnostic *d);
+
+/* Frees the ellipsoids; desc may be NULL. */
+void cloud_desc_free(CloudDesc *desc);
+
+#endif

@@ -1,0 +1,90 @@
+/* render_params.h — the render parameters (`.render`, SPEC §5) and their parser.
+ *
+ * Grammar: grammars/render.ebnf (thesis appendix B.2 plus this project's optional
+ * extensions, which follow the thesis items in any order). World units are voxel edges;
+ * `voxel_size_m` says how many metres one is.
+ */
+#ifndef CLOUD_RENDER_PARAMS_H
+#define CLOUD_RENDER_PARAMS_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "diag.h"
+
+typedef enum RenderMethod {
+    RENDER_METHOD_NISHITA = 0, /* the thesis method (default) */
+    RENDER_METHOD_PATHTRACE,   /* Monte-Carlo ground truth */
+    RENDER_METHOD_FULL         /* fast full multiple scattering */
+} RenderMethod;
+
+/* Bits of RenderParams.set: which optional items the file gave, so a command line
+ * option can tell "the file said so" from "the default". */
+enum {
+    RENDER_SET_VOXEL_SIZE = 1u << 0,
+    RENDER_SET_EXTINCTION = 1u << 1,
+    RENDER_SET_ASYMMETRY = 1u << 2,
+    RENDER_SET_MIE_WEIGHT = 1u << 3,
+    RENDER_SET_ALBEDO = 1u << 4,
+    RENDER_SET_UP_VECTOR = 1u << 5,
+    RENDER_SET_METHOD = 1u << 6,
+    RENDER_SET_ORDER = 1u << 7,
+    RENDER_SET_PATTERN_SIZE = 1u << 8,
+    RENDER_SET_SAMPLES = 1u << 9,
+    RENDER_SET_SEED = 1u << 10,
+    RENDER_SET_EXPOSURE = 1u << 11,
+    RENDER_SET_OUTPUT = 1u << 12
+};
+
+typedef struct RenderParams {
+    char *data_file;               /* as written in the file; owned */
+    char *data_path;               /* data_file relative to the parameter file's folder; owned */
+    double cloud_position[3];      /* world position of the grid's centre */
+    double observer[3];
+    double view_direction[3];      /* not normalised; never zero */
+    double light_vector[3];        /* direction sunlight travels; not normalised; never zero */
+    double picture_plane_distance; /* > 0, world units */
+    double pixel_distance;         /* > 0, world units */
+    int width, height;             /* pixels, 1..RENDER_MAX_RESOLUTION */
+
+    /* Extensions, with their defaults. */
+    double voxel_size_m;           /* 10 */
+    double extinction_per_km;      /* β, 16.33 */
+    double asymmetry;              /* g of the Mie (Cornette–Shanks) part, 0.75; |g| < 1 */
+    double mie_weight;             /* 0.95; the rest is Rayleigh */
+    double albedo;                 /* single-scattering albedo, 1 */
+    double up_vector[3];           /* (0,1,0); never zero */
+    RenderMethod method;           /* nishita */
+    int order;                     /* highest scattering order, 3; 0 = unlimited */
+    int pattern_size;              /* odd, 11 */
+    int samples_per_pixel;         /* path tracing, 64 */
+    uint32_t seed;                 /* path tracing, 1 */
+    double exposure_ev;            /* PNG tone mapping, 0 */
+    char *output;                  /* output name relative to the parameter file's folder, or NULL; owned */
+    unsigned set;                  /* RENDER_SET_* bits */
+} RenderParams;
+
+enum {
+    RENDER_PARAMS_MAX_FILE_BYTES = 1 << 20,
+    RENDER_MAX_RESOLUTION = 16384,   /* per side */
+    RENDER_MAX_PATTERN_SIZE = 63
+};
+
+/* Defaults for everything (the thesis items zero, no file names). */
+void render_params_init(RenderParams *params);
+
+/* Parses `text` shown as `path` in messages; the data file (and output) are taken
+ * relative to path's folder. On failure *out is empty and d holds the first error. */
+CloudStatus render_params_parse(const char *path, const char *text, size_t length,
+                                RenderParams *out, Diagnostic *d);
+
+/* Reads `path` ("-" for standard input, names then relative to ".") and parses it. */
+CloudStatus render_params_load(const char *path, RenderParams *out, Diagnostic *d);
+
+/* Frees the owned strings; params may be NULL. */
+void render_params_free(RenderParams *params);
+
+/* "nishita", "pathtrace", "full". */
+const char *render_method_name(RenderMethod method);
+
+#endif

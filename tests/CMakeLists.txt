@@ -1,0 +1,35 @@
+# Tests by label: unit, parse, analytic, cli, fuzz (corpus replay), golden (later).
+include(unit/parsers.cmake)
+
+function(cloud_add_unit_test name source)
+    add_executable(${name} ${source})
+    target_link_libraries(${name} PRIVATE ${ARGN})
+    cloud_target_defaults(${name})
+endfunction()
+
+cloud_add_unit_test(test_grid unit/test_grid.c cloudcore)
+add_test(NAME unit.grid COMMAND test_grid)
+set_tests_properties(unit.grid PROPERTIES LABELS "unit")
+
+cloud_add_unit_test(test_generator unit/test_generator.c cloudgenlib)
+add_test(NAME analytic.generator COMMAND test_generator)
+set_tests_properties(analytic.generator PROPERTIES LABELS "unit;analytic")
+
+cloud_add_unit_test(test_noise unit/test_noise.c cloudgenlib)
+add_test(NAME unit.noise COMMAND test_noise)
+set_tests_properties(unit.noise PROPERTIES LABELS "unit")
+
+# Command-line behaviour: exit codes, messages, no partial files.
+add_test(NAME cli.cloudgen
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cloudgen.sh $<TARGET_FILE:cloudgen>
+            ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.cloudgen PROPERTIES LABELS "cli")
+
+# Every bundled example must generate.
+file(GLOB example_clouds ${PROJECT_SOURCE_DIR}/examples/*.cloud)
+foreach(example ${example_clouds})
+    get_filename_component(stem ${example} NAME_WE)
+    add_test(NAME cli.example.${stem}
+        COMMAND cloudgen ${example} -o ${CMAKE_CURRENT_BINARY_DIR}/${stem}.txt)
+    set_tests_properties(cli.example.${stem} PROPERTIES LABELS "cli")
+endforeach()

@@ -1,0 +1,214 @@
+/* test_generator — densities against SPEC §3's closed form at chosen voxels, clamping,
+ * and the noise rules: deterministic, bounded, zero outside, thread-count independent. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "check.h"
+#include "generator.h"
+
+static CloudDesc make_cloud(int n)
+{
+    CloudDesc desc;
+    cloud_desc_init(&desc);
+    for (int a = 0; a < 3; a++) {
+        desc.min[a] = -n;
+        desc.max[a] = n;
+    }
+    return desc;
+}
+
+static Ellipsoid ellipsoid(double cx, double cy, double cz, double a, double b, double c,
+                           double center_density, double border_density)
+{
+    Ellipsoid e;
+    memset(&e, 0, sizeof e);
+    e.center[0] = cx;
+    e.center[1] = cy;
+    e.center[2] = cz;
+    e.semiaxis[0] = a;
+    e.semiaxis[1] = b;
+    e.semiaxis[2] = c;
+    e.center_density = center_density;
+    e.border_density = border_density;
+    return e;
+}
+
+/* Density at object point (x,y,z) of a grid generated from desc. */
+static float at(const CloudDesc *desc, const VoxelGrid *g, int x, int y, int z)
+{
+    return g->density[grid_index(g, x - desc->min[0], y - desc->min[1], z - desc->min[2])];
+}
+
+static void test_single_ellipsoid(void)
+{
+    CloudDesc desc = make_cloud(12);
+    Ellipsoid e[1] = {ellipsoid(0, 0, 0, 10, 5, 8, 0.8, 0.2)};
+    desc.ellipsoids = e;
+    desc.ellipsoid_count = 1;
+    VoxelGrid g;
+    Diagnostic d;
+    CHECK(generator_build_grid(&desc, NULL, &g, &d) == CLOUD_OK);
+    CHECK(g.nx == 25 && g.ny == 25 && g.nz == 25);
+    CHECK_NEAR(at(&desc, &g, 0, 0, 0), 0.8, 1e-7);                    /* centre */
+    CHECK_NEAR(at(&desc, &g, 5, 0, 0), 0.8 + (0.2 - 0.8) * 0.5, 1e-7); /* r = ½ on x */
+    CHECK_NEAR(at(&desc, &g, 0, 0, 4), 0.5, 1e-7);                    /* r = ½ on z */
+    CHECK_NEAR(at(&desc, &g, 10, 0, 0), 0.2, 1e-7);                   /* border, r = 1 */
+    CHECK_NEAR(at(&desc, &g, 0, -5, 0), 0.2, 1e-7);
+    CHECK(at(&desc, &g, 11, 0, 0) == 0.0f);                           /* outside */
+    CHECK(at(&desc, &g, 0, 6, 0) == 0.0f);
+    CHECK(at(&desc, &g, 8, 4, 0) == 0.0f); /* r² = 0.64 + 0.64 > 1 */
+    /* r = √(0.36 + 0.16 + 0.25) at (6, 2, 4): the linear blend of SPEC §3. */
+    double r = sqrt(0.36 + 0.16 + 0.25);
+    CHECK_NEAR(at(&desc, &g, 6, 2, 4), 0.8 - 0.6 * r, 1e-7);
+    /* Every voxel agrees with the closed form. */
+    int bad = 0;
+    for (int z = -12; z <= 12; z++)
+        for (int y = -12; y <= 12; y++)
+            for (int x = -12; x <= 12; x++) {
+                double u = x / 10.0, v = y / 5.0, w = z / 8.0;
+                double rr = sqrt(u * u + v * v + w * w);
+                double want = rr <= 1.0 ? 0.8 - 0.6 * rr : 0.0;
+                if (fabs(at(&desc, &g, x, y, z) - want) > 1e-7)
+                    bad++;
+            }
+    CHECK(bad == 0);
+    grid_free(&g);
+}
+
+static void test_offset_grid_and_decimal_ellipsoid(void)
+{
+    CloudDesc desc;
+    cloud_desc_init(&desc);
+    desc.min[0] = 100; desc.max[0] = 120;
+    desc.min[1] = -5;  desc.max[1] = 5;
+    desc.min[2] = 7;   desc.max[2] = 9;
+    Ellipsoid e[1] = {ellipsoid(110.5, 0, 8, 4.5, 2.5, 3, 1.0, 0.0)};
+    desc.ellipsoids = e;
+    desc.ellipsoid_count = 1;
+    VoxelGrid g;
+    CHECK(generator_build_grid(&desc, NULL, &g, NULL) == CLOUD_OK);
+    CHECK(g.nx == 21 && g.ny == 11 && g.nz == 3);
+    CHECK_NEAR(at(&desc, &g, 110, 0, 8), 1.0 - 0.5 / 4.5, 1e-7);
+    CHECK_NEAR(at(&desc, &g, 113, 1, 9), generator_ellipsoid_density(&e[0], 113, 1, 9), 1e-7);
+    CHECK(at(&desc, &g, 115, 0, 8) == 0.0f); /* 4.5 away: r = 1, border density 0 */
+    CHECK(at(&desc, &g, 100, 0, 8) == 0.0f);
+    grid_free(&g);
+}
+
+static void test_overlap_clamps(void)
+{
+    CloudDesc desc = make_cloud(10);
+    Ellipsoid e[2] = {ellipsoid(-2, 0, 0, 6, 6, 6, 0.7, 0.7), ellipsoid(2, 0, 0, 6, 6, 6, 0.7, 0.7)};
+    desc.ellipsoids = e;
+    desc.ellipsoid_count = 2;
+    VoxelGrid g;
+    CHECK(generator_build_grid(&desc, NULL, &g, NULL) == CLOUD_OK);
+    CHECK(at(&desc, &g, 0, 0, 0) == 1.0f);    /* 0.7 + 0.7 clamps to 1 */
+    CHECK_NEAR(at(&desc, &g, -7, 0, 0), 0.7, 1e-7); /* only the first */
+    CHECK_NEAR(at(&desc, &g, 7, 0, 0), 0.7, 1e-7);  /* only the second */
+    grid_free(&g);
+    /* Overlap below 1 adds exactly. */
+    e[0].center_density = e[0].border_density = 0.25;
+    e[1].center_density = e[1].border_density = 0.5;
+    CHECK(generator_build_grid(&desc, NULL, &g, NULL) == CLOUD_OK);
+    CHECK_NEAR(at(&desc, &g, 0, 0, 0), 0.75, 1e-7);
+    grid_free(&g);
+}
+
+static void test_empty_cloud(void)
+{
+    CloudDesc desc = make_cloud(3);
+    VoxelGrid g;
+    CHECK(generator_build_grid(&desc, NULL, &g, NULL) == CLOUD_OK);
+    GridSummary s = grid_summarize(&g);
+    CHECK(s.occupied_count == 0 && s.voxel_count == 343);
+    grid_free(&g);
+}
+
+static void test_noise_rules(void)
+{
+    CloudDesc desc = make_cloud(20);
+    Ellipsoid e[2] = {ellipsoid(-4, 0, 0, 14, 9, 12, 0.6, 0.1), ellipsoid(6, 3, 0, 9, 9, 9, 0.5, 0.2)};
+    desc.ellipsoids = e;
+    desc.ellipsoid_count = 2;
+    VoxelGrid plain, noisy, again, one_thread, three_threads, other_seed;
+    CHECK(generator_build_grid(&desc, NULL, &plain, NULL) == CLOUD_OK);
+    desc.noise.factor_percent = 40.0;
+    desc.noise.scale_voxels = 8.0;
+    CHECK(generator_build_grid(&desc, NULL, &noisy, NULL) == CLOUD_OK);
+    CHECK(generator_build_grid(&desc, NULL, &again, NULL) == CLOUD_OK);
+    GeneratorOptions one = {1}, three = {3};
+    CHECK(generator_build_grid(&desc, &one, &one_thread, NULL) == CLOUD_OK);
+    CHECK(generator_build_grid(&desc, &three, &three_threads, NULL) == CLOUD_OK);
+    desc.noise.seed = 777;
+    CHECK(generator_build_grid(&desc, NULL, &other_seed, NULL) == CLOUD_OK);
+
+    size_t n = grid_voxel_count(&plain), changed = 0, seed_differs = 0, out_of_bounds = 0,
+           grown = 0;
+    for (size_t i = 0; i < n; i++) {
+        double p = plain.density[i], q = noisy.density[i];
+        if (p == 0.0 && q != 0.0)
+            grown++;
+        /* ρ' = ρ(1 + 0.4 N), N ∈ [−1,1], clamped to [0,1] */
+        double lo = p * 0.6 - 1e-6, hi = fmin(1.0, p * 1.4) + 1e-6;
+        if (q < lo || q > hi)
+            out_of_bounds++;
+        if (fabs(p - q) > 1e-6)
+            changed++;
+        if (noisy.density[i] != other_seed.density[i])
+            seed_differs++;
+    }
+    CHECK(grown == 0);
+    CHECK(out_of_bounds == 0);
+    CHECK(changed > n / 20);
+    CHECK(seed_differs > n / 20);
+    CHECK(memcmp(noisy.density, again.density, n * sizeof(float)) == 0);
+    CHECK(memcmp(noisy.density, one_thread.density, n * sizeof(float)) == 0);
+    CHECK(memcmp(noisy.density, three_threads.density, n * sizeof(float)) == 0);
+    grid_free(&plain);
+    grid_free(&noisy);
+    grid_free(&again);
+    grid_free(&one_thread);
+    grid_free(&three_threads);
+    grid_free(&other_seed);
+}
+
+static void test_per_ellipsoid_noise(void)
+{
+    CloudDesc desc = make_cloud(15);
+    Ellipsoid e[2] = {ellipsoid(-6, 0, 0, 8, 8, 8, 0.5, 0.5), ellipsoid(6, 0, 0, 8, 8, 8, 0.5, 0.5)};
+    e[1].noise_factor_percent = 50.0;
+    desc.ellipsoids = e;
+    desc.ellipsoid_count = 2;
+    desc.noise.scale_voxels = 4.0;
+    VoxelGrid g;
+    CHECK(generator_build_grid(&desc, NULL, &g, NULL) == CLOUD_OK);
+    /* The first ellipsoid alone (x < −2 is outside the second) keeps its exact 0.5. */
+    CHECK_NEAR(at(&desc, &g, -12, 0, 0), 0.5, 1e-7);
+    CHECK_NEAR(at(&desc, &g, -6, 3, 2), 0.5, 1e-7);
+    /* The second varies within 0.5·(1 ± 0.5), and does vary. */
+    int varied = 0, bounded = 1;
+    for (int x = 3; x <= 13; x++)
+        for (int y = -3; y <= 3; y++) {
+            float v = at(&desc, &g, x, y, 0);
+            if (v < 0.25f - 1e-6f || v > 0.75f + 1e-6f)
+                bounded = 0;
+            if (fabsf(v - 0.5f) > 0.01f)
+                varied = 1;
+        }
+    CHECK(bounded);
+    CHECK(varied);
+    CHECK(at(&desc, &g, 15, 0, 0) == 0.0f);
+    grid_free(&g);
+}
+
+int main(void)
+{
+    test_single_ellipsoid();
+    test_offset_grid_and_decimal_ellipsoid();
+    test_overlap_clamps();
+    test_empty_cloud();
+    test_noise_rules();
+    test_per_ellipsoid_noise();
+    CHECK_DONE();
+}
