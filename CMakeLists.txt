@@ -37,12 +37,16 @@ endif()
 # OpenEXR here in the same pattern.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CGLM REQUIRED IMPORTED_TARGET cglm)
+find_package(OpenEXR 3.1 REQUIRED CONFIG)
+find_package(PNG REQUIRED)
 find_package(OpenMP COMPONENTS C)
 find_library(MATH_LIBRARY m REQUIRED)
 
 add_subdirectory(src/core)
 add_subdirectory(src/parsers)
 add_subdirectory(src/generator)
+add_subdirectory(src/renderer)
+add_subdirectory(src/tools)
 
 if(BUILD_TESTING)
     add_subdirectory(tests)

@@ -11,7 +11,7 @@ set -euo pipefail
 cd "$(dirname "$0")"
 
 packages=(build-essential cmake ninja-build pkg-config libcglm-dev help2man
-          clang libclang-rt-14-dev)
+          clang libclang-rt-14-dev libopenexr-dev libpng-dev)
 fuzz_seconds=${FUZZ_SECONDS:-20}
 
 install_missing() {
@@ -64,7 +64,7 @@ install_check() {
     local prefix
     prefix=$(mktemp -d)
     cmake --install build/ci --prefix "$prefix" >/dev/null
-    for f in bin/cloudgen share/man/man1/cloudgen.1; do
+    for f in bin/cloudgen share/man/man1/cloudgen.1 bin/cloudcompare share/man/man1/cloudcompare.1; do
         [ -e "$prefix/$f" ] || { echo "install check: $f is missing"; exit 1; }
     done
     "$prefix/bin/cloudgen" --version

@@ -22,3 +22,4 @@ function(cloud_add_man_page program description)
 endfunction()
 
 cloud_add_man_page(cloudgen "generate a voxel density grid from ellipsoids and noise")
+cloud_add_man_page(cloudcompare "compare two images: RMSE, relative RMSE, max difference, PSNR")

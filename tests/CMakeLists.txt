@@ -1,11 +1,14 @@
 # Tests by label: unit, parse, analytic, cli, fuzz (corpus replay), golden (later).
-include(unit/parsers.cmake)
 
 function(cloud_add_unit_test name source)
     add_executable(${name} ${source})
     target_link_libraries(${name} PRIVATE ${ARGN})
     cloud_target_defaults(${name})
 endfunction()
+
+include(unit/parsers.cmake)
+include(unit/image.cmake)
+include(renderer.cmake)
 
 cloud_add_unit_test(test_grid unit/test_grid.c cloudcore)
 add_test(NAME unit.grid COMMAND test_grid)

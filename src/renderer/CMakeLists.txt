@@ -1,0 +1,17 @@
+# cloudrenderlib: the renderer (never includes GL); cloudrender: its command-line front.
+add_library(cloudrenderlib STATIC
+    phase.c
+    volume.c
+    camera.c
+    sunlight.c
+    pattern.c
+    scatter.c
+    render.c)
+target_include_directories(cloudrenderlib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(cloudrenderlib PUBLIC cloudparse cloudcore)
+cloud_target_defaults(cloudrenderlib)
+
+add_executable(cloudrender cloudrender.c)
+target_link_libraries(cloudrender PRIVATE cloudrenderlib)
+cloud_target_defaults(cloudrender)
+install(TARGETS cloudrender RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

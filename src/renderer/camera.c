@@ -1,0 +1,39 @@
+/* camera.c — camera basis from the render parameters (see camera.h). */
+#include "camera.h"
+
+#include <math.h>
+
+static vec3s to_vec3(const double v[3])
+{
+    vec3s r = {{(float)v[0], (float)v[1], (float)v[2]}};
+    return r;
+}
+
+CloudStatus camera_init(Camera *c, const RenderParams *params, Diagnostic *d)
+{
+    vec3s dir = to_vec3(params->view_direction);
+    if (glms_vec3_norm(dir) == 0.0f)
+        return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "the view direction is zero");
+    c->forward = glms_vec3_normalize(dir);
+    vec3s up = to_vec3(params->up_vector);
+    if (glms_vec3_norm(up) == 0.0f)
+        up = (vec3s){{0.0f, 1.0f, 0.0f}};
+    up = glms_vec3_normalize(up);
+    vec3s right = glms_vec3_cross(c->forward, up);
+    if (glms_vec3_norm(right) < 1e-6f) {
+        /* Looking along the up vector: SPEC §5's rule for a vertical view. */
+        up = c->forward.raw[1] > 0.0f ? (vec3s){{0.0f, 0.0f, 1.0f}} : (vec3s){{0.0f, 0.0f, -1.0f}};
+        right = glms_vec3_cross(c->forward, up);
+    }
+    c->right = glms_vec3_normalize(right);
+    c->up = glms_vec3_cross(c->right, c->forward);
+    c->origin = to_vec3(params->observer);
+    c->focal = (float)params->picture_plane_distance;
+    c->pixel = (float)params->pixel_distance;
+    c->width = params->width;
+    c->height = params->height;
+    if (!(c->focal > 0.0f) || !(c->pixel > 0.0f))
+        return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0,
+                        "picture plane distance and pixel distance must be positive");
+    return CLOUD_OK;
+}

@@ -1,0 +1,35 @@
+/* camera.h — the pinhole camera of SPEC §5 (thesis 3.5.2).
+ *
+ * D = normalised view direction; up = (0,1,0), or, when D is vertical, (0,0,1) if D
+ * points up and (0,0,−1) if it points down (an `up vector` in the file replaces (0,1,0));
+ * R = normalise(D × up), U = R × D. Pixel (u,v), v = 0 the top row, has its centre at
+ * O + f·D + (u + ½ − W/2)·p·R + (H/2 − v − ½)·p·U, and its ray runs from O through it.
+ */
+#ifndef CLOUD_CAMERA_H
+#define CLOUD_CAMERA_H
+
+#include <cglm/struct.h>
+
+#include "diag.h"
+#include "render_params.h"
+
+typedef struct Camera {
+    vec3s origin, forward, right, up;
+    float focal;   /* picture plane distance */
+    float pixel;   /* pixel distance */
+    int width, height;
+} Camera;
+
+CloudStatus camera_init(Camera *camera, const RenderParams *params, Diagnostic *d);
+
+/* The normalised direction of the ray through the centre of pixel (u, v). */
+static inline vec3s camera_ray(const Camera *c, int u, int v)
+{
+    float x = ((float)u + 0.5f - 0.5f * (float)c->width) * c->pixel;
+    float y = (0.5f * (float)c->height - (float)v - 0.5f) * c->pixel;
+    vec3s p = glms_vec3_add(glms_vec3_scale(c->forward, c->focal),
+                            glms_vec3_add(glms_vec3_scale(c->right, x), glms_vec3_scale(c->up, y)));
+    return glms_vec3_normalize(p);
+}
+
+#endif

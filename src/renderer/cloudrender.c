@@ -1,0 +1,276 @@
+/* cloudrender — renders a density grid as the thesis did (SPEC §5–7, method nishita).
+ *
+ * A thin front: arguments in, library calls, exit code out (0 success, 1 input or
+ * runtime error, 2 usage error).
+ */
+#include <errno.h>
+#include <getopt.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+#include <unistd.h>
+
+#include "diag.h"
+#include "grid.h"
+#include "image.h"
+#include "render.h"
+#include "render_params.h"
+#include "version.h"
+
+static void print_usage(FILE *stream)
+{
+    fputs("Usage: cloudrender [OPTION]... PARAMS.render\n"
+          "Render one image of the cloud named in a render parameter file: sunlight\n"
+          "attenuation per voxel, multiple anisotropic scattering up to 3rd order through a\n"
+          "precomputed reference pattern, ray casting (Nishita, Dobashi & Nakamae 1996).\n"
+          "Pixels are radiance in units of the sun's irradiance. PARAMS may be '-' for\n"
+          "standard input (the data file is then relative to the current folder).\n"
+          "\n"
+          "Options (each also sayable in the parameter file; the command line wins):\n"
+          "  -o, --output=FILE       write FILE, format by extension: .exr (linear radiance\n"
+          "                          and alpha, 32-bit float) or .png (8-bit, tone mapped,\n"
+          "                          straight alpha); default: PARAMS' name with .exr and\n"
+          "                          .png, in the current folder\n"
+          "  -m, --method=NAME       nishita (the thesis method, the default)\n"
+          "  -n, --order=N           highest scattering order, 1 to 3 (default 3; 1 is\n"
+          "                          single scattering of sunlight)\n"
+          "  -p, --pattern-size=N    reference pattern edge in voxels, odd (default 11)\n"
+          "  -e, --exposure=EV       PNG exposure in stops (default 0: a white Lambertian\n"
+          "                          surface under the sun maps to 1 − 1/e before sRGB)\n"
+          "  -j, --threads=N         worker threads (default: all cores); the image does not\n"
+          "                          depend on it\n"
+          "      --stats             print a per-stage time and memory table on stderr,\n"
+          "                          beside the thesis' figures\n"
+          "  -q, --quiet             no progress bar\n"
+          "  -h, --help              show this help and exit\n"
+          "  -V, --version           show the version and exit\n"
+          "\n"
+          "Exit status: 0 on success, 1 on bad input or a failed write, 2 on a usage error.\n"
+          "Example:\n"
+          "  cloudgen examples/cumulus.cloud -o examples/cumulus.txt\n"
+          "  cloudrender examples/cumulus.render -o cumulus.png --stats\n",
+          stream);
+}
+
+static int parse_int(const char *text, long min, long max, int *out)
+{
+    char *end;
+    errno = 0;
+    long v = strtol(text, &end, 10);
+    if (errno || end == text || *end || v < min || v > max)
+        return 0;
+    *out = (int)v;
+    return 1;
+}
+
+static int has_extension(const char *path, const char *ext)
+{
+    size_t n = strlen(path), e = strlen(ext);
+    return n > e && strcasecmp(path + n - e, ext) == 0;
+}
+
+typedef struct Progress {
+    int enabled;
+    int last;
+} Progress;
+
+static void show_progress(void *user, double fraction)
+{
+    Progress *p = user;
+    int percent = (int)(fraction * 100.0);
+    if (percent == p->last)
+        return;
+    p->last = percent;
+    int filled = percent / 4;
+    fprintf(stderr, "\rray casting [%.*s%*s] %3d %%", filled, "#########################",
+            25 - filled, "", percent);
+    if (percent >= 100)
+        fputc('\n', stderr);
+    fflush(stderr);
+}
+
+static void print_stats(const RenderStats *s, const RenderParams *p, const VoxelGrid *grid)
+{
+    /* SPEC §9: the thesis' table (AMD K6-II 400 MHz, 100³ voxels, 256×256). */
+    static const char *thesis_time[STAGE_COUNT] = {"-", "32 s", "44 s", "328 s", "334 s"};
+    static const char *thesis_memory[STAGE_COUNT] = {"-", "5.2 KB", "3.8 MB", "3.8 MB", "256 KB"};
+    fprintf(stderr, "%d x %d x %d voxels, %d x %d pixels, order %d, pattern %d^3 (density %.3g)\n",
+            grid->nx, grid->ny, grid->nz, p->width, p->height, p->order, p->pattern_size,
+            s->pattern_density);
+    fprintf(stderr, "%-24s %10s %10s   %9s %9s\n", "step", "time", "memory", "thesis", "thesis");
+    for (int st = 0; st < STAGE_COUNT; st++)
+        fprintf(stderr, "%-24s %8.3f s %7.2f MB   %9s %9s\n", render_stage_name((RenderStage)st),
+                s->seconds[st], (double)s->bytes[st] / (1024.0 * 1024.0), thesis_time[st],
+                thesis_memory[st]);
+    size_t total = sizeof(float) * grid_voxel_count(grid);
+    for (int st = 0; st < STAGE_COUNT; st++)
+        total += s->bytes[st];
+    fprintf(stderr, "%-24s %8.3f s %7.2f MB   %9s %9s\n", "renderer total", s->total_seconds,
+            (double)total / (1024.0 * 1024.0), "738 s", "11.7 MB");
+}
+
+/* "dir/name.render" → "name" + ext, in the current folder. */
+static char *default_output(const char *params_path, const char *ext)
+{
+    const char *base = strrchr(params_path, '/');
+    base = base ? base + 1 : params_path;
+    if (strcmp(params_path, "-") == 0)
+        base = "cloud";
+    size_t n = strlen(base);
+    if (has_extension(base, ".render"))
+        n -= strlen(".render");
+    char *out = malloc(n + strlen(ext) + 1);
+    if (out) {
+        memcpy(out, base, n);
+        strcpy(out + n, ext);
+    }
+    return out;
+}
+
+int main(int argc, char **argv)
+{
+    static const struct option options[] = {
+        {"output", required_argument, NULL, 'o'},
+        {"method", required_argument, NULL, 'm'},
+        {"order", required_argument, NULL, 'n'},
+        {"pattern-size", required_argument, NULL, 'p'},
+        {"exposure", required_argument, NULL, 'e'},
+        {"threads", required_argument, NULL, 'j'},
+        {"stats", no_argument, NULL, 'S'},
+        {"quiet", no_argument, NULL, 'q'},
+        {"help", no_argument, NULL, 'h'},
+        {"version", no_argument, NULL, 'V'},
+        {NULL, 0, NULL, 0},
+    };
+    const char *output = NULL;
+    int order = -1, pattern_size = -1, threads = 0, stats = 0, quiet = 0;
+    double exposure = 0.0;
+    int have_exposure = 0;
+    int c;
+    while ((c = getopt_long(argc, argv, "o:m:n:p:e:j:qhV", options, NULL)) != -1) {
+        switch (c) {
+        case 'o': output = optarg; break;
+        case 'm':
+            if (strcmp(optarg, "nishita") != 0) {
+                fprintf(stderr, "cloudrender: unknown method '%s' (this version offers: nishita)\n", optarg);
+                return 2;
+            }
+            break;
+        case 'n':
+            if (!parse_int(optarg, 1, 3, &order)) {
+                fprintf(stderr, "cloudrender: --order wants 1, 2 or 3, not '%s'\n", optarg);
+                return 2;
+            }
+            break;
+        case 'p':
+            if (!parse_int(optarg, 1, RENDER_MAX_PATTERN_SIZE, &pattern_size) || pattern_size % 2 == 0) {
+                fprintf(stderr, "cloudrender: --pattern-size wants an odd number from 1 to %d, not '%s'\n",
+                        RENDER_MAX_PATTERN_SIZE, optarg);
+                return 2;
+            }
+            break;
+        case 'e': {
+            char *end;
+            errno = 0;
+            exposure = strtod(optarg, &end);
+            if (errno || end == optarg || *end || exposure != exposure || exposure < -64 || exposure > 64) {
+                fprintf(stderr, "cloudrender: --exposure wants a number of stops (-64..64), not '%s'\n", optarg);
+                return 2;
+            }
+            have_exposure = 1;
+            break;
+        }
+        case 'j':
+            if (!parse_int(optarg, 1, 1024, &threads)) {
+                fprintf(stderr, "cloudrender: --threads wants an integer from 1 to 1024, not '%s'\n", optarg);
+                return 2;
+            }
+            break;
+        case 'S': stats = 1; break;
+        case 'q': quiet = 1; break;
+        case 'h': print_usage(stdout); return 0;
+        case 'V': printf("cloudrender (cloudtools) %s\n", CLOUD_VERSION); return 0;
+        default:
+            fputs("Try 'cloudrender --help' for more information.\n", stderr);
+            return 2;
+        }
+    }
+    if (optind != argc - 1) {
+        fprintf(stderr, "cloudrender: %s\nTry 'cloudrender --help' for more information.\n",
+                optind == argc ? "missing the render parameter file" : "more than one parameter file given");
+        return 2;
+    }
+    if (output && !has_extension(output, ".exr") && !has_extension(output, ".png")) {
+        fprintf(stderr, "cloudrender: the output name must end in .exr or .png: '%s'\n", output);
+        return 2;
+    }
+    const char *params_path = argv[optind];
+
+    Diagnostic diag;
+    diag_clear(&diag);
+    RenderParams params;
+    if (render_params_load(params_path, &params, &diag) != CLOUD_OK) {
+        diag_write(stderr, &diag);
+        return 1;
+    }
+    int exit_code = 1;
+    VoxelGrid grid = {0, 0, 0, NULL};
+    Image image = {0, 0, NULL};
+    char *outputs[2] = {NULL, NULL};
+    if (params.method != RENDER_METHOD_NISHITA) {
+        fprintf(stderr, "%s: error: method '%s' is not available in this version (it offers nishita)\n",
+                params_path, render_method_name(params.method));
+        goto finish;
+    }
+    if (order > 0)
+        params.order = order;
+    if (pattern_size > 0)
+        params.pattern_size = pattern_size;
+    if (have_exposure)
+        params.exposure_ev = exposure;
+    if (params.order < 1 || params.order > 3) {
+        fprintf(stderr, "%s: error: method nishita computes orders 1 to 3; the file asks for %d\n",
+                params_path, params.order);
+        goto finish;
+    }
+    if (output) {
+        outputs[0] = strdup(output);
+    } else if (params.output) {
+        if (!has_extension(params.output, ".exr") && !has_extension(params.output, ".png")) {
+            fprintf(stderr, "%s: error: the output name must end in .exr or .png: '%s'\n", params_path, params.output);
+            goto finish;
+        }
+        outputs[0] = strdup(params.output);
+    } else {
+        outputs[0] = default_output(params_path, ".exr");
+        outputs[1] = default_output(params_path, ".png");
+    }
+    if (grid_load_text(params.data_path, &grid, &diag) != CLOUD_OK) {
+        diag_write(stderr, &diag);
+        goto finish;
+    }
+    Progress progress = {!quiet && isatty(STDERR_FILENO), -1};
+    RenderOptions render_options = {threads, progress.enabled ? show_progress : NULL, &progress};
+    RenderStats render_stats;
+    if (render_nishita(&grid, &params, &render_options, &image, &render_stats, &diag) != CLOUD_OK) {
+        diag_write(stderr, &diag);
+        goto finish;
+    }
+    if (stats)
+        print_stats(&render_stats, &params, &grid);
+    for (int i = 0; i < 2 && outputs[i]; i++) {
+        if (image_write(&image, outputs[i], params.exposure_ev, &diag) != CLOUD_OK) {
+            diag_write(stderr, &diag);
+            goto finish;
+        }
+    }
+    exit_code = 0;
+finish:
+    free(outputs[0]);
+    free(outputs[1]);
+    image_free(&image);
+    grid_free(&grid);
+    render_params_free(&params);
+    return exit_code;
+}

@@ -1,0 +1,33 @@
+/* phase.h — the tabulated phase function of SPEC §6 (thesis eqs. 2.13, 4.5, 4.6).
+ *
+ *   p(θ) = F(θ)/(4π),  F = w·F_CS(θ, g) + (1 − w)·F_Rayleigh(θ)
+ *   F_CS(θ, g) = 3(1 − g²)/(2(2 + g²)) · (1 + cos²θ)/(1 + g² − 2g·cosθ)^{3/2}  (Cornette–Shanks)
+ *   F_Rayleigh(θ) = ¾(1 + cos²θ)
+ * θ is the angle between the direction light travelled and the direction it leaves in.
+ * The table holds p at PHASE_TABLE_SIZE angles evenly spaced in θ from 0 to π (finer than
+ * the thesis' 1°, because the forward peak of g = 0.75 is narrow), interpolated linearly
+ * in θ and renormalised so that the interpolated function integrates to exactly 1 over the
+ * sphere. Units: per steradian.
+ */
+#ifndef CLOUD_PHASE_H
+#define CLOUD_PHASE_H
+
+#define PHASE_TABLE_SIZE 3601 /* 0.05° steps */
+
+typedef struct PhaseTable {
+    double g, mie_weight;
+    float value[PHASE_TABLE_SIZE]; /* p(θ_i), θ_i = i·π/(PHASE_TABLE_SIZE − 1) */
+} PhaseTable;
+
+/* The phase function in closed form (before tabulation), per steradian. */
+double phase_exact(double cos_theta, double g, double mie_weight);
+
+void phase_table_init(PhaseTable *table, double g, double mie_weight);
+
+/* p for a scattering angle given by its cosine (clamped to [−1,1]). */
+float phase_lookup(const PhaseTable *table, float cos_theta);
+
+/* p for an angle given in radians in [0,π]. */
+float phase_lookup_angle(const PhaseTable *table, float theta);
+
+#endif

@@ -1,0 +1,58 @@
+/* render.h — rendering one image of a cloud (SPEC §6, method `nishita`).
+ *
+ * The steps of the thesis (5.1.3): phase table, reference pattern, sunlight pass,
+ * scattering pass (the pattern applied as a 3-D convolution), ray casting. The image
+ * holds radiance towards the eye in units of the sun's irradiance (E = 1), premultiplied
+ * by alpha = 1 − transmittance of the view ray; R = G = B.
+ *
+ * Ray casting integrates, per voxel crossed (density constant inside), in sub-steps of at
+ * most half a voxel: L += T·ω·(E·p(θ_pixel)·∫σe^{−σs}e^{−τ_sun(s)}ds + J_ms·(1 − e^{−σΔt})),
+ * T *= e^{−σΔt}. τ_sun is traced exactly at the sub-steps' ends (sunlight.h) and taken
+ * as linear in between, which makes the integral closed-form; θ_pixel is the scattering
+ * angle of this pixel's own ray. Rays stop once T < 1e−7. J_ms (orders 2 and 3) comes from the pattern,
+ * computed once for the central view direction.
+ */
+#ifndef CLOUD_RENDER_H
+#define CLOUD_RENDER_H
+
+#include <stddef.h>
+
+#include "diag.h"
+#include "grid.h"
+#include "image.h"
+#include "render_params.h"
+
+typedef enum RenderStage {
+    STAGE_PHASE = 0,
+    STAGE_PATTERN,
+    STAGE_SUNLIGHT,
+    STAGE_SCATTERING,
+    STAGE_RAYCAST,
+    STAGE_COUNT
+} RenderStage;
+
+typedef struct RenderStats {
+    double seconds[STAGE_COUNT];
+    size_t bytes[STAGE_COUNT];  /* memory each stage's results hold */
+    double pattern_density;     /* ρ_p the pattern assumed */
+    double total_seconds;
+} RenderStats;
+
+/* Called now and then from the ray casting, with the fraction of rows done. */
+typedef void (*RenderProgress)(void *user, double fraction);
+
+typedef struct RenderOptions {
+    int threads;                /* 0: all */
+    RenderProgress progress;    /* may be NULL */
+    void *progress_user;
+} RenderOptions;
+
+/* The stage names of the thesis' table (SPEC §9). */
+const char *render_stage_name(RenderStage stage);
+
+/* Renders params (order 1..3, pattern size odd) into *out (free with image_free). */
+CloudStatus render_nishita(const VoxelGrid *grid, const RenderParams *params,
+                           const RenderOptions *options, Image *out, RenderStats *stats,
+                           Diagnostic *d);
+
+#endif

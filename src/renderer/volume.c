@@ -1,0 +1,101 @@
+/* volume.c — world placement and voxel traversal (see volume.h). */
+#include "volume.h"
+
+#include <float.h>
+#include <math.h>
+
+void volume_init(RenderVolume *volume, const VoxelGrid *grid, const double position[3],
+                 double extinction_per_km, double voxel_size_m)
+{
+    volume->grid = grid;
+    volume->n[0] = grid->nx;
+    volume->n[1] = grid->ny;
+    volume->n[2] = grid->nz;
+    for (int a = 0; a < 3; a++)
+        volume->origin.raw[a] = (float)(position[a] - 0.5 * volume->n[a]);
+    volume->sigma_per_density = (float)(extinction_per_km * voxel_size_m / 1000.0);
+}
+
+bool volume_intersect(const RenderVolume *volume, vec3s origin, vec3s dir, float *t_enter,
+                      float *t_exit)
+{
+    float lo = -FLT_MAX, hi = FLT_MAX;
+    for (int a = 0; a < 3; a++) {
+        float box_min = volume->origin.raw[a], box_max = box_min + (float)volume->n[a];
+        if (dir.raw[a] == 0.0f) {
+            if (origin.raw[a] < box_min || origin.raw[a] > box_max)
+                return false;
+            continue;
+        }
+        float inv = 1.0f / dir.raw[a];
+        float t0 = (box_min - origin.raw[a]) * inv, t1 = (box_max - origin.raw[a]) * inv;
+        if (t0 > t1) {
+            float swap = t0;
+            t0 = t1;
+            t1 = swap;
+        }
+        lo = t0 > lo ? t0 : lo;
+        hi = t1 < hi ? t1 : hi;
+    }
+    if (lo > hi)
+        return false;
+    *t_enter = lo;
+    *t_exit = hi;
+    return true;
+}
+
+bool voxel_walk_begin(VoxelWalk *w, const RenderVolume *volume, vec3s origin, vec3s dir,
+                      float t_min, float t_max)
+{
+    float t_enter, t_exit;
+    if (!volume_intersect(volume, origin, dir, &t_enter, &t_exit))
+        return false;
+    float t0 = t_enter > t_min ? t_enter : t_min;
+    float t1 = t_exit < t_max ? t_exit : t_max;
+    if (!(t0 < t1))
+        return false;
+    /* The cell is chosen a hair further along the ray, so a start exactly on a voxel
+     * boundary picks the voxel the ray goes into. */
+    float t_pick = t0 + 1e-4f * (t1 - t0 < 1.0f ? t1 - t0 : 1.0f);
+    for (int a = 0; a < 3; a++) {
+        w->n[a] = volume->n[a];
+        float local = origin.raw[a] + dir.raw[a] * t_pick - volume->origin.raw[a];
+        int cell = (int)floorf(local);
+        cell = cell < 0 ? 0 : (cell >= w->n[a] ? w->n[a] - 1 : cell);
+        w->cell[a] = cell;
+        float local0 = origin.raw[a] + dir.raw[a] * t0 - volume->origin.raw[a];
+        if (dir.raw[a] > 0.0f) {
+            w->step[a] = 1;
+            w->t_delta[a] = 1.0f / dir.raw[a];
+            w->t_next[a] = t0 + ((float)(cell + 1) - local0) / dir.raw[a];
+        } else if (dir.raw[a] < 0.0f) {
+            w->step[a] = -1;
+            w->t_delta[a] = -1.0f / dir.raw[a];
+            w->t_next[a] = t0 + ((float)cell - local0) / dir.raw[a];
+        } else {
+            w->step[a] = 0;
+            w->t_delta[a] = FLT_MAX;
+            w->t_next[a] = FLT_MAX;
+        }
+        if (w->t_next[a] < t0)
+            w->t_next[a] = t0; /* rounding at a boundary: leave this voxel at once */
+    }
+    w->t = t0;
+    w->t_end = t1;
+    return true;
+}
+
+double volume_optical_depth(const RenderVolume *volume, vec3s origin, vec3s dir, float t_min,
+                            float t_max)
+{
+    VoxelWalk walk;
+    if (!voxel_walk_begin(&walk, volume, origin, dir, t_min, t_max))
+        return 0.0;
+    const float *density = volume->grid->density;
+    double tau = 0.0;
+    size_t index;
+    float t0, t1;
+    while (voxel_walk_next(&walk, &index, &t0, &t1))
+        tau += (double)density[index] * (double)(t1 - t0);
+    return tau * volume->sigma_per_density;
+}

@@ -1,0 +1,75 @@
+/* volume.h — the density grid placed in the world, and exact voxel traversal.
+ *
+ * SPEC §2 and §5: one world unit is one voxel edge; voxel (i,j,k) fills the box
+ * [i,i+1)×[j,j+1)×[k,k+1) shifted by position − (nx,ny,nz)/2; density is constant
+ * inside a voxel; extinction σ = β·ρ with β per world unit = extinction_per_km ·
+ * voxel_size_m / 1000.
+ *
+ * The walker is Amanatides & Woo's traversal ("A fast voxel traversal algorithm", 1987),
+ * the exact equivalent of the thesis' travVoxel: it yields every voxel a ray crosses with
+ * the ray parameters where it enters and leaves.
+ */
+#ifndef CLOUD_VOLUME_H
+#define CLOUD_VOLUME_H
+
+#include <cglm/struct.h>
+#include <stdbool.h>
+#include <stddef.h>
+
+#include "grid.h"
+
+typedef struct RenderVolume {
+    const VoxelGrid *grid;     /* not owned */
+    int n[3];
+    vec3s origin;              /* world position of the grid's minimum corner */
+    float sigma_per_density;   /* extinction per world unit at ρ = 1 */
+} RenderVolume;
+
+void volume_init(RenderVolume *volume, const VoxelGrid *grid, const double position[3],
+                 double extinction_per_km, double voxel_size_m);
+
+/* The parameter interval [*t_enter, *t_exit] where origin + t·dir is inside the grid's box;
+ * false when the ray misses it. dir need not be normalised; components may be 0. */
+bool volume_intersect(const RenderVolume *volume, vec3s origin, vec3s dir, float *t_enter,
+                      float *t_exit);
+
+typedef struct VoxelWalk {
+    int cell[3];
+    int step[3];
+    float t_next[3];   /* ray parameter of the next boundary on each axis */
+    float t_delta[3];  /* parameter length of one voxel on each axis */
+    float t, t_end;
+    int n[3];
+} VoxelWalk;
+
+/* Starts a walk over the part of the ray inside the grid with t in [t_min, t_max]; false
+ * when there is none. */
+bool voxel_walk_begin(VoxelWalk *walk, const RenderVolume *volume, vec3s origin, vec3s dir,
+                      float t_min, float t_max);
+
+/* The next voxel crossed: its index into the grid and the interval [*t0, *t1]. False
+ * when the walk is over. */
+static inline bool voxel_walk_next(VoxelWalk *w, size_t *index, float *t0, float *t1)
+{
+    if (w->t >= w->t_end)
+        return false;
+    int axis = w->t_next[0] < w->t_next[1] ? (w->t_next[0] < w->t_next[2] ? 0 : 2)
+                                           : (w->t_next[1] < w->t_next[2] ? 1 : 2);
+    float t_leave = w->t_next[axis] < w->t_end ? w->t_next[axis] : w->t_end;
+    *index = (size_t)w->cell[0] +
+             (size_t)w->n[0] * ((size_t)w->cell[1] + (size_t)w->n[1] * (size_t)w->cell[2]);
+    *t0 = w->t;
+    *t1 = t_leave;
+    w->t = t_leave;
+    w->cell[axis] += w->step[axis];
+    w->t_next[axis] += w->t_delta[axis];
+    if (w->cell[axis] < 0 || w->cell[axis] >= w->n[axis])
+        w->t_end = w->t; /* left the grid */
+    return true;
+}
+
+/* Optical depth ∫σ ds along origin + t·dir, t ∈ [t_min, t_max], dir normalised. */
+double volume_optical_depth(const RenderVolume *volume, vec3s origin, vec3s dir, float t_min,
+                            float t_max);
+
+#endif

@@ -1,0 +1,13 @@
+# Renderer tests: physics against closed forms (analytic), the command line (cli), and
+# golden images of the bundled examples (golden).
+cloud_add_unit_test(test_render unit/test_render.c cloudrenderlib)
+add_test(NAME analytic.render COMMAND test_render)
+set_tests_properties(analytic.render PROPERTIES LABELS "unit;analytic" TIMEOUT 300)
+
+cloud_add_unit_test(test_phase unit/test_phase.c cloudrenderlib)
+add_test(NAME analytic.phase COMMAND test_phase ${PROJECT_SOURCE_DIR}/tests/data/thesis_phase_legendre_moments.txt)
+set_tests_properties(analytic.phase PROPERTIES LABELS "unit;analytic")
+
+cloud_add_unit_test(test_pattern unit/test_pattern.c cloudrenderlib)
+add_test(NAME analytic.pattern COMMAND test_pattern)
+set_tests_properties(analytic.pattern PROPERTIES LABELS "unit;analytic")
