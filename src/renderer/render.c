@@ -18,7 +18,9 @@
 #include <omp.h>
 #endif
 
-enum { SUBSTEPS_PER_VOXEL = 4 };
+/* How far τ_sun at the middle of a voxel's piece of ray may stray from the straight line
+ * through its ends before the piece is traced at its quarter points too. */
+#define BEND 0.005f
 #define TRANSMITTANCE_CUTOFF 1e-7f
 
 static double now_seconds(void)
@@ -54,7 +56,23 @@ typedef struct CastContext {
     const Camera *camera;
     vec3s light, to_sun;
     float albedo;
+    int sun_continuous; /* no zero component in to_sun: τ_sun is continuous across faces */
 } CastContext;
+
+static float sun_at(const CastContext *cx, vec3s o, vec3s dir, float t)
+{
+    return sun_optical_depth(cx->volume, glms_vec3_add(o, glms_vec3_scale(dir, t)), cx->to_sun);
+}
+
+/* ∫₀^len σ e^{−σs} e^{−(τa + (τb−τa)s/len)} ds: single scattering of sunlight over a piece
+ * of ray inside one voxel, τ_sun taken as linear between the piece's ends. */
+static float single_piece(float sigma, float len, float tau_a, float tau_b)
+{
+    float rate = sigma + (tau_b - tau_a) / len;
+    float x = rate * len;
+    float part = fabsf(x) < 1e-4f ? len * (1.0f - 0.5f * x) : (1.0f - expf(-x)) / rate;
+    return sigma * expf(-tau_a) * part;
+}
 
 static void cast_pixel(const CastContext *cx, int u, int v, float *pixel)
 {
@@ -69,34 +87,44 @@ static void cast_pixel(const CastContext *cx, int u, int v, float *pixel)
         const float *density = vol->grid->density;
         size_t index;
         float t0, t1;
+        float reuse_t = -1.0f, reuse_tau = 0.0f;
         while (voxel_walk_next(&walk, &index, &t0, &t1)) {
             float rho = density[index];
             float length = t1 - t0;
             if (rho <= 0.0f || !(length > 0.0f))
                 continue;
             float sigma = rho * vol->sigma_per_density;
-            int steps = (int)ceilf(length * SUBSTEPS_PER_VOXEL);
-            if (steps < 1)
-                steps = 1;
-            float dt = length / (float)steps;
-            float keep = expf(-sigma * dt);
+            float keep = expf(-sigma * length);
             float multiple = cx->jms ? cx->jms[index] : 0.0f;
-            /* τ_sun is sampled a hair inside the voxel: a sun ray from a point on a face it
-             * runs along would see two columns of voxels, this voxel's is the right one. */
-            float inset = 1e-3f * dt;
-            float tau_prev = sun_optical_depth(vol, glms_vec3_add(o, glms_vec3_scale(dir, t0 + inset)), cx->to_sun);
-            for (int s = 0; s < steps; s++) {
-                float tb = s + 1 == steps ? t1 - inset : t0 + (float)(s + 1) * dt;
-                float tau_next = sun_optical_depth(vol, glms_vec3_add(o, glms_vec3_scale(dir, tb)), cx->to_sun);
-                /* ∫₀^dt σ e^{−σs} e^{−τ(s)} ds with τ linear between the sub-step's ends */
-                float rate = sigma + (tau_next - tau_prev) / dt;
-                float x = rate * dt;
-                float part = fabsf(x) < 1e-4f ? dt * (1.0f - 0.5f * x) : (1.0f - expf(-x)) / rate;
-                float single = sigma * expf(-tau_prev) * part;
-                radiance += transmittance * cx->albedo * (p_sun * single + multiple * (1.0f - keep));
-                transmittance *= keep;
-                tau_prev = tau_next;
+            /* τ_sun is traced a hair inside the voxel at both ends of its piece of ray: a sun
+             * ray from a point on a face it runs along would see two columns of voxels. */
+            float inset = 1e-3f * length;
+            float tau_a = reuse_t == t0 ? reuse_tau : sun_at(cx, o, dir, t0 + inset);
+            float tau_b = sun_at(cx, o, dir, t1 - inset);
+            /* τ_sun is piecewise linear along the ray, with a kink wherever the sun ray
+             * from it slides past a voxel edge upstream. Traced at the middle too; where
+             * the middle is off the straight line by more than BEND (a shadow edge), at
+             * the quarter points as well. Each piece between traced points is closed-form. */
+            float tau_m = sun_at(cx, o, dir, 0.5f * (t0 + t1));
+            float ts[5] = {tau_a, 0.0f, tau_m, 0.0f, tau_b};
+            int pieces = 2;
+            if (fabsf(tau_m - 0.5f * (tau_a + tau_b)) > BEND) {
+                ts[1] = sun_at(cx, o, dir, t0 + 0.25f * length);
+                ts[3] = sun_at(cx, o, dir, t0 + 0.75f * length);
+                pieces = 4;
             }
+            float piece = length / (float)pieces, through = 1.0f, piece_keep = expf(-sigma * piece);
+            float single = 0.0f;
+            for (int k = 0; k < pieces; k++) {
+                int a = pieces == 4 ? k : 2 * k;
+                int b = pieces == 4 ? k + 1 : 2 * k + 2;
+                single += through * single_piece(sigma, piece, ts[a], ts[b]);
+                through *= piece_keep;
+            }
+            radiance += transmittance * cx->albedo * (p_sun * single + multiple * (1.0f - keep));
+            transmittance *= keep;
+            reuse_t = cx->sun_continuous ? t1 : -1.0f;
+            reuse_tau = tau_b;
             if (transmittance < TRANSMITTANCE_CUTOFF) {
                 transmittance = 0.0f;
                 break;
@@ -196,7 +224,10 @@ CloudStatus render_nishita(const VoxelGrid *grid, const RenderParams *params,
     stats->seconds[STAGE_SCATTERING] = now_seconds() - t;
     t = now_seconds();
 
-    CastContext cx = {&volume, jms, &phase, &camera, light, glms_vec3_negate(light), (float)params->albedo};
+    vec3s to_sun = glms_vec3_negate(light);
+    int sun_continuous = fabsf(to_sun.raw[0]) > 1e-6f && fabsf(to_sun.raw[1]) > 1e-6f &&
+                         fabsf(to_sun.raw[2]) > 1e-6f;
+    CastContext cx = {&volume, jms, &phase, &camera, light, to_sun, (float)params->albedo, sun_continuous};
     const int width = params->width, height = params->height;
     int rows_done = 0;
 #pragma omp parallel for schedule(dynamic, 1)

@@ -5,12 +5,12 @@
  * holds radiance towards the eye in units of the sun's irradiance (E = 1), premultiplied
  * by alpha = 1 − transmittance of the view ray; R = G = B.
  *
- * Ray casting integrates, per voxel crossed (density constant inside), in sub-steps of at
- * most half a voxel: L += T·ω·(E·p(θ_pixel)·∫σe^{−σs}e^{−τ_sun(s)}ds + J_ms·(1 − e^{−σΔt})),
- * T *= e^{−σΔt}. τ_sun is traced exactly at the sub-steps' ends (sunlight.h) and taken
- * as linear in between, which makes the integral closed-form; θ_pixel is the scattering
- * angle of this pixel's own ray. Rays stop once T < 1e−7. J_ms (orders 2 and 3) comes from the pattern,
- * computed once for the central view direction.
+ * Ray casting integrates, per voxel crossed (density constant inside),
+ *     L += T·ω·(E·p(θ_pixel)·∫σe^{−σs}e^{−τ_sun(s)}ds + J_ms·(1 − e^{−σℓ})),  T *= e^{−σℓ},
+ * with τ_sun traced exactly (sunlight.h) at the ends and the middle of the voxel's piece of
+ * ray — and at its quarter points where it bends there (a shadow edge upstream) — and
+ * taken as linear in between, which makes each part of the integral closed-form.
+ * θ_pixel is the scattering angle of this pixel's own ray. Rays stop once T < 1e−7.
  */
 #ifndef CLOUD_RENDER_H
 #define CLOUD_RENDER_H

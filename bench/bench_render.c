@@ -1,0 +1,181 @@
+/* bench_render — issue 3's figures for method nishita: a 100³ cloud of ten ellipsoids at
+ * 256×256 with the thesis' per-stage table beside ours, then how time grows with grid
+ * size, image size and pattern size (including 200³ at 512×512).
+ *
+ * Each configuration runs in a child process of its own (fork), so the peak resident
+ * memory reported (wait4's ru_maxrss) is that render's alone; times are the best of
+ * --repeat runs (default 3). The grids come from bench/ten_ellipsoids.cloud, scaled.
+ * Usage: bench_render [BENCH.cloud] [--repeat N] [--quick]
+ */
+#define _DEFAULT_SOURCE /* wait4 */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "cloud_desc.h"
+#include "generator.h"
+#include "render.h"
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+typedef struct Result {
+    RenderStats stats;
+    double best_total;
+} Result;
+
+static void fail(const Diagnostic *d)
+{
+    diag_write(stderr, d);
+    exit(1);
+}
+
+/* The bench cloud scaled to n voxels per axis (the file is written for 100). */
+static void make_grid(const char *cloud_path, int n, VoxelGrid *grid)
+{
+    Diagnostic d;
+    CloudDesc desc;
+    if (cloud_desc_load(cloud_path, &desc, &d) != CLOUD_OK)
+        fail(&d);
+    double s = n / 100.0;
+    for (int a = 0; a < 3; a++) {
+        desc.min[a] = 0;
+        desc.max[a] = n - 1;
+    }
+    for (size_t e = 0; e < desc.ellipsoid_count; e++)
+        for (int a = 0; a < 3; a++) {
+            desc.ellipsoids[e].center[a] *= s;
+            desc.ellipsoids[e].semiaxis[a] *= s;
+        }
+    if (generator_build_grid(&desc, NULL, grid, &d) != CLOUD_OK)
+        fail(&d);
+    cloud_desc_free(&desc);
+}
+
+/* Seen from the side at three grid widths, sun from the upper left behind the viewer. */
+static RenderParams make_params(int n, int pixels, int pattern_size)
+{
+    RenderParams p;
+    render_params_init(&p);
+    p.observer[0] = 0.4 * n;
+    p.observer[1] = 0.3 * n;
+    p.observer[2] = -3.0 * n;
+    p.view_direction[0] = -0.13;
+    p.view_direction[1] = -0.1;
+    p.view_direction[2] = 1.0;
+    p.light_vector[0] = 1.0;
+    p.light_vector[1] = -2.0;
+    p.light_vector[2] = 1.0;
+    p.picture_plane_distance = 1.0;
+    p.pixel_distance = 0.45 / pixels;
+    p.width = p.height = pixels;
+    p.pattern_size = pattern_size;
+    return p;
+}
+
+static Result run(const char *cloud_path, int n, int pixels, int pattern_size, int repeat,
+                  long *peak_kb)
+{
+    int fds[2];
+    fflush(stdout);
+    if (pipe(fds) != 0)
+        exit(1);
+    pid_t pid = fork();
+    if (pid == 0) {
+        close(fds[0]);
+        VoxelGrid grid;
+        make_grid(cloud_path, n, &grid);
+        RenderParams p = make_params(n, pixels, pattern_size);
+        Result best;
+        best.best_total = 1e30;
+        for (int r = 0; r < repeat; r++) {
+            Image img;
+            Diagnostic d;
+            RenderStats stats;
+            if (render_nishita(&grid, &p, NULL, &img, &stats, &d) != CLOUD_OK)
+                fail(&d);
+            if (stats.total_seconds < best.best_total) {
+                best.stats = stats;
+                best.best_total = stats.total_seconds;
+            }
+            image_free(&img);
+        }
+        grid_free(&grid);
+        if (write(fds[1], &best, sizeof best) != (ssize_t)sizeof best)
+            exit(1);
+        exit(0);
+    }
+    close(fds[1]);
+    Result result;
+    memset(&result, 0, sizeof result);
+    ssize_t got = read(fds[0], &result, sizeof result);
+    close(fds[0]);
+    int status = 0;
+    struct rusage usage;
+    if (wait4(pid, &status, 0, &usage) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0 ||
+        got != (ssize_t)sizeof result) {
+        fprintf(stderr, "bench_render: the run %d³ at %d² failed\n", n, pixels);
+        exit(1);
+    }
+    *peak_kb = usage.ru_maxrss;
+    return result;
+}
+
+int main(int argc, char **argv)
+{
+    const char *cloud_path = "ten_ellipsoids.cloud";
+    int repeat = 3, quick = 0;
+    for (int a = 1; a < argc; a++) {
+        if (strcmp(argv[a], "--repeat") == 0 && a + 1 < argc)
+            repeat = atoi(argv[++a]);
+        else if (strcmp(argv[a], "--quick") == 0)
+            quick = 1;
+        else
+            cloud_path = argv[a];
+    }
+    if (repeat < 1)
+        repeat = 1;
+    int threads = 1;
+#ifdef _OPENMP
+    threads = omp_get_max_threads();
+#endif
+    long peak;
+    Result r = run(cloud_path, 100, 256, 11, repeat, &peak);
+    printf("method nishita, order 3, pattern 11³: 100³ voxels (ten ellipsoids), 256×256 pixels, "
+           "%d thread%s, best of %d\n", threads, threads == 1 ? "" : "s", repeat);
+    static const char *thesis_time[STAGE_COUNT] = {"-", "32 s", "44 s", "328 s", "334 s"};
+    static const char *thesis_memory[STAGE_COUNT] = {"-", "5.2 KB", "3.8 MB", "3.8 MB", "256 KB"};
+    printf("| step | time | memory | thesis time | thesis memory |\n|---|---|---|---|---|\n");
+    for (int s = 0; s < STAGE_COUNT; s++)
+        printf("| %s | %.3f s | %.2f MB | %s | %s |\n", render_stage_name((RenderStage)s),
+               r.stats.seconds[s], (double)r.stats.bytes[s] / (1024.0 * 1024.0), thesis_time[s],
+               thesis_memory[s]);
+    printf("| renderer total | %.3f s | %.1f MB peak | 738 s | 11.7 MB |\n", r.stats.total_seconds,
+           (double)peak / 1024.0);
+    printf("targets: <= 1.0 s (%s), <= 64 MB peak (%s)\n\n", r.stats.total_seconds <= 1.0 ? "met" : "MISSED",
+           peak / 1024.0 <= 64.0 ? "met" : "MISSED");
+
+    printf("| grid | image | pattern | pattern s | sunlight s | scattering s | ray casting s | total s | peak MB |\n");
+    printf("|---|---|---|---|---|---|---|---|---|\n");
+    struct { int n, pixels, pattern; } cases[] = {
+        {50, 256, 11}, {100, 256, 11}, {200, 256, 11},
+        {100, 128, 11}, {100, 512, 11},
+        {100, 256, 5}, {100, 256, 7}, {100, 256, 15}, {100, 256, 21},
+        {200, 512, 11},
+    };
+    size_t count = sizeof cases / sizeof cases[0];
+    for (size_t c = 0; c < count; c++) {
+        if (quick && cases[c].n > 100)
+            continue;
+        Result x = run(cloud_path, cases[c].n, cases[c].pixels, cases[c].pattern, repeat, &peak);
+        printf("| %d³ | %d² | %d³ | %.3f | %.3f | %.3f | %.3f | %.3f | %.1f |\n", cases[c].n,
+               cases[c].pixels, cases[c].pattern, x.stats.seconds[STAGE_PATTERN],
+               x.stats.seconds[STAGE_SUNLIGHT], x.stats.seconds[STAGE_SCATTERING],
+               x.stats.seconds[STAGE_RAYCAST], x.stats.total_seconds, (double)peak / 1024.0);
+    }
+    return 0;
+}
