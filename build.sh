@@ -64,7 +64,7 @@ install_check() {
     local prefix
     prefix=$(mktemp -d)
     cmake --install build/ci --prefix "$prefix" >/dev/null
-    for f in bin/cloudgen share/man/man1/cloudgen.1 bin/cloudcompare share/man/man1/cloudcompare.1; do
+    for f in bin/cloudgen share/man/man1/cloudgen.1 bin/cloudcompare share/man/man1/cloudcompare.1 bin/cloudrender share/man/man1/cloudrender.1; do
         [ -e "$prefix/$f" ] || { echo "install check: $f is missing"; exit 1; }
     done
     "$prefix/bin/cloudgen" --version

@@ -23,3 +23,4 @@ endfunction()
 
 cloud_add_man_page(cloudgen "generate a voxel density grid from ellipsoids and noise")
 cloud_add_man_page(cloudcompare "compare two images: RMSE, relative RMSE, max difference, PSNR")
+cloud_add_man_page(cloudrender "render a cloud density grid: Nishita-style multiple scattering, or path tracing")

@@ -11,3 +11,11 @@ set_tests_properties(analytic.phase PROPERTIES LABELS "unit;analytic")
 cloud_add_unit_test(test_pattern unit/test_pattern.c cloudrenderlib)
 add_test(NAME analytic.pattern COMMAND test_pattern)
 set_tests_properties(analytic.pattern PROPERTIES LABELS "unit;analytic")
+
+cloud_add_unit_test(test_pathtrace unit/test_pathtrace.c cloudrenderlib)
+add_test(NAME fixture.cumulus
+    COMMAND cloudgen ${PROJECT_SOURCE_DIR}/examples/cumulus.cloud -o ${CMAKE_CURRENT_BINARY_DIR}/cumulus_fixture.txt)
+set_tests_properties(fixture.cumulus PROPERTIES FIXTURES_SETUP cumulus LABELS "analytic")
+add_test(NAME analytic.pathtrace COMMAND test_pathtrace ${CMAKE_CURRENT_BINARY_DIR}/cumulus_fixture.txt)
+set_tests_properties(analytic.pathtrace PROPERTIES LABELS "unit;analytic" TIMEOUT 900
+    FIXTURES_REQUIRED cumulus)

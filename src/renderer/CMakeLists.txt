@@ -6,7 +6,8 @@ add_library(cloudrenderlib STATIC
     sunlight.c
     pattern.c
     scatter.c
-    render.c)
+    render.c
+    pathtrace.c)
 target_include_directories(cloudrenderlib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cloudrenderlib PUBLIC cloudparse cloudcore)
 cloud_target_defaults(cloudrenderlib)

@@ -14,6 +14,7 @@
 #include "diag.h"
 #include "grid.h"
 #include "image.h"
+#include "pathtrace.h"
 #include "render.h"
 #include "render_params.h"
 #include "version.h"
@@ -32,10 +33,18 @@ static void print_usage(FILE *stream)
           "                          and alpha, 32-bit float) or .png (8-bit, tone mapped,\n"
           "                          straight alpha); default: PARAMS' name with .exr and\n"
           "                          .png, in the current folder\n"
-          "  -m, --method=NAME       nishita (the thesis method, the default)\n"
-          "  -n, --order=N           highest scattering order, 1 to 3 (default 3; 1 is\n"
-          "                          single scattering of sunlight)\n"
+          "  -m, --method=NAME       nishita (the thesis method, the default) or pathtrace\n"
+          "                          (unbiased Monte-Carlo path tracing, the ground truth)\n"
+          "  -n, --order=N           highest scattering order (default 3; 1 is single\n"
+          "                          scattering of sunlight): 1 to 3 for nishita, any for\n"
+          "                          pathtrace, where 0 means all orders\n"
           "  -p, --pattern-size=N    reference pattern edge in voxels, odd (default 11)\n"
+          "  -s, --spp=N             pathtrace: camera paths per pixel (default 64)\n"
+          "      --seed=N            pathtrace: random seed, 0 to 4294967295 (default 1)\n"
+          "      --order-images      pathtrace: also write each order's share of the light,\n"
+          "                          OUTPUT.order1.exr, .order2.exr, .order3.exr and\n"
+          "                          .order4plus.exr beside the first output\n"
+          "      --error-image=FILE  pathtrace: write the per-pixel standard error (.exr/.png)\n"
           "  -e, --exposure=EV       PNG exposure in stops (default 0: a white Lambertian\n"
           "                          surface under the sun maps to 1 − 1/e before sRGB)\n"
           "  -j, --threads=N         worker threads (default: all cores); the image does not\n"
@@ -92,6 +101,14 @@ static void show_progress(void *user, double fraction)
 
 static void print_stats(const RenderStats *s, const RenderParams *p, const VoxelGrid *grid)
 {
+    if (p->method == RENDER_METHOD_PATHTRACE) {
+        fprintf(stderr, "%d x %d x %d voxels, %d x %d pixels, pathtrace, %d paths per pixel, order %d%s\n",
+                grid->nx, grid->ny, grid->nz, p->width, p->height, p->samples_per_pixel, p->order,
+                p->order == 0 ? " (all)" : "");
+        fprintf(stderr, "%-24s %8.3f s %7.2f MB\n", "path tracing", s->seconds[STAGE_RAYCAST],
+                (double)s->bytes[STAGE_RAYCAST] / (1024.0 * 1024.0));
+        return;
+    }
     /* SPEC §9: the thesis' table (AMD K6-II 400 MHz, 100³ voxels, 256×256). */
     static const char *thesis_time[STAGE_COUNT] = {"-", "32 s", "44 s", "328 s", "334 s"};
     static const char *thesis_memory[STAGE_COUNT] = {"-", "5.2 KB", "3.8 MB", "3.8 MB", "256 KB"};
@@ -108,6 +125,36 @@ static void print_stats(const RenderStats *s, const RenderParams *p, const Voxel
         total += s->bytes[st];
     fprintf(stderr, "%-24s %8.3f s %7.2f MB   %9s %9s\n", "renderer total", s->total_seconds,
             (double)total / (1024.0 * 1024.0), "738 s", "11.7 MB");
+}
+
+/* "name.exr" → "name.SUFFIX.exr" (the extension kept). */
+static char *with_suffix(const char *path, const char *suffix)
+{
+    const char *dot = strrchr(path, '.');
+    const char *slash = strrchr(path, '/');
+    size_t stem = dot && (!slash || dot > slash) ? (size_t)(dot - path) : strlen(path);
+    const char *ext = path + stem;
+    char *out = malloc(stem + strlen(suffix) + strlen(ext) + 2);
+    if (out)
+        sprintf(out, "%.*s.%s%s", (int)stem, path, suffix, ext);
+    return out;
+}
+
+static CloudStatus write_pathtrace_extras(const PathTraceResult *r, const char *output, int order_images,
+                                          const char *error_image, Diagnostic *d)
+{
+    static const char *names[PATHTRACE_ORDER_IMAGES] = {"order1", "order2", "order3", "order4plus"};
+    CloudStatus status = CLOUD_OK;
+    for (int i = 0; order_images && i < PATHTRACE_ORDER_IMAGES && status == CLOUD_OK; i++) {
+        char *path = with_suffix(output, names[i]);
+        if (!path)
+            return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
+        status = image_write(&r->orders[i], path, 0.0, d);
+        free(path);
+    }
+    if (status == CLOUD_OK && error_image)
+        status = image_write(&r->standard_error, error_image, 0.0, d);
+    return status;
 }
 
 /* "dir/name.render" → "name" + ext, in the current folder. */
@@ -136,6 +183,10 @@ int main(int argc, char **argv)
         {"order", required_argument, NULL, 'n'},
         {"pattern-size", required_argument, NULL, 'p'},
         {"exposure", required_argument, NULL, 'e'},
+        {"spp", required_argument, NULL, 's'},
+        {"seed", required_argument, NULL, 'R'},
+        {"order-images", no_argument, NULL, 'O'},
+        {"error-image", required_argument, NULL, 'E'},
         {"threads", required_argument, NULL, 'j'},
         {"stats", no_argument, NULL, 'S'},
         {"quiet", no_argument, NULL, 'q'},
@@ -143,25 +194,56 @@ int main(int argc, char **argv)
         {"version", no_argument, NULL, 'V'},
         {NULL, 0, NULL, 0},
     };
-    const char *output = NULL;
-    int order = -1, pattern_size = -1, threads = 0, stats = 0, quiet = 0;
+    const char *output = NULL, *error_image = NULL;
+    int order = -1, pattern_size = -1, threads = 0, stats = 0, quiet = 0, spp = 0, order_images = 0;
+    int method = -1;
+    long long seed = -1;
     double exposure = 0.0;
     int have_exposure = 0;
     int c;
-    while ((c = getopt_long(argc, argv, "o:m:n:p:e:j:qhV", options, NULL)) != -1) {
+    while ((c = getopt_long(argc, argv, "o:m:n:p:e:j:s:qhV", options, NULL)) != -1) {
         switch (c) {
         case 'o': output = optarg; break;
         case 'm':
-            if (strcmp(optarg, "nishita") != 0) {
-                fprintf(stderr, "cloudrender: unknown method '%s' (this version offers: nishita)\n", optarg);
+            if (strcmp(optarg, "nishita") == 0) {
+                method = RENDER_METHOD_NISHITA;
+            } else if (strcmp(optarg, "pathtrace") == 0) {
+                method = RENDER_METHOD_PATHTRACE;
+            } else {
+                fprintf(stderr, "cloudrender: unknown method '%s' (this version offers: nishita, pathtrace)\n", optarg);
                 return 2;
             }
             break;
         case 'n':
-            if (!parse_int(optarg, 1, 3, &order)) {
-                fprintf(stderr, "cloudrender: --order wants 1, 2 or 3, not '%s'\n", optarg);
+            if (!parse_int(optarg, 0, 1000000, &order)) {
+                fprintf(stderr, "cloudrender: --order wants an integer from 0 to 1000000, not '%s'\n", optarg);
                 return 2;
             }
+            break;
+        case 's':
+            if (!parse_int(optarg, 1, 1 << 24, &spp)) {
+                fprintf(stderr, "cloudrender: --spp wants an integer from 1 to %d, not '%s'\n", 1 << 24, optarg);
+                return 2;
+            }
+            break;
+        case 'R': {
+            char *end;
+            errno = 0;
+            long long v = strtoll(optarg, &end, 10);
+            if (errno || end == optarg || *end || v < 0 || v > 4294967295LL) {
+                fprintf(stderr, "cloudrender: --seed wants an integer from 0 to 4294967295, not '%s'\n", optarg);
+                return 2;
+            }
+            seed = v;
+            break;
+        }
+        case 'O': order_images = 1; break;
+        case 'E':
+            if (!has_extension(optarg, ".exr") && !has_extension(optarg, ".png")) {
+                fprintf(stderr, "cloudrender: the error image name must end in .exr or .png: '%s'\n", optarg);
+                return 2;
+            }
+            error_image = optarg;
             break;
         case 'p':
             if (!parse_int(optarg, 1, RENDER_MAX_PATTERN_SIZE, &pattern_size) || pattern_size % 2 == 0) {
@@ -218,20 +300,36 @@ int main(int argc, char **argv)
     VoxelGrid grid = {0, 0, 0, NULL};
     Image image = {0, 0, NULL};
     char *outputs[2] = {NULL, NULL};
-    if (params.method != RENDER_METHOD_NISHITA) {
-        fprintf(stderr, "%s: error: method '%s' is not available in this version (it offers nishita)\n",
-                params_path, render_method_name(params.method));
-        goto finish;
-    }
-    if (order > 0)
+    if (method >= 0)
+        params.method = (RenderMethod)method;
+    if (order >= 0)
         params.order = order;
     if (pattern_size > 0)
         params.pattern_size = pattern_size;
     if (have_exposure)
         params.exposure_ev = exposure;
-    if (params.order < 1 || params.order > 3) {
-        fprintf(stderr, "%s: error: method nishita computes orders 1 to 3; the file asks for %d\n",
-                params_path, params.order);
+    if (spp > 0)
+        params.samples_per_pixel = spp;
+    if (seed >= 0)
+        params.seed = (uint32_t)seed;
+    if (params.method == RENDER_METHOD_FULL) {
+        fprintf(stderr, "%s: error: method 'full' is not available in this version (it offers nishita and pathtrace)\n",
+                params_path);
+        goto finish;
+    }
+    if (params.method == RENDER_METHOD_NISHITA && (params.order < 1 || params.order > 3)) {
+        if (order >= 0) {
+            fprintf(stderr, "cloudrender: --order wants 1, 2 or 3 for method nishita, not %d\n", order);
+            exit_code = 2;
+        } else {
+            fprintf(stderr, "%s: error: method nishita computes orders 1 to 3; the file asks for %d\n",
+                    params_path, params.order);
+        }
+        goto finish;
+    }
+    if (params.method != RENDER_METHOD_PATHTRACE && (order_images || error_image || spp > 0 || seed >= 0)) {
+        fprintf(stderr, "cloudrender: --spp, --seed, --order-images and --error-image are for method pathtrace\n");
+        exit_code = 2;
         goto finish;
     }
     if (output) {
@@ -253,7 +351,20 @@ int main(int argc, char **argv)
     Progress progress = {!quiet && isatty(STDERR_FILENO), -1};
     RenderOptions render_options = {threads, progress.enabled ? show_progress : NULL, &progress};
     RenderStats render_stats;
-    if (render_nishita(&grid, &params, &render_options, &image, &render_stats, &diag) != CLOUD_OK) {
+    PathTraceResult traced;
+    memset(&traced, 0, sizeof traced);
+    if (params.method == RENDER_METHOD_PATHTRACE) {
+        if (render_pathtrace(&grid, &params, &render_options, &traced, &render_stats, &diag) != CLOUD_OK) {
+            diag_write(stderr, &diag);
+            goto finish;
+        }
+        image = traced.image;
+        memset(&traced.image, 0, sizeof traced.image);
+        if (!quiet)
+            fprintf(stderr, "pathtrace: %d paths per pixel, %.3g paths/s, relative standard error %.2f %% "
+                            "over the cloud's pixels\n",
+                    params.samples_per_pixel, traced.samples_per_second, 100.0 * traced.relative_standard_error);
+    } else if (render_nishita(&grid, &params, &render_options, &image, &render_stats, &diag) != CLOUD_OK) {
         diag_write(stderr, &diag);
         goto finish;
     }
@@ -262,9 +373,17 @@ int main(int argc, char **argv)
     for (int i = 0; i < 2 && outputs[i]; i++) {
         if (image_write(&image, outputs[i], params.exposure_ev, &diag) != CLOUD_OK) {
             diag_write(stderr, &diag);
+            pathtrace_result_free(&traced);
             goto finish;
         }
     }
+    if (params.method == RENDER_METHOD_PATHTRACE &&
+        write_pathtrace_extras(&traced, outputs[0], order_images, error_image, &diag) != CLOUD_OK) {
+        diag_write(stderr, &diag);
+        pathtrace_result_free(&traced);
+        goto finish;
+    }
+    pathtrace_result_free(&traced);
     exit_code = 0;
 finish:
     free(outputs[0]);

@@ -37,6 +37,41 @@ void phase_table_init(PhaseTable *table, double g, double mie_weight)
     integral *= 2.0 * PI;
     for (int i = 0; i < n; i++)
         table->value[i] = (float)(values[i] / integral);
+    /* The sampler's intervals carry the same mass as the table's, integrated exactly. */
+    double mass = 0.0;
+    table->cdf[0] = 0.0;
+    for (int i = 0; i + 1 < n; i++) {
+        double t0 = i * step, t1 = t0 + step, a = table->value[i], b = table->value[i + 1];
+        double slope = (b - a) / step;
+        double at1 = -(a + slope * (t1 - t0)) * cos(t1) + slope * sin(t1);
+        double at0 = -a * cos(t0) + slope * sin(t0);
+        mass += 2.0 * PI * (at1 - at0);
+        table->cdf[i + 1] = mass;
+    }
+    for (int i = 1; i < n; i++)
+        table->cdf[i] /= mass;
+    table->cdf[n - 1] = 1.0;
+}
+
+float phase_sample(const PhaseTable *table, double u, float *weight)
+{
+    int lo = 0, hi = PHASE_TABLE_SIZE - 1; /* cdf[lo] <= u < cdf[hi] */
+    while (hi - lo > 1) {
+        int mid = (lo + hi) / 2;
+        if (table->cdf[mid] <= u)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    const double step = PI / (PHASE_TABLE_SIZE - 1);
+    double mass = table->cdf[hi] - table->cdf[lo];
+    double f = mass > 0.0 ? (u - table->cdf[lo]) / mass : 0.5;
+    double theta = (lo + f) * step;
+    /* pdf over the sphere: mass/step per radian of θ, spread over 2π sinθ */
+    double s = sin(theta);
+    double pdf = mass / step / (2.0 * PI * (s > 1e-12 ? s : 1e-12));
+    *weight = (float)((double)phase_lookup_angle(table, (float)theta) / pdf);
+    return (float)cos(theta);
 }
 
 float phase_lookup_angle(const PhaseTable *table, float theta)

@@ -17,6 +17,7 @@
 typedef struct PhaseTable {
     double g, mie_weight;
     float value[PHASE_TABLE_SIZE]; /* p(θ_i), θ_i = i·π/(PHASE_TABLE_SIZE − 1) */
+    double cdf[PHASE_TABLE_SIZE];  /* for sampling: ∫₀^θ_i 2π p sinθ dθ, cdf[last] = 1 */
 } PhaseTable;
 
 /* The phase function in closed form (before tabulation), per steradian. */
@@ -29,5 +30,10 @@ float phase_lookup(const PhaseTable *table, float cos_theta);
 
 /* p for an angle given in radians in [0,π]. */
 float phase_lookup_angle(const PhaseTable *table, float theta);
+
+/* Samples a scattering angle θ from the table: returns cos θ and sets *weight to
+ * p(θ)/pdf(θ) (close to 1; the sampler is piecewise uniform in θ within each table step,
+ * the weight corrects for the difference, so estimates stay unbiased). u in [0,1). */
+float phase_sample(const PhaseTable *table, double u, float *weight);
 
 #endif

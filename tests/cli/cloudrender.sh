@@ -74,6 +74,9 @@ value_for() { # a valid value for an option's argument
         pattern-size) echo 5 ;;
         exposure) echo 1.5 ;;
         threads) echo 2 ;;
+        spp) echo 3 ;;
+        seed) echo 7 ;;
+        error-image) echo "$work/opt-error.exr" ;;
         *) return 1 ;;
     esac
 }
@@ -94,10 +97,14 @@ while IFS= read -r line; do
     for form in "${forms[@]}"; do
         rm -f "$work/opt.exr"
         # shellcheck disable=SC2086  # the form is one or two words on purpose
+        extra=()
+        case $long in
+            spp | seed | order-images | error-image) extra=(--method pathtrace --spp 2) ;;
+        esac
         case $long in
             help | version) expect 0 "$cloudrender" $form ;;
             output) expect 0 "$cloudrender" $form "$work/base.render" ;;
-            *) expect 0 "$cloudrender" $form "$work/base.render" -o "$work/opt.exr" ;;
+            *) expect 0 "$cloudrender" "${extra[@]}" $form "$work/base.render" -o "$work/opt.exr" ;;
         esac
         case $long in
             help | version) [ -s "$work/out" ] || fail "'$form' printed nothing" ;;
@@ -108,7 +115,8 @@ done <"$work/help.txt"
 [ "$listed" -ge 10 ] || fail "found only $listed options in --help (the parse of its table broke?)"
 
 # --- Usage errors: exit 2, nothing written. ---------------------------------------------
-(
+(   # in a subshell, so the runs happen in an empty current folder
+    failures=0
     cd "$work/cwd" || exit 1
     expect 2 "$cloudrender"
     err_has "missing the render parameter file"
@@ -119,7 +127,17 @@ done <"$work/help.txt"
     for bad in 0 4 x 1.5 ""; do
         expect 2 "$cloudrender" --order "$bad" "$work/base.render"
     done
-    err_has "--order wants 1, 2 or 3"
+    err_has "--order wants"
+    expect 2 "$cloudrender" --order 4 "$work/base.render"
+    err_has "--order wants 1, 2 or 3 for method nishita"
+    for opt in "--spp 4" "--seed 3" "--order-images" "--error-image $work/e.exr"; do
+        # shellcheck disable=SC2086
+        expect 2 "$cloudrender" $opt "$work/base.render"
+    done
+    err_has "are for method pathtrace"
+    expect 2 "$cloudrender" --method pathtrace --spp 0 "$work/base.render"
+    expect 2 "$cloudrender" --method pathtrace --seed -1 "$work/base.render"
+    expect 2 "$cloudrender" --method pathtrace --error-image "$work/e.tif" "$work/base.render"
     for bad in 4 10 0 -3 y; do
         expect 2 "$cloudrender" --pattern-size "$bad" "$work/base.render"
     done
@@ -133,18 +151,19 @@ done <"$work/help.txt"
         expect 2 "$cloudrender" --threads "$bad" "$work/base.render"
     done
     err_has "--threads wants an integer"
-    for bad in out.txt out.jpg out out.exr.gz out.; do
+    for bad in pic.txt pic.jpg pic pic.exr.gz pic.; do
         expect 2 "$cloudrender" "$work/base.render" -o "$work/$bad"
         [ -e "$work/$bad" ] && fail "-o $bad created a file"
     done
     err_has "the output name must end in .exr or .png"
-    for bad in pathtrace full Nishita2 ""; do
+    for bad in full Nishita2 PathTrace ""; do
         expect 2 "$cloudrender" --method "$bad" "$work/base.render"
     done
     err_has "unknown method"
     [ -z "$(ls -A .)" ] || fail "usage errors left files in the current folder: $(ls -A .)"
+    exit "$failures"
 )
-failures=$((failures + $?))   # the subshell exits with its failure count (see below)
+failures=$((failures + $?))   # the subshell exits with its own failure count
 
 # --- Input errors: exit 1, a precise message, no output created, none damaged. ----------
 # refuse PARAMS MESSAGE [MESSAGE...] : three runs of cloudrender PARAMS that must fail with
@@ -211,9 +230,20 @@ refuse "$work/res0.render" "$work/res0.render:8:12: error: resolution width must
 variant reshuge 's/^resolution .*/resolution 100000x100000/'
 refuse "$work/reshuge.render" "$work/reshuge.render:8:12: error: resolution width must be between 1 and 16384, not 100000"
 
-# Methods the grammar knows but this version does not compute.
-variant pathtrace '$a method pathtrace'
-refuse "$work/pathtrace.render" "$work/pathtrace.render: error: method 'pathtrace' is not available in this version"
+# The method named in the file is used; the one the grammar knows but this version does
+# not compute is refused.
+variant pathtrace '$a method pathtrace\nsamples 4\norder 0'
+expect 0 "$cloudrender" --quiet "$work/pathtrace.render" -o "$work/pt.exr" --order-images --error-image "$work/pt-error.png"
+for f in pt.exr pt.order1.exr pt.order2.exr pt.order3.exr pt.order4plus.exr pt-error.png; do
+    [ -s "$work/$f" ] || fail "method pathtrace with --order-images and --error-image did not write $f"
+done
+expect 0 "$cloudrender" "$work/pathtrace.render" -o "$work/pt2.exr"
+err_has "relative standard error"
+cmp -s "$work/pt.exr" "$work/pt2.exr" || fail "pathtrace with the same seed gave a different image"
+expect 0 "$cloudrender" --quiet --seed 9 "$work/pathtrace.render" -o "$work/pt3.exr"
+cmp -s "$work/pt.exr" "$work/pt3.exr" && fail "--seed did not change the pathtrace image"
+expect 0 "$cloudrender" --quiet --threads 1 "$work/pathtrace.render" -o "$work/pt4.exr"
+cmp -s "$work/pt.exr" "$work/pt4.exr" || fail "pathtrace with one thread gave a different image"
 variant full '$a method full'
 refuse "$work/full.render" "method 'full' is not available in this version"
 # Orders nishita cannot compute; the command line wins over the file.
@@ -222,10 +252,14 @@ refuse "$work/order0.render" "$work/order0.render: error: method nishita compute
 variant order5 '$a order 5'
 expect 0 "$cloudrender" --order 2 "$work/order5.render" -o "$work/order5.exr"
 is_exr "$work/order5.exr" || fail "--order 2 did not override the file's 'order 5'"
-# An output name in the file must have a known extension too.
+# An output name in the file must have a known extension too (only checked without -o,
+# which wins over it).
 variant badout '$a output picture.tif'
-refuse "$work/badout.render" "the output name must end in .exr or .png: 'picture.tif'"
+(cd "$work/cwd" && "$cloudrender" "$work/badout.render" >"$work/out" 2>"$work/err")
+[ $? -eq 1 ] || fail "'output picture.tif' in the file was not refused with exit 1"
+err_has "$work/badout.render: error: the output name must end in .exr or .png: '$work/picture.tif'"
 [ -e "$work/picture.tif" ] && fail "a refused 'output' name was created"
+[ -z "$(ls -A "$work/cwd")" ] || fail "a refused 'output' name left files: $(ls -A "$work/cwd")"
 
 # An unwritable place: an error, no output and no temporary file left behind.
 mkdir "$work/ro" && chmod 555 "$work/ro"
@@ -285,7 +319,8 @@ grep -q "tiny.txt: error: cannot open" "$work/err" || fail "stdin: data file not
 expect 0 "$cloudrender" --stats "$work/base.render" -o "$work/stats.exr"
 [ -s "$work/out" ] && fail "--stats wrote to stdout"
 for row in 'reference pattern' 'sunlight (absorption)' 'scattered intensities' 'image (ray casting)' 'renderer total'; do
-    grep -q "^$(printf '%s' "$row" | sed 's/[][().*]/\\&/g') .* s .* MB" "$work/err" || fail "--stats lacks the row '$row'"
+    grep -qE "^$(printf '%s' "$row" | sed 's/[][().*]/\\&/g') +[0-9.]+ s +[0-9.]+ MB" "$work/err" ||
+        fail "--stats lacks the row '$row'"
 done
 err_has "16 x 16 x 16 voxels, 32 x 32 pixels, order 3"
 cmp -s "$work/ref.exr" "$work/stats.exr" || fail "--stats changed the image"

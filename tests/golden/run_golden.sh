@@ -147,6 +147,9 @@ for name in "${names[@]}"; do
     if "$cloudcompare" --max-relative-rmse "$max_relative_rmse" --max-alpha-abs "$max_alpha_abs" \
         --diff "$dir/$name.diff.exr" "$dir/$name.exr" "$golden" >"$dir/compare.out" 2>"$dir/compare.err"; then
         echo "golden.$name: within tolerance ($(grep '^relative RMSE' "$dir/compare.out" | sed 's/ (.*//;s/  */ /g'))"
+        # A pass clears what an earlier failure left.
+        rm -f "golden-failures/$name.exr" "golden-failures/$name.diff.exr" "golden-failures/$name.render"
+        rmdir golden-failures 2>/dev/null
     else
         keep=$PWD/golden-failures
         mkdir -p "$keep"

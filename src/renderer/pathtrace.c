@@ -1,0 +1,231 @@
+/* pathtrace.c — Monte-Carlo volume path tracing (see pathtrace.h). */
+#include "pathtrace.h"
+
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "camera.h"
+#include "phase.h"
+#include "random.h"
+#include "sunlight.h"
+#include "volume.h"
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#define PI 3.14159265358979323846
+enum { MAX_EVENTS = 1000000 }; /* a guard; albedo-1 paths end by leaving the grid */
+
+static double now_seconds(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* Walks from o along dir until the optical depth `target` is used up: true, with the
+ * distance in *t_hit, when that happens inside the grid; false when the ray leaves it. */
+static bool free_path(const RenderVolume *vol, vec3s o, vec3s dir, double target, float *t_hit)
+{
+    VoxelWalk walk;
+    if (!voxel_walk_begin(&walk, vol, o, dir, 0.0f, FLT_MAX))
+        return false;
+    const float *density = vol->grid->density;
+    double used = 0.0;
+    size_t index;
+    float t0, t1;
+    while (voxel_walk_next(&walk, &index, &t0, &t1)) {
+        double sigma = (double)density[index] * vol->sigma_per_density;
+        double step = sigma * (double)(t1 - t0);
+        if (used + step >= target && sigma > 0.0) {
+            *t_hit = (float)((double)t0 + (target - used) / sigma);
+            if (*t_hit > t1)
+                *t_hit = t1;
+            return true;
+        }
+        used += step;
+    }
+    return false;
+}
+
+/* dir turned by the scattering angle (cos θ) about itself, azimuth phi. */
+static vec3s scatter_direction(vec3s dir, float cos_theta, float phi)
+{
+    vec3s helper = fabsf(dir.raw[0]) < 0.9f ? (vec3s){{1.0f, 0.0f, 0.0f}} : (vec3s){{0.0f, 1.0f, 0.0f}};
+    vec3s t = glms_vec3_normalize(glms_vec3_cross(dir, helper));
+    vec3s b = glms_vec3_cross(dir, t);
+    float sin_theta = sqrtf(fmaxf(0.0f, 1.0f - cos_theta * cos_theta));
+    vec3s out = glms_vec3_add(glms_vec3_scale(dir, cos_theta),
+                              glms_vec3_add(glms_vec3_scale(t, sin_theta * cosf(phi)),
+                                            glms_vec3_scale(b, sin_theta * sinf(phi))));
+    return glms_vec3_normalize(out);
+}
+
+typedef struct TraceContext {
+    const RenderVolume *volume;
+    const PhaseTable *phase;
+    vec3s light, to_sun;
+    float albedo;
+    int max_order; /* 0: all */
+} TraceContext;
+
+/* One camera path: its radiance split by order into orders[0..3] (added to).
+ * tau_view: the optical depth of the whole camera ray. The first event is forced inside
+ * the cloud (its distance drawn from the exponential truncated to the ray, the path
+ * weighted by the probability 1 − e^{−τ} of interacting at all): unbiased, and it spares
+ * the paths that would have gone through thin cloud without a single event. */
+static void trace_path(const TraceContext *cx, Random *rng, vec3s o, vec3s dir, double tau_view,
+                       double orders[PATHTRACE_ORDER_IMAGES])
+{
+    if (!(tau_view > 0.0))
+        return;
+    double interact = -expm1(-tau_view);
+    float throughput = (float)interact;
+    for (int k = 1; cx->max_order == 0 || k <= cx->max_order; k++) {
+        float t;
+        double u = random_uniform(rng);
+        double target = k == 1 ? -log1p(-u * interact) : -log(1.0 - u);
+        if (!free_path(cx->volume, o, dir, target, &t) || k > MAX_EVENTS)
+            break;
+        vec3s x = glms_vec3_add(o, glms_vec3_scale(dir, t));
+        throughput *= cx->albedo;
+        /* Next event: the sun, travelling L, scattered towards where the path came from. */
+        float p = phase_lookup(cx->phase, -glms_vec3_dot(cx->light, dir));
+        float sun = expf(-sun_optical_depth(cx->volume, x, cx->to_sun));
+        orders[k <= 3 ? k - 1 : 3] += (double)(throughput * p * sun);
+        if (throughput == 0.0f)
+            break;
+        float weight;
+        float cos_theta = phase_sample(cx->phase, random_uniform(rng), &weight);
+        throughput *= weight;
+        dir = scatter_direction(dir, cos_theta, (float)(2.0 * PI * random_uniform(rng)));
+        o = x;
+    }
+}
+
+void pathtrace_result_free(PathTraceResult *r)
+{
+    if (!r)
+        return;
+    image_free(&r->image);
+    for (int i = 0; i < PATHTRACE_ORDER_IMAGES; i++)
+        image_free(&r->orders[i]);
+    image_free(&r->standard_error);
+}
+
+CloudStatus render_pathtrace(const VoxelGrid *grid, const RenderParams *params,
+                             const RenderOptions *options, PathTraceResult *out,
+                             RenderStats *stats, Diagnostic *d)
+{
+    memset(out, 0, sizeof *out);
+    if (params->order < 0)
+        return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "the highest order must be 0 (all) or more, not %d", params->order);
+    if (params->samples_per_pixel < 1)
+        return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "samples per pixel must be at least 1, not %d",
+                        params->samples_per_pixel);
+    double start = now_seconds();
+    Camera camera;
+    CloudStatus status = camera_init(&camera, params, d);
+    if (status != CLOUD_OK)
+        return status;
+    const int width = params->width, height = params->height;
+    status = image_create(&out->image, width, height, d);
+    for (int i = 0; i < PATHTRACE_ORDER_IMAGES && status == CLOUD_OK; i++)
+        status = image_create(&out->orders[i], width, height, d);
+    if (status == CLOUD_OK)
+        status = image_create(&out->standard_error, width, height, d);
+    if (status != CLOUD_OK) {
+        pathtrace_result_free(out);
+        return status;
+    }
+#ifdef _OPENMP
+    int saved_threads = omp_get_max_threads();
+    if (options && options->threads > 0)
+        omp_set_num_threads(options->threads);
+#endif
+    RenderVolume volume;
+    volume_init(&volume, grid, params->cloud_position, params->extinction_per_km, params->voxel_size_m);
+    PhaseTable phase;
+    phase_table_init(&phase, params->asymmetry, params->mie_weight);
+    vec3s light = glms_vec3_normalize((vec3s){{(float)params->light_vector[0], (float)params->light_vector[1],
+                                              (float)params->light_vector[2]}});
+    TraceContext cx = {&volume, &phase, light, glms_vec3_negate(light), (float)params->albedo, params->order};
+    const int spp = params->samples_per_pixel;
+    int rows_done = 0;
+
+#pragma omp parallel for schedule(dynamic, 1)
+    for (int v = 0; v < height; v++) {
+        for (int u = 0; u < width; u++) {
+            vec3s dir = camera_ray(&camera, u, v);
+            Random rng;
+            random_seed(&rng, params->seed, (uint64_t)v * (uint64_t)width + (uint64_t)u);
+            double tau_view = volume_optical_depth(&volume, camera.origin, dir, 0.0f, FLT_MAX);
+            double order_sum[PATHTRACE_ORDER_IMAGES] = {0.0, 0.0, 0.0, 0.0};
+            double sum = 0.0, sum2 = 0.0;
+            for (int s = 0; s < spp; s++) {
+                double orders[PATHTRACE_ORDER_IMAGES] = {0.0, 0.0, 0.0, 0.0};
+                trace_path(&cx, &rng, camera.origin, dir, tau_view, orders);
+                double total = 0.0;
+                for (int i = 0; i < PATHTRACE_ORDER_IMAGES; i++) {
+                    order_sum[i] += orders[i];
+                    total += orders[i];
+                }
+                sum += total;
+                sum2 += total * total;
+            }
+            double mean = sum / spp;
+            double variance = spp > 1 ? fmax(0.0, (sum2 - spp * mean * mean) / (spp - 1)) : 0.0;
+            float alpha = (float)-expm1(-tau_view);
+            float *px = image_pixel(&out->image, u, v);
+            px[0] = px[1] = px[2] = (float)mean;
+            px[3] = alpha;
+            for (int i = 0; i < PATHTRACE_ORDER_IMAGES; i++) {
+                float *o = image_pixel(&out->orders[i], u, v);
+                o[0] = o[1] = o[2] = (float)(order_sum[i] / spp);
+                o[3] = alpha;
+            }
+            float *e = image_pixel(&out->standard_error, u, v);
+            e[0] = e[1] = e[2] = (float)sqrt(variance / spp);
+            e[3] = 1.0f;
+        }
+        if (options && options->progress) {
+            int done_now;
+#pragma omp atomic capture
+            done_now = ++rows_done;
+#ifdef _OPENMP
+            if (omp_get_thread_num() == 0)
+#endif
+                options->progress(options->progress_user, (double)done_now / height);
+        }
+    }
+#ifdef _OPENMP
+    omp_set_num_threads(saved_threads);
+#endif
+    double elapsed = now_seconds() - start;
+    out->paths = (long long)spp * width * height;
+    out->samples_per_second = elapsed > 0.0 ? (double)out->paths / elapsed : 0.0;
+    double se2 = 0.0, mean = 0.0;
+    long covered = 0;
+    for (int v = 0; v < height; v++)
+        for (int u = 0; u < width; u++) {
+            const float *px = image_pixel(&out->image, u, v);
+            if (px[3] <= 0.0f)
+                continue;
+            float se = image_pixel(&out->standard_error, u, v)[0];
+            se2 += (double)se * se;
+            mean += px[0];
+            covered++;
+        }
+    out->relative_standard_error = covered && mean > 0.0 ? sqrt(se2 / (double)covered) / (mean / (double)covered) : 0.0;
+    if (stats) {
+        memset(stats, 0, sizeof *stats);
+        stats->seconds[STAGE_RAYCAST] = elapsed;
+        stats->bytes[STAGE_RAYCAST] = (size_t)(2 + PATHTRACE_ORDER_IMAGES) * sizeof(float) * 4 * (size_t)width * (size_t)height;
+        stats->total_seconds = elapsed;
+    }
+    return CLOUD_OK;
+}
