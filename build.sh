@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # build.sh — set up, build and run on a fresh Debian/Ubuntu machine.
 #
-#   ./build.sh demo   install what is missing, build, and generate a bundled example cloud
+#   ./build.sh demo   install what is missing, build, generate a bundled example cloud and
+#                     render it
 #   ./build.sh test   install what is missing, build, and run the whole test suite:
 #                     warnings-as-errors build + CTest, ASan/UBSan build + CTest,
 #                     a short libFuzzer run over every parser, and an install check
@@ -37,9 +38,14 @@ demo() {
     install_missing
     build release
     mkdir -p build/demo
-    echo "==> build/release/src/generator/cloudgen examples/cumulus.cloud -o build/demo/cumulus.txt --summary"
-    build/release/src/generator/cloudgen examples/cumulus.cloud -o build/demo/cumulus.txt --summary
-    echo "==> the density grid is in build/demo/cumulus.txt"
+    local bin=build/release/src
+    echo "==> cloudgen examples/cumulus.cloud -o build/demo/cumulus.txt --summary"
+    $bin/generator/cloudgen examples/cumulus.cloud -o build/demo/cumulus.txt --summary
+    cp examples/cumulus.render build/demo/cumulus.render   # it names cumulus.txt beside it
+    echo "==> cloudrender build/demo/cumulus.render --stats (method nishita, orders 1-3)"
+    (cd build/demo && ../../$bin/renderer/cloudrender cumulus.render --stats)
+    echo "==> the density grid is build/demo/cumulus.txt; the picture is build/demo/cumulus.png"
+    echo "    (8-bit, tone mapped) and build/demo/cumulus.exr (linear radiance and alpha)"
 }
 
 fuzz_smoke() {

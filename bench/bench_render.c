@@ -8,6 +8,7 @@
  * Usage: bench_render [BENCH.cloud] [--repeat N] [--quick]
  */
 #define _DEFAULT_SOURCE /* wait4 */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -17,6 +18,7 @@
 
 #include "cloud_desc.h"
 #include "generator.h"
+#include "pathtrace.h"
 #include "render.h"
 
 #ifdef _OPENMP
@@ -26,6 +28,8 @@
 typedef struct Result {
     RenderStats stats;
     double best_total;
+    double relative_standard_error; /* pathtrace only */
+    double paths_per_second;
 } Result;
 
 static void fail(const Diagnostic *d)
@@ -77,8 +81,10 @@ static RenderParams make_params(int n, int pixels, int pattern_size)
     return p;
 }
 
+/* pathtrace_spp 0: method nishita; otherwise pathtrace with that many paths per pixel
+ * and pathtrace_order as its highest order (0 = all). */
 static Result run(const char *cloud_path, int n, int pixels, int pattern_size, int repeat,
-                  long *peak_kb)
+                  int pathtrace_spp, int pathtrace_order, long *peak_kb)
 {
     int fds[2];
     fflush(stdout);
@@ -96,13 +102,24 @@ static Result run(const char *cloud_path, int n, int pixels, int pattern_size, i
             Image img;
             Diagnostic d;
             RenderStats stats;
-            if (render_nishita(&grid, &p, NULL, &img, &stats, &d) != CLOUD_OK)
-                fail(&d);
+            if (pathtrace_spp > 0) {
+                PathTraceResult traced;
+                p.samples_per_pixel = pathtrace_spp;
+                p.order = pathtrace_order;
+                if (render_pathtrace(&grid, &p, NULL, &traced, &stats, &d) != CLOUD_OK)
+                    fail(&d);
+                best.relative_standard_error = traced.relative_standard_error;
+                best.paths_per_second = traced.samples_per_second;
+                pathtrace_result_free(&traced);
+            } else {
+                if (render_nishita(&grid, &p, NULL, &img, &stats, &d) != CLOUD_OK)
+                    fail(&d);
+                image_free(&img);
+            }
             if (stats.total_seconds < best.best_total) {
                 best.stats = stats;
                 best.best_total = stats.total_seconds;
             }
-            image_free(&img);
         }
         grid_free(&grid);
         if (write(fds[1], &best, sizeof best) != (ssize_t)sizeof best)
@@ -144,7 +161,7 @@ int main(int argc, char **argv)
     threads = omp_get_max_threads();
 #endif
     long peak;
-    Result r = run(cloud_path, 100, 256, 11, repeat, &peak);
+    Result r = run(cloud_path, 100, 256, 11, repeat, 0, 0, &peak);
     printf("method nishita, order 3, pattern 11³: 100³ voxels (ten ellipsoids), 256×256 pixels, "
            "%d thread%s, best of %d\n", threads, threads == 1 ? "" : "s", repeat);
     static const char *thesis_time[STAGE_COUNT] = {"-", "32 s", "44 s", "328 s", "334 s"};
@@ -157,7 +174,7 @@ int main(int argc, char **argv)
     printf("| renderer total | %.3f s | %.1f MB peak | 738 s | 11.7 MB |\n", r.stats.total_seconds,
            (double)peak / 1024.0);
     printf("targets: <= 1.0 s (%s), <= 64 MB peak (%s)\n\n", r.stats.total_seconds <= 1.0 ? "met" : "MISSED",
-           peak / 1024.0 <= 64.0 ? "met" : "MISSED");
+           (double)peak / 1024.0 <= 64.0 ? "met" : "MISSED");
 
     printf("| grid | image | pattern | pattern s | sunlight s | scattering s | ray casting s | total s | peak MB |\n");
     printf("|---|---|---|---|---|---|---|---|---|\n");
@@ -171,11 +188,25 @@ int main(int argc, char **argv)
     for (size_t c = 0; c < count; c++) {
         if (quick && cases[c].n > 100)
             continue;
-        Result x = run(cloud_path, cases[c].n, cases[c].pixels, cases[c].pattern, repeat, &peak);
+        Result x = run(cloud_path, cases[c].n, cases[c].pixels, cases[c].pattern, repeat, 0, 0, &peak);
         printf("| %d³ | %d² | %d³ | %.3f | %.3f | %.3f | %.3f | %.3f | %.1f |\n", cases[c].n,
                cases[c].pixels, cases[c].pattern, x.stats.seconds[STAGE_PATTERN],
                x.stats.seconds[STAGE_SUNLIGHT], x.stats.seconds[STAGE_SCATTERING],
                x.stats.seconds[STAGE_RAYCAST], x.stats.total_seconds, (double)peak / 1024.0);
+    }
+
+    /* Method pathtrace: paths per second, and the time a 1 % relative standard error over
+     * the cloud's pixels takes, extrapolated with the 1/√N law from a short run. */
+    printf("\nmethod pathtrace, 100³ voxels at 256×256, 16 paths per pixel:\n");
+    printf("| orders | time | paths/s | relative standard error | paths per pixel for 1 %% | time for 1 %% |\n");
+    printf("|---|---|---|---|---|---|\n");
+    int pt_orders[2] = {3, 0};
+    for (int i = 0; i < 2; i++) {
+        Result x = run(cloud_path, 100, 256, 11, 1, 16, pt_orders[i], &peak);
+        double factor = pow(x.relative_standard_error / 0.01, 2.0);
+        printf("| %s | %.2f s | %.3g | %.2f %% | %.0f | %.0f s |\n", pt_orders[i] == 0 ? "all" : "1-3",
+               x.stats.total_seconds, x.paths_per_second, 100.0 * x.relative_standard_error, 16.0 * factor,
+               x.stats.total_seconds * factor);
     }
     return 0;
 }
