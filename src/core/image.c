@@ -371,7 +371,23 @@ CloudStatus image_write_exr(const Image *image, const char *path, Diagnostic *d)
     return atomic_file_commit(&file, d);
 }
 
+/* The 8-bit RGBA bytes of the PNG: tone mapped straight colour (linear = 0), or the
+ * stored values clamped to [0,1] as they are (linear = 1). */
+static CloudStatus write_png(const Image *image, const char *path, double exposure_ev, int linear,
+                             Diagnostic *d);
+
 CloudStatus image_write_png(const Image *image, const char *path, double exposure_ev, Diagnostic *d)
+{
+    return write_png(image, path, exposure_ev, 0, d);
+}
+
+CloudStatus image_write_png_linear(const Image *image, const char *path, Diagnostic *d)
+{
+    return write_png(image, path, 0.0, 1, d);
+}
+
+static CloudStatus write_png(const Image *image, const char *path, double exposure_ev, int linear,
+                             Diagnostic *d)
 {
     CloudStatus status = check_image(image, path, d);
     if (status != CLOUD_OK)
@@ -384,6 +400,11 @@ CloudStatus image_write_png(const Image *image, const char *path, double exposur
         return diag_set(d, CLOUD_ERR_NOMEM, path, 0, 0, "out of memory");
     for (size_t i = 0; i < pixels; i++) {
         const float *p = image->rgba + 4 * i;
+        if (linear) {
+            for (int c = 0; c < 4; c++)
+                bytes[4 * i + (size_t)c] = quantize(p[c] > 0.0f ? (p[c] < 1.0f ? (double)p[c] : 1.0) : 0.0);
+            continue;
+        }
         double alpha = p[3];
         if (!(alpha > 0.0)) { /* zero, negative, NaN: transparent black */
             memset(bytes + 4 * i, 0, 4);

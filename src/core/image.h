@@ -45,6 +45,10 @@ CloudStatus image_write(const Image *image, const char *path, double exposure_ev
 CloudStatus image_write_exr(const Image *image, const char *path, Diagnostic *d);
 CloudStatus image_write_png(const Image *image, const char *path, double exposure_ev, Diagnostic *d);
 
+/* An 8-bit PNG of the stored values themselves, each channel clamped to [0,1], neither
+ * tone mapped nor un-premultiplied: for data pictures such as a shadow's transmittance. */
+CloudStatus image_write_png_linear(const Image *image, const char *path, Diagnostic *d);
+
 /* Reads an EXR (channels R,G,B,A by name, any pixel type; missing A reads as 1, missing G
  * and B copy R) or a PNG (8 or 16 bit; its values are decoded back to linear radiance
  * through the inverse of image_tonemap at exposure 0 and premultiplied). */

@@ -7,7 +7,8 @@ add_library(cloudrenderlib STATIC
     pattern.c
     scatter.c
     render.c
-    pathtrace.c)
+    pathtrace.c
+    viewset.c)
 target_include_directories(cloudrenderlib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cloudrenderlib PUBLIC cloudparse cloudcore)
 cloud_target_defaults(cloudrenderlib)

@@ -4,6 +4,7 @@
  * runtime error, 2 usage error).
  */
 #include <errno.h>
+#include <math.h>
 #include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -17,6 +18,7 @@
 #include "pathtrace.h"
 #include "render.h"
 #include "render_params.h"
+#include "viewset.h"
 #include "version.h"
 
 static void print_usage(FILE *stream)
@@ -45,6 +47,13 @@ static void print_usage(FILE *stream)
           "                          OUTPUT.order1.exr, .order2.exr, .order3.exr and\n"
           "                          .order4plus.exr beside the first output\n"
           "      --error-image=FILE  pathtrace: write the per-pixel standard error (.exr/.png)\n"
+          "      --views=N           make a view set instead of one picture: N pictures\n"
+          "                          around the cloud (the first at the file's observer), one\n"
+          "                          from below, the shadow on the ground, and a manifest\n"
+          "                          NAME.views (see grammars/viewset.ebnf); nishita only\n"
+          "      --out-dir=DIR       the view set's folder (default: NAME-views, here)\n"
+          "      --above             the view set also gets a picture from straight above\n"
+          "      --ground=HEIGHT     the view set's ground plane height (default 0)\n"
           "  -e, --exposure=EV       PNG exposure in stops (default 0: a white Lambertian\n"
           "                          surface under the sun maps to 1 − 1/e before sRGB)\n"
           "  -j, --threads=N         worker threads (default: all cores); the image does not\n"
@@ -157,6 +166,43 @@ static CloudStatus write_pathtrace_extras(const PathTraceResult *r, const char *
     return status;
 }
 
+static char *default_output(const char *params_path, const char *ext);
+
+static int make_view_set(const char *params_path, const RenderParams *params, int views, const char *out_dir,
+                         int above, double ground, int threads, int quiet, int stats)
+{
+    Diagnostic diag;
+    diag_clear(&diag);
+    char *name = default_output(params_path, "");
+    char *folder = out_dir ? strdup(out_dir) : default_output(params_path, "-views");
+    int exit_code = 1;
+    VoxelGrid grid = {0, 0, 0, NULL};
+    if (!name || !folder) {
+        fputs("cloudrender: out of memory\n", stderr);
+    } else if (grid_load_text(params->data_path, &grid, &diag) != CLOUD_OK) {
+        diag_write(stderr, &diag);
+    } else {
+        ViewSetOptions options = {views, above, ground, folder, name};
+        RenderOptions render_options = {threads, NULL, NULL};
+        ViewSetStats set_stats;
+        if (viewset_render(&grid, params, &options, &render_options, &set_stats, &diag) != CLOUD_OK) {
+            diag_write(stderr, &diag);
+        } else {
+            exit_code = 0;
+            if (!quiet)
+                fprintf(stderr, "view set: %d pictures and %s.views in %s/\n", set_stats.pictures, name, folder);
+            if (stats)
+                fprintf(stderr, "%-24s %8.3f s\n%-24s %8.3f s\n%-24s %8.3f s\n%-24s %8.3f s\n",
+                        "sunlight (once)", set_stats.seconds_sunlight, "views", set_stats.seconds_views,
+                        "shadow", set_stats.seconds_shadow, "view set total", set_stats.seconds_total);
+        }
+    }
+    grid_free(&grid);
+    free(name);
+    free(folder);
+    return exit_code;
+}
+
 /* "dir/name.render" → "name" + ext, in the current folder. */
 static char *default_output(const char *params_path, const char *ext)
 {
@@ -187,6 +233,10 @@ int main(int argc, char **argv)
         {"seed", required_argument, NULL, 'R'},
         {"order-images", no_argument, NULL, 'O'},
         {"error-image", required_argument, NULL, 'E'},
+        {"views", required_argument, NULL, 'W'},
+        {"out-dir", required_argument, NULL, 'D'},
+        {"above", no_argument, NULL, 'A'},
+        {"ground", required_argument, NULL, 'G'},
         {"threads", required_argument, NULL, 'j'},
         {"stats", no_argument, NULL, 'S'},
         {"quiet", no_argument, NULL, 'q'},
@@ -196,8 +246,10 @@ int main(int argc, char **argv)
     };
     const char *output = NULL, *error_image = NULL;
     int order = -1, pattern_size = -1, threads = 0, stats = 0, quiet = 0, spp = 0, order_images = 0;
-    int method = -1;
+    int method = -1, views = 0, above = 0, have_ground = 0;
     long long seed = -1;
+    const char *out_dir = NULL;
+    double ground = 0.0;
     double exposure = 0.0;
     int have_exposure = 0;
     int c;
@@ -238,6 +290,25 @@ int main(int argc, char **argv)
             break;
         }
         case 'O': order_images = 1; break;
+        case 'W':
+            if (!parse_int(optarg, 1, VIEWSET_MAX_VIEWS, &views)) {
+                fprintf(stderr, "cloudrender: --views wants an integer from 1 to %d, not '%s'\n", VIEWSET_MAX_VIEWS, optarg);
+                return 2;
+            }
+            break;
+        case 'D': out_dir = optarg; break;
+        case 'A': above = 1; break;
+        case 'G': {
+            char *end;
+            errno = 0;
+            ground = strtod(optarg, &end);
+            if (errno || end == optarg || *end || !(ground == ground) || fabs(ground) > 1e9) {
+                fprintf(stderr, "cloudrender: --ground wants a height, not '%s'\n", optarg);
+                return 2;
+            }
+            have_ground = 1;
+            break;
+        }
         case 'E':
             if (!has_extension(optarg, ".exr") && !has_extension(optarg, ".png")) {
                 fprintf(stderr, "cloudrender: the error image name must end in .exr or .png: '%s'\n", optarg);
@@ -281,6 +352,14 @@ int main(int argc, char **argv)
     if (optind != argc - 1) {
         fprintf(stderr, "cloudrender: %s\nTry 'cloudrender --help' for more information.\n",
                 optind == argc ? "missing the render parameter file" : "more than one parameter file given");
+        return 2;
+    }
+    if (!views && (out_dir || above || have_ground)) {
+        fputs("cloudrender: --out-dir, --above and --ground are for view sets (--views N)\n", stderr);
+        return 2;
+    }
+    if (views && output) {
+        fputs("cloudrender: a view set (--views) names its own files: use --out-dir, not -o\n", stderr);
         return 2;
     }
     if (output && !has_extension(output, ".exr") && !has_extension(output, ".png")) {
@@ -330,6 +409,15 @@ int main(int argc, char **argv)
     if (params.method != RENDER_METHOD_PATHTRACE && (order_images || error_image || spp > 0 || seed >= 0)) {
         fprintf(stderr, "cloudrender: --spp, --seed, --order-images and --error-image are for method pathtrace\n");
         exit_code = 2;
+        goto finish;
+    }
+    if (views) {
+        if (params.method != RENDER_METHOD_NISHITA) {
+            fputs("cloudrender: view sets (--views) are made with method nishita\n", stderr);
+            exit_code = 2;
+            goto finish;
+        }
+        exit_code = make_view_set(params_path, &params, views, out_dir, above, ground, threads, quiet, stats);
         goto finish;
     }
     if (output) {

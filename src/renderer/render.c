@@ -147,15 +147,19 @@ static double mean_occupied_density(const VoxelGrid *grid)
     return occupied ? sum / (double)occupied : 0.0;
 }
 
-CloudStatus render_nishita(const VoxelGrid *grid, const RenderParams *params,
-                           const RenderOptions *options, Image *out, RenderStats *stats,
-                           Diagnostic *d)
+struct NishitaScene {
+    const VoxelGrid *grid;
+    RenderParams physics;      /* the parameters the scene was made for (no owned strings) */
+    RenderVolume volume;
+    PhaseTable phase;
+    SunField sun;              /* order ≥ 2 only */
+    vec3s light;
+    double pattern_density;
+    RenderStats prepared;      /* the view-independent stages' figures */
+};
+
+static CloudStatus check_order_and_pattern(const RenderParams *params, Diagnostic *d)
 {
-    RenderStats local_stats;
-    if (!stats)
-        stats = &local_stats;
-    memset(stats, 0, sizeof *stats);
-    out->rgba = NULL;
     if (params->order < 1 || params->order > 3)
         return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0,
                         "method nishita computes scattering orders 1 to 3, not %d", params->order);
@@ -164,71 +168,109 @@ CloudStatus render_nishita(const VoxelGrid *grid, const RenderParams *params,
         return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0,
                         "the pattern size must be odd, from 1 to %d, not %d",
                         RENDER_MAX_PATTERN_SIZE, params->pattern_size);
+    return CLOUD_OK;
+}
+
+CloudStatus nishita_scene_create(const VoxelGrid *grid, const RenderParams *params,
+                                 NishitaScene **out, Diagnostic *d)
+{
+    *out = NULL;
+    CloudStatus status = check_order_and_pattern(params, d);
+    if (status != CLOUD_OK)
+        return status;
+    double light_length = sqrt(params->light_vector[0] * params->light_vector[0] +
+                               params->light_vector[1] * params->light_vector[1] +
+                               params->light_vector[2] * params->light_vector[2]);
+    if (!(light_length > 0.0))
+        return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "the light vector is zero");
+    NishitaScene *scene = calloc(1, sizeof *scene);
+    if (!scene)
+        return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
+    scene->grid = grid;
+    scene->physics = *params;
+    scene->physics.data_file = scene->physics.data_path = scene->physics.output = NULL;
+    double t = now_seconds();
+    volume_init(&scene->volume, grid, params->cloud_position, params->extinction_per_km, params->voxel_size_m);
+    scene->light = to_unit(params->light_vector);
+    phase_table_init(&scene->phase, params->asymmetry, params->mie_weight);
+    scene->prepared.bytes[STAGE_PHASE] = sizeof scene->phase.value;
+    scene->prepared.seconds[STAGE_PHASE] = now_seconds() - t;
+    scene->pattern_density = mean_occupied_density(grid);
+    scene->prepared.pattern_density = scene->pattern_density;
+    t = now_seconds();
+    if (params->order >= 2) { /* single scattering traces the sun from its own samples */
+        status = sun_field_compute(&scene->sun, &scene->volume, scene->light, d);
+        if (status != CLOUD_OK) {
+            nishita_scene_destroy(scene);
+            return status;
+        }
+        scene->prepared.bytes[STAGE_SUNLIGHT] = sizeof(float) * grid_voxel_count(grid);
+    }
+    scene->prepared.seconds[STAGE_SUNLIGHT] = now_seconds() - t;
+    *out = scene;
+    return CLOUD_OK;
+}
+
+void nishita_scene_destroy(NishitaScene *scene)
+{
+    if (!scene)
+        return;
+    sun_field_free(&scene->sun);
+    free(scene);
+}
+
+CloudStatus nishita_scene_render(NishitaScene *scene, const RenderParams *view,
+                                 const RenderOptions *options, Image *out, RenderStats *stats,
+                                 Diagnostic *d)
+{
+    RenderStats local_stats;
+    if (!stats)
+        stats = &local_stats;
+    *stats = scene->prepared;
+    out->rgba = NULL;
+    double start = now_seconds(), t = start;
+    const RenderParams *params = &scene->physics;
+    Camera camera;
+    CloudStatus status = camera_init(&camera, view, d);
+    if (status != CLOUD_OK)
+        return status;
+    status = image_create(out, view->width, view->height, d);
+    if (status != CLOUD_OK)
+        return status;
 #ifdef _OPENMP
     int saved_threads = omp_get_max_threads();
     if (options && options->threads > 0)
         omp_set_num_threads(options->threads);
 #endif
-    double start = now_seconds(), t = start;
-    CloudStatus status = CLOUD_OK;
-    Camera camera;
-    RenderVolume volume;
-    PhaseTable phase;
     ReferencePattern pattern;
-    SunField sun = {NULL};
-    float *jms = NULL;
     memset(&pattern, 0, sizeof pattern);
-
-    status = camera_init(&camera, params, d);
-    if (status != CLOUD_OK)
-        goto done;
-    status = image_create(out, params->width, params->height, d);
-    if (status != CLOUD_OK)
-        goto done;
-    volume_init(&volume, grid, params->cloud_position, params->extinction_per_km, params->voxel_size_m);
-    vec3s light = to_unit(params->light_vector);
+    float *jms = NULL;
     vec3s eye = glms_vec3_negate(camera.forward);
-
-    phase_table_init(&phase, params->asymmetry, params->mie_weight);
-    stats->bytes[STAGE_PHASE] = sizeof phase.value;
-    stats->seconds[STAGE_PHASE] = now_seconds() - t;
-    t = now_seconds();
-
-    stats->pattern_density = mean_occupied_density(grid);
     if (params->order >= 2) {
-        status = pattern_compute(&pattern, &phase, light, eye,
-                                 stats->pattern_density * volume.sigma_per_density, params->albedo,
-                                 params->pattern_size, params->order, d);
+        status = pattern_compute(&pattern, &scene->phase, scene->light, eye,
+                                 scene->pattern_density * scene->volume.sigma_per_density,
+                                 params->albedo, params->pattern_size, params->order, d);
         if (status != CLOUD_OK)
             goto done;
         stats->bytes[STAGE_PATTERN] = 2 * sizeof(float) * pattern_cell_count(&pattern);
     }
     stats->seconds[STAGE_PATTERN] = now_seconds() - t;
     t = now_seconds();
-
-    if (params->order >= 2) { /* single scattering traces the sun from its own samples */
-        status = sun_field_compute(&sun, &volume, light, d);
-        if (status != CLOUD_OK)
-            goto done;
-        stats->bytes[STAGE_SUNLIGHT] = sizeof(float) * grid_voxel_count(grid);
-    }
-    stats->seconds[STAGE_SUNLIGHT] = now_seconds() - t;
-    t = now_seconds();
-
     if (params->order >= 2) {
-        status = scatter_compute(&volume, &sun, &pattern, params->albedo, params->order, &jms, d);
+        status = scatter_compute(&scene->volume, &scene->sun, &pattern, params->albedo, params->order, &jms, d);
         if (status != CLOUD_OK)
             goto done;
-        stats->bytes[STAGE_SCATTERING] = sizeof(float) * grid_voxel_count(grid);
+        stats->bytes[STAGE_SCATTERING] = sizeof(float) * grid_voxel_count(scene->grid);
     }
     stats->seconds[STAGE_SCATTERING] = now_seconds() - t;
     t = now_seconds();
 
-    vec3s to_sun = glms_vec3_negate(light);
+    vec3s to_sun = glms_vec3_negate(scene->light);
     int sun_continuous = fabsf(to_sun.raw[0]) > 1e-6f && fabsf(to_sun.raw[1]) > 1e-6f &&
                          fabsf(to_sun.raw[2]) > 1e-6f;
-    CastContext cx = {&volume, jms, &phase, &camera, light, to_sun, (float)params->albedo, sun_continuous};
-    const int width = params->width, height = params->height;
+    CastContext cx = {&scene->volume, jms, &scene->phase, &camera, scene->light, to_sun,
+                      (float)params->albedo, sun_continuous};
+    const int width = view->width, height = view->height;
     int rows_done = 0;
 #pragma omp parallel for schedule(dynamic, 1)
     for (int v = 0; v < height; v++) {
@@ -248,14 +290,42 @@ CloudStatus render_nishita(const VoxelGrid *grid, const RenderParams *params,
     stats->seconds[STAGE_RAYCAST] = now_seconds() - t;
 
 done:
-    stats->total_seconds = now_seconds() - start;
+    stats->total_seconds = now_seconds() - start + scene->prepared.seconds[STAGE_PHASE] +
+                           scene->prepared.seconds[STAGE_SUNLIGHT];
     free(jms);
-    sun_field_free(&sun);
     pattern_free(&pattern);
     if (status != CLOUD_OK)
         image_free(out);
 #ifdef _OPENMP
     omp_set_num_threads(saved_threads);
 #endif
+    return status;
+}
+
+CloudStatus render_nishita(const VoxelGrid *grid, const RenderParams *params,
+                           const RenderOptions *options, Image *out, RenderStats *stats,
+                           Diagnostic *d)
+{
+    out->rgba = NULL;
+    if (stats)
+        memset(stats, 0, sizeof *stats);
+    NishitaScene *scene;
+    Camera camera;
+    CloudStatus status = camera_init(&camera, params, d); /* refuse a bad camera before any work */
+    if (status != CLOUD_OK)
+        return status;
+#ifdef _OPENMP
+    int saved_threads = omp_get_max_threads();
+    if (options && options->threads > 0)
+        omp_set_num_threads(options->threads);
+#endif
+    status = nishita_scene_create(grid, params, &scene, d);
+#ifdef _OPENMP
+    omp_set_num_threads(saved_threads);
+#endif
+    if (status != CLOUD_OK)
+        return status;
+    status = nishita_scene_render(scene, params, options, out, stats, d);
+    nishita_scene_destroy(scene);
     return status;
 }

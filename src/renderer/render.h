@@ -50,6 +50,22 @@ typedef struct RenderOptions {
 /* The stage names of the thesis' table (SPEC §9). */
 const char *render_stage_name(RenderStage stage);
 
+/* The view-independent part of method nishita for one grid and one set of physical
+ * parameters (light, extinction, phase, order, pattern size): phase table and sunlight
+ * pass. A view set renders many views of one scene. */
+typedef struct NishitaScene NishitaScene;
+
+CloudStatus nishita_scene_create(const VoxelGrid *grid, const RenderParams *params,
+                                 NishitaScene **out, Diagnostic *d);
+void nishita_scene_destroy(NishitaScene *scene);
+
+/* One view: the camera (observer, view direction, up vector, picture plane, pixel
+ * distance, resolution) from `view`, everything physical from the scene's parameters.
+ * stats include the scene's view-independent stages. */
+CloudStatus nishita_scene_render(NishitaScene *scene, const RenderParams *view,
+                                 const RenderOptions *options, Image *out, RenderStats *stats,
+                                 Diagnostic *d);
+
 /* Renders params (order 1..3, pattern size odd) into *out (free with image_free). */
 CloudStatus render_nishita(const VoxelGrid *grid, const RenderParams *params,
                            const RenderOptions *options, Image *out, RenderStats *stats,

@@ -1,0 +1,318 @@
+/* viewset_manifest.c — recursive-descent parser and writer of view-set manifests
+ * (grammars/viewset.ebnf), on the shared lexer. One function per production. */
+#include "viewset_manifest.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "lexer.h"
+#include "text_file.h"
+
+typedef struct Parser {
+    Lexer lx;
+    ViewSetManifest m;
+    char *folder;
+} Parser;
+
+static CloudStatus bad_value(Parser *p, const Token *tok, const char *subject, const char *rule)
+{
+    char text[LEXER_FOUND_MAX + 4];
+    token_text(&p->lx, tok, text, sizeof text);
+    return lexer_error_at(&p->lx, CLOUD_ERR_VALUE, tok->offset, "%s must be %s, not %s", subject, rule, text);
+}
+
+/* keyword number, with lo < v (or ≤ when closed) and v < hi (or ≤). */
+static CloudStatus keyword_number(Parser *p, const char *keyword, const char *context, double lo,
+                                  int lo_closed, double hi, int hi_closed, const char *rule, double *out)
+{
+    CloudStatus status = lexer_expect_keyword(&p->lx, keyword, context, NULL);
+    if (status != CLOUD_OK)
+        return status;
+    Token tok;
+    char what[64];
+    snprintf(what, sizeof what, "the %s", keyword);
+    status = lexer_expect_number(&p->lx, what, &tok);
+    if (status != CLOUD_OK)
+        return status;
+    double v = tok.number;
+    if (!((lo_closed ? v >= lo : v > lo) && (hi_closed ? v <= hi : v < hi)))
+        return bad_value(p, &tok, keyword, rule);
+    *out = v;
+    return CLOUD_OK;
+}
+
+/* name — a picture or data file, quoted or bare, taken relative to the manifest's folder. */
+static CloudStatus picture_name(Parser *p, const char *context, char **file, char **path)
+{
+    Token tok;
+    CloudStatus status = lexer_peek_name(&p->lx, &tok);
+    if (status != CLOUD_OK)
+        return status;
+    if (tok.kind != TOKEN_STRING && tok.kind != TOKEN_NAME)
+        return lexer_error_found(&p->lx, &tok, "expected a file name %s", context);
+    lexer_consume(&p->lx);
+    if (tok.kind == TOKEN_STRING && tok.length == 2)
+        return lexer_error_at(&p->lx, CLOUD_ERR_VALUE, tok.offset, "the file name must not be empty");
+    status = token_name_value(&p->lx, &tok, file);
+    if (status != CLOUD_OK)
+        return status;
+    if (path) {
+        *path = path_join(p->folder, *file);
+        if (!*path)
+            return diag_set(p->lx.diag, CLOUD_ERR_NOMEM, p->lx.path, 0, 0, "out of memory");
+    }
+    return CLOUD_OK;
+}
+
+/* Placement = "azimuth" number "elevation" number "distance" number
+ *             "width" number "height" number . */
+static CloudStatus placement(Parser *p, ViewPicture *v, const char *what)
+{
+    char context[64];
+    snprintf(context, sizeof context, "after the %s picture's name", what);
+    CloudStatus status = keyword_number(p, "azimuth", context, 0.0, 1, 360.0, 0, "in [0, 360)", &v->azimuth_deg);
+    if (status == CLOUD_OK)
+        status = keyword_number(p, "elevation", "after the azimuth", -90.0, 1, 90.0, 1, "in [-90, 90]", &v->elevation_deg);
+    if (status == CLOUD_OK)
+        status = keyword_number(p, "distance", "after the elevation", 0.0, 0, HUGE_VAL, 0, "positive", &v->distance);
+    if (status == CLOUD_OK)
+        status = keyword_number(p, "width", "after the distance", 0.0, 0, HUGE_VAL, 0, "positive", &v->width);
+    if (status == CLOUD_OK)
+        status = keyword_number(p, "height", "after the width", 0.0, 0, HUGE_VAL, 0, "positive", &v->height);
+    return status;
+}
+
+/* Cloud = "cloud" name "position" Triple "size" Triple . */
+static CloudStatus cloud(Parser *p)
+{
+    CloudStatus status = lexer_expect_keyword(&p->lx, "cloud", "after 'view set'", NULL);
+    if (status == CLOUD_OK)
+        status = picture_name(p, "after 'cloud'", &p->m.cloud_file, NULL);
+    if (status == CLOUD_OK)
+        status = lexer_expect_keyword(&p->lx, "position", "after the cloud's file name", NULL);
+    Triple t;
+    if (status == CLOUD_OK)
+        status = lexer_expect_triple(&p->lx, "after 'position'", &t);
+    if (status != CLOUD_OK)
+        return status;
+    memcpy(p->m.position, t.v, sizeof t.v);
+    status = lexer_expect_keyword(&p->lx, "size", "after the cloud's position", NULL);
+    if (status == CLOUD_OK)
+        status = lexer_expect_triple(&p->lx, "after 'size'", &t);
+    if (status != CLOUD_OK)
+        return status;
+    for (int a = 0; a < 3; a++) {
+        if (!(t.v[a] >= 1 && t.v[a] <= 65536 && t.v[a] == floor(t.v[a])))
+            return bad_value(p, &t.part[a], "the grid size", "a whole number of voxels from 1 to 65536");
+        p->m.grid_size[a] = (int)t.v[a];
+    }
+    return CLOUD_OK;
+}
+
+/* Light = "light vector" Triple .   (pointing down: the set has a shadow on the ground) */
+static CloudStatus light(Parser *p)
+{
+    CloudStatus status = lexer_expect_keyword(&p->lx, "light vector", "after the cloud's size", NULL);
+    Triple t;
+    if (status == CLOUD_OK)
+        status = lexer_expect_triple(&p->lx, "after 'light vector'", &t);
+    if (status != CLOUD_OK)
+        return status;
+    if (!(t.v[1] < 0.0))
+        return lexer_error_at(&p->lx, CLOUD_ERR_VALUE, t.open.offset,
+                              "the light vector must point down (negative y) for a shadow on the ground");
+    memcpy(p->m.light_vector, t.v, sizeof t.v);
+    return CLOUD_OK;
+}
+
+/* Shadow = "shadow" name "ground" number "x" number "to" number "z" number "to" number . */
+static CloudStatus shadow(Parser *p)
+{
+    CloudStatus status = picture_name(p, "after 'shadow'", &p->m.shadow_file, &p->m.shadow_path);
+    if (status == CLOUD_OK)
+        status = keyword_number(p, "ground", "after the shadow picture's name", -HUGE_VAL, 0, HUGE_VAL, 0,
+                                "finite", &p->m.ground);
+    const char *axes[2] = {"x", "z"};
+    double *ranges[2] = {p->m.shadow_x, p->m.shadow_z};
+    for (int a = 0; a < 2 && status == CLOUD_OK; a++) {
+        char context[48];
+        snprintf(context, sizeof context, "after the %s", a == 0 ? "ground height" : "x range");
+        status = keyword_number(p, axes[a], context, -HUGE_VAL, 0, HUGE_VAL, 0, "finite", &ranges[a][0]);
+        if (status != CLOUD_OK)
+            break;
+        status = lexer_expect_keyword(&p->lx, "to", "between the two ends of the range", NULL);
+        Token tok;
+        if (status == CLOUD_OK)
+            status = lexer_expect_number(&p->lx, "the end of the range", &tok);
+        if (status != CLOUD_OK)
+            break;
+        if (!(tok.number > ranges[a][0]))
+            return bad_value(p, &tok, "the end of the range", "greater than its start");
+        ranges[a][1] = tok.number;
+    }
+    return status;
+}
+
+/* ViewSet = "view set" Cloud Light View {View} Below [Above] Shadow EOF .
+ * View = "view" name Placement .  Below = "below" name Placement .  Above = "above" … */
+static CloudStatus view_set(Parser *p)
+{
+    CloudStatus status = lexer_expect_keyword(&p->lx, "view set", "at the start of a view-set manifest", NULL);
+    if (status == CLOUD_OK)
+        status = cloud(p);
+    if (status == CLOUD_OK)
+        status = light(p);
+    size_t capacity = 0;
+    for (;;) {
+        if (status != CLOUD_OK)
+            return status;
+        int matched;
+        status = lexer_accept_word(&p->lx, "view", &matched);
+        if (status != CLOUD_OK)
+            return status;
+        if (!matched)
+            break;
+        if (p->m.view_count == VIEWSET_MAX_VIEWS)
+            return lexer_error_at(&p->lx, CLOUD_ERR_LIMIT, p->lx.pos, "too many views (limit is %d)",
+                                  VIEWSET_MAX_VIEWS);
+        if (p->m.view_count == capacity) {
+            capacity = capacity ? 2 * capacity : 8;
+            ViewPicture *grown = realloc(p->m.views, capacity * sizeof *grown);
+            if (!grown)
+                return diag_set(p->lx.diag, CLOUD_ERR_NOMEM, p->lx.path, 0, 0, "out of memory");
+            p->m.views = grown;
+        }
+        ViewPicture *v = &p->m.views[p->m.view_count];
+        memset(v, 0, sizeof *v);
+        p->m.view_count++;
+        status = picture_name(p, "after 'view'", &v->file, &v->path);
+        if (status == CLOUD_OK)
+            status = placement(p, v, "view");
+    }
+    Token tok;
+    if (p->m.view_count == 0) {
+        status = lexer_peek(&p->lx, &tok);
+        return status != CLOUD_OK ? status : lexer_error_found(&p->lx, &tok, "expected 'view' after the light vector");
+    }
+    status = lexer_expect_keyword(&p->lx, "below", "after the last view", NULL);
+    if (status == CLOUD_OK)
+        status = picture_name(p, "after 'below'", &p->m.below.file, &p->m.below.path);
+    if (status == CLOUD_OK)
+        status = placement(p, &p->m.below, "below");
+    int matched = 0;
+    if (status == CLOUD_OK)
+        status = lexer_accept_word(&p->lx, "above", &matched);
+    if (status == CLOUD_OK && matched) {
+        p->m.has_above = 1;
+        status = picture_name(p, "after 'above'", &p->m.above.file, &p->m.above.path);
+        if (status == CLOUD_OK)
+            status = placement(p, &p->m.above, "above");
+    }
+    if (status == CLOUD_OK)
+        status = lexer_expect_keyword(&p->lx, "shadow", p->m.has_above ? "after the picture from above" : "after the picture from below", NULL);
+    if (status == CLOUD_OK)
+        status = shadow(p);
+    if (status == CLOUD_OK)
+        status = lexer_peek(&p->lx, &tok);
+    if (status == CLOUD_OK && tok.kind != TOKEN_EOF)
+        status = lexer_error_found(&p->lx, &tok, "expected end of file after the shadow picture");
+    return status;
+}
+
+static void free_picture(ViewPicture *v)
+{
+    free(v->file);
+    free(v->path);
+    v->file = v->path = NULL;
+}
+
+void viewset_manifest_free(ViewSetManifest *m)
+{
+    if (!m)
+        return;
+    for (size_t i = 0; i < m->view_count; i++)
+        free_picture(&m->views[i]);
+    free(m->views);
+    free_picture(&m->below);
+    free_picture(&m->above);
+    free(m->cloud_file);
+    free(m->shadow_file);
+    free(m->shadow_path);
+    memset(m, 0, sizeof *m);
+}
+
+CloudStatus viewset_manifest_parse(const char *path, const char *text, size_t length,
+                                   ViewSetManifest *out, Diagnostic *d)
+{
+    Parser p;
+    memset(&p, 0, sizeof p);
+    memset(out, 0, sizeof *out);
+    const char *shown = path ? path : "<manifest>";
+    p.folder = path_dirname(strcmp(shown, "<stdin>") == 0 ? "." : shown);
+    if (!p.folder)
+        return diag_set(d, CLOUD_ERR_NOMEM, shown, 0, 0, "out of memory");
+    lexer_init(&p.lx, shown, text, length, d);
+    CloudStatus status = view_set(&p);
+    free(p.folder);
+    if (status != CLOUD_OK) {
+        viewset_manifest_free(&p.m);
+        return status;
+    }
+    *out = p.m;
+    return CLOUD_OK;
+}
+
+CloudStatus viewset_manifest_load(const char *path, ViewSetManifest *out, Diagnostic *d)
+{
+    memset(out, 0, sizeof *out);
+    TextFile file;
+    CloudStatus status = text_file_load(path, VIEWSET_MAX_FILE_BYTES, &file, d);
+    if (status != CLOUD_OK)
+        return status;
+    status = viewset_manifest_parse(file.path, file.text, file.length, out, d);
+    text_file_free(&file);
+    return status;
+}
+
+/* A quoted name with \" and \\ escaped. */
+static void write_name(FILE *f, const char *name)
+{
+    fputc('"', f);
+    for (const char *c = name; *c; c++) {
+        if (*c == '"' || *c == '\\')
+            fputc('\\', f);
+        fputc(*c, f);
+    }
+    fputc('"', f);
+}
+
+static void write_placement(FILE *f, const char *keyword, const ViewPicture *v)
+{
+    fprintf(f, "%s ", keyword);
+    write_name(f, v->file);
+    fprintf(f, " azimuth %.17g elevation %.17g distance %.17g width %.17g height %.17g\n",
+            v->azimuth_deg, v->elevation_deg, v->distance, v->width, v->height);
+}
+
+CloudStatus viewset_manifest_write(const ViewSetManifest *m, FILE *f, const char *shown_path, Diagnostic *d)
+{
+    fputs("# view set made by cloudrender --views (grammars/viewset.ebnf)\nview set\ncloud ", f);
+    write_name(f, m->cloud_file);
+    fprintf(f, " position <%.17g, %.17g, %.17g> size <%d, %d, %d>\n", m->position[0], m->position[1],
+            m->position[2], m->grid_size[0], m->grid_size[1], m->grid_size[2]);
+    fprintf(f, "light vector <%.17g, %.17g, %.17g>\n", m->light_vector[0], m->light_vector[1], m->light_vector[2]);
+    for (size_t i = 0; i < m->view_count; i++)
+        write_placement(f, "view", &m->views[i]);
+    write_placement(f, "below", &m->below);
+    if (m->has_above)
+        write_placement(f, "above", &m->above);
+    fputs("shadow ", f);
+    write_name(f, m->shadow_file);
+    fprintf(f, " ground %.17g x %.17g to %.17g z %.17g to %.17g\n", m->ground, m->shadow_x[0],
+            m->shadow_x[1], m->shadow_z[0], m->shadow_z[1]);
+    if (ferror(f))
+        return diag_set(d, CLOUD_ERR_IO, shown_path, 0, 0, "write error: %s", strerror(errno));
+    return CLOUD_OK;
+}

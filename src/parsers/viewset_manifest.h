@@ -1,0 +1,57 @@
+/* viewset_manifest.h — the manifest of a view set (SPEC §7; grammars/viewset.ebnf).
+ *
+ * A view set is what the fly-through needs of one cloud: pictures from several azimuths
+ * around it, one from straight below (and perhaps one from above), and its shadow on the
+ * ground, all made by one `cloudrender --views` call. The manifest names each picture
+ * (relative to the manifest's folder) with the angles it was taken at and its world size
+ * at the cloud's centre, and the shadow picture with its footprint on the ground.
+ *
+ * Angles: the azimuth is measured about the vertical (y) axis from +z towards +x, of the
+ * direction from the cloud's centre to the observer; the elevation is that direction's
+ * angle above the ground plane. Degrees. World units are voxel edges.
+ */
+#ifndef CLOUD_VIEWSET_MANIFEST_H
+#define CLOUD_VIEWSET_MANIFEST_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include "diag.h"
+
+typedef struct ViewPicture {
+    char *file;            /* as written; owned */
+    char *path;            /* relative to the manifest's folder; owned */
+    double azimuth_deg;    /* [0, 360) */
+    double elevation_deg;  /* [−90, 90] */
+    double distance;       /* observer to cloud centre, > 0 */
+    double width, height;  /* world size of the picture at the cloud's centre, > 0 */
+} ViewPicture;
+
+typedef struct ViewSetManifest {
+    char *cloud_file;          /* the density file the set was made from, as written; owned */
+    double position[3];        /* world position of the grid's centre */
+    int grid_size[3];          /* voxels */
+    double light_vector[3];    /* direction sunlight travels; never zero, points down */
+    ViewPicture *views;        /* owned; at least one, in azimuth order */
+    size_t view_count;
+    ViewPicture below;
+    int has_above;
+    ViewPicture above;
+    char *shadow_file, *shadow_path;  /* owned */
+    double ground;                    /* height of the ground plane */
+    double shadow_x[2], shadow_z[2];  /* the shadow picture covers [x0,x1]×[z0,z1] on the ground;
+                                         its first row is at z1, its first column at x0 */
+} ViewSetManifest;
+
+enum { VIEWSET_MAX_VIEWS = 360, VIEWSET_MAX_FILE_BYTES = 1 << 20 };
+
+CloudStatus viewset_manifest_parse(const char *path, const char *text, size_t length,
+                                   ViewSetManifest *out, Diagnostic *d);
+CloudStatus viewset_manifest_load(const char *path, ViewSetManifest *out, Diagnostic *d);
+void viewset_manifest_free(ViewSetManifest *m);
+
+/* Writes the manifest text (names quoted); fails only when the stream does. */
+CloudStatus viewset_manifest_write(const ViewSetManifest *m, FILE *stream, const char *shown_path,
+                                   Diagnostic *d);
+
+#endif

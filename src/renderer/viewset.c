@@ -1,0 +1,453 @@
+/* viewset.c — view sets: rotated and vertical cameras, the shadow picture, the manifest,
+ * and writing the whole set atomically (see viewset.h). */
+#include "viewset.h"
+
+#include <dirent.h>
+#include <errno.h>
+#include <float.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "atomic_file.h"
+#include "sunlight.h"
+
+#define PI 3.14159265358979323846
+enum { SHADOW_MAX_SIDE = 4096 };
+
+static double now_seconds(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static void rotate_about_y(double v[3], double c, double s)
+{
+    double x = v[0], z = v[2];
+    v[0] = c * x + s * z;
+    v[2] = -s * x + c * z;
+}
+
+RenderParams viewset_rotated_view(const RenderParams *base, double rotation_deg)
+{
+    RenderParams view = *base;
+    if (rotation_deg == 0.0)
+        return view; /* exactly the file's own camera */
+    double c = cos(rotation_deg * PI / 180.0), s = sin(rotation_deg * PI / 180.0);
+    double offset[3];
+    for (int a = 0; a < 3; a++)
+        offset[a] = base->observer[a] - base->cloud_position[a];
+    rotate_about_y(offset, c, s);
+    for (int a = 0; a < 3; a++)
+        view.observer[a] = base->cloud_position[a] + offset[a];
+    rotate_about_y(view.view_direction, c, s);
+    rotate_about_y(view.up_vector, c, s);
+    return view;
+}
+
+static double distance_to_cloud(const RenderParams *p)
+{
+    double d2 = 0.0;
+    for (int a = 0; a < 3; a++)
+        d2 += (p->observer[a] - p->cloud_position[a]) * (p->observer[a] - p->cloud_position[a]);
+    return sqrt(d2);
+}
+
+RenderParams viewset_vertical_view(const RenderParams *base, int looking_up)
+{
+    RenderParams view = *base;
+    double distance = distance_to_cloud(base);
+    view.observer[0] = base->cloud_position[0];
+    view.observer[1] = base->cloud_position[1] - (looking_up ? distance : -distance);
+    view.observer[2] = base->cloud_position[2];
+    view.view_direction[0] = 0.0;
+    view.view_direction[1] = looking_up ? 1.0 : -1.0;
+    view.view_direction[2] = 0.0;
+    /* SPEC §5's rule for vertical views: image up is +z looking up, −z looking down. */
+    view.up_vector[0] = 0.0;
+    view.up_vector[1] = 1.0;
+    view.up_vector[2] = 0.0;
+    return view;
+}
+
+void viewset_describe(const RenderParams *view, ViewPicture *out)
+{
+    double offset[3], dir_len = 0.0, depth = 0.0;
+    for (int a = 0; a < 3; a++) {
+        offset[a] = view->observer[a] - view->cloud_position[a];
+        dir_len += view->view_direction[a] * view->view_direction[a];
+    }
+    dir_len = sqrt(dir_len);
+    for (int a = 0; a < 3; a++)
+        depth -= offset[a] * view->view_direction[a] / dir_len;
+    double horizontal = sqrt(offset[0] * offset[0] + offset[2] * offset[2]);
+    double azimuth = horizontal > 1e-9 ? atan2(offset[0], offset[2]) * 180.0 / PI : 0.0;
+    if (azimuth < 0.0)
+        azimuth += 360.0;
+    if (azimuth >= 360.0)
+        azimuth -= 360.0;
+    out->azimuth_deg = azimuth;
+    out->elevation_deg = atan2(offset[1], horizontal) * 180.0 / PI;
+    out->distance = sqrt(horizontal * horizontal + offset[1] * offset[1]);
+    /* The picture plane's extent, scaled from its distance to the cloud centre's depth. */
+    double scale = (depth > 0.0 ? depth : out->distance) / view->picture_plane_distance;
+    out->width = view->width * view->pixel_distance * scale;
+    out->height = view->height * view->pixel_distance * scale;
+}
+
+CloudStatus shadow_render(const RenderVolume *volume, vec3s light, double ground, double spacing,
+                          Image *out, double x_range[2], double z_range[2], Diagnostic *d)
+{
+    out->rgba = NULL;
+    if (!(light.raw[1] < -1e-3f * glms_vec3_norm(light)))
+        return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0,
+                        "the light vector <%g, %g, %g> does not point down: the cloud casts no "
+                        "shadow on the ground",
+                        (double)light.raw[0], (double)light.raw[1], (double)light.raw[2]);
+    vec3s l = glms_vec3_normalize(light);
+    /* The grid's 8 corners, projected along L onto the ground. */
+    double lo[2] = {DBL_MAX, DBL_MAX}, hi[2] = {-DBL_MAX, -DBL_MAX};
+    for (int c = 0; c < 8; c++) {
+        double p[3];
+        for (int a = 0; a < 3; a++)
+            p[a] = (double)volume->origin.raw[a] + ((c >> a) & 1 ? (double)volume->n[a] : 0.0);
+        double t = (ground - p[1]) / l.raw[1];
+        double gx = p[0] + t * l.raw[0], gz = p[2] + t * l.raw[2];
+        lo[0] = fmin(lo[0], gx);
+        hi[0] = fmax(hi[0], gx);
+        lo[1] = fmin(lo[1], gz);
+        hi[1] = fmax(hi[1], gz);
+    }
+    double extent = fmax(hi[0] - lo[0], hi[1] - lo[1]);
+    if (extent / spacing > SHADOW_MAX_SIDE)
+        spacing = extent / SHADOW_MAX_SIDE;
+    int width = (int)ceil((hi[0] - lo[0]) / spacing), height = (int)ceil((hi[1] - lo[1]) / spacing);
+    width = width < 1 ? 1 : width;
+    height = height < 1 ? 1 : height;
+    CloudStatus status = image_create(out, width, height, d);
+    if (status != CLOUD_OK)
+        return status;
+    x_range[0] = lo[0];
+    x_range[1] = lo[0] + width * spacing;
+    z_range[0] = lo[1];
+    z_range[1] = lo[1] + height * spacing;
+    vec3s to_sun = glms_vec3_negate(l);
+#pragma omp parallel for schedule(dynamic, 4)
+    for (int v = 0; v < height; v++)
+        for (int u = 0; u < width; u++) {
+            /* row 0 at the far edge z1, so the picture reads like a map seen from above
+             * with +z up and +x to the right */
+            vec3s g = {{(float)(x_range[0] + (u + 0.5) * spacing), (float)ground,
+                        (float)(z_range[1] - (v + 0.5) * spacing)}};
+            float transmittance = expf(-sun_optical_depth(volume, g, to_sun));
+            float *px = image_pixel(out, u, v);
+            px[0] = px[1] = px[2] = transmittance;
+            px[3] = 1.0f - transmittance;
+        }
+    return CLOUD_OK;
+}
+
+/* ---- writing the set --------------------------------------------------------------- */
+
+static char *join2(const char *folder, const char *name)
+{
+    size_t a = strlen(folder), b = strlen(name);
+    char *s = malloc(a + b + 2);
+    if (s) {
+        memcpy(s, folder, a);
+        s[a] = '/';
+        memcpy(s + a + 1, name, b + 1);
+    }
+    return s;
+}
+
+/* Removes the plain files of a folder and the folder (the sets we write have no subfolders). */
+static void remove_folder(const char *folder)
+{
+    DIR *dir = opendir(folder);
+    if (dir) {
+        struct dirent *e;
+        while ((e = readdir(dir)) != NULL) {
+            if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
+                continue;
+            char *path = join2(folder, e->d_name);
+            if (path) {
+                unlink(path);
+                free(path);
+            }
+        }
+        closedir(dir);
+    }
+    rmdir(folder);
+}
+
+/* Whether `folder` may be replaced: it holds only plain files, among them NAME.views. */
+static int is_previous_set(const char *folder, const char *manifest_name)
+{
+    DIR *dir = opendir(folder);
+    if (!dir)
+        return 0;
+    int has_manifest = 0, other = 0;
+    struct dirent *e;
+    while ((e = readdir(dir)) != NULL) {
+        if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
+            continue;
+        char *path = join2(folder, e->d_name);
+        struct stat info;
+        if (!path || lstat(path, &info) != 0 || !S_ISREG(info.st_mode))
+            other = 1;
+        free(path);
+        if (strcmp(e->d_name, manifest_name) == 0)
+            has_manifest = 1;
+    }
+    closedir(dir);
+    return has_manifest && !other;
+}
+
+static int folder_is_empty(const char *folder)
+{
+    DIR *dir = opendir(folder);
+    if (!dir)
+        return 0;
+    int empty = 1;
+    struct dirent *e;
+    while ((e = readdir(dir)) != NULL)
+        if (strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0)
+            empty = 0;
+    closedir(dir);
+    return empty;
+}
+
+typedef struct SetWriter {
+    char *temp_dir;
+    char *name;
+    double exposure_ev;
+} SetWriter;
+
+/* Writes NAME_suffix.png and .exr into the temporary folder; the PNG's name, as the
+ * manifest will say it, into *png_name. */
+static CloudStatus write_picture(SetWriter *w, const Image *image, const char *suffix, int linear,
+                                 char **png_name, Diagnostic *d)
+{
+    size_t n = strlen(w->name) + strlen(suffix) + 8;
+    char *png = malloc(n), *exr = malloc(n);
+    if (!png || !exr) {
+        free(png);
+        free(exr);
+        return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
+    }
+    snprintf(png, n, "%s_%s.png", w->name, suffix);
+    snprintf(exr, n, "%s_%s.exr", w->name, suffix);
+    char *png_path = join2(w->temp_dir, png), *exr_path = join2(w->temp_dir, exr);
+    CloudStatus status = !png_path || !exr_path ? diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory") : CLOUD_OK;
+    if (status == CLOUD_OK)
+        status = linear ? image_write_png_linear(image, png_path, d) : image_write_png(image, png_path, w->exposure_ev, d);
+    if (status == CLOUD_OK)
+        status = image_write_exr(image, exr_path, d);
+    free(png_path);
+    free(exr_path);
+    free(exr);
+    if (status == CLOUD_OK)
+        *png_name = png;
+    else
+        free(png);
+    return status;
+}
+
+static char *duplicate(const char *s)
+{
+    size_t n = strlen(s) + 1;
+    char *c = malloc(n);
+    if (c)
+        memcpy(c, s, n);
+    return c;
+}
+
+CloudStatus viewset_render(const VoxelGrid *grid, const RenderParams *params,
+                           const ViewSetOptions *options, const RenderOptions *render_options,
+                           ViewSetStats *stats, Diagnostic *d)
+{
+    ViewSetStats local;
+    if (!stats)
+        stats = &local;
+    memset(stats, 0, sizeof *stats);
+    double start = now_seconds();
+    if (options->views < 1 || options->views > VIEWSET_MAX_VIEWS)
+        return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "a view set needs 1 to %d views, not %d",
+                        VIEWSET_MAX_VIEWS, options->views);
+    if (params->method != RENDER_METHOD_NISHITA)
+        return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "view sets are made with method nishita, not %s",
+                        render_method_name(params->method));
+    vec3s light = glms_vec3_normalize((vec3s){{(float)params->light_vector[0], (float)params->light_vector[1],
+                                              (float)params->light_vector[2]}});
+    if (!(light.raw[1] < -1e-3f))
+        return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0,
+                        "the light vector <%g, %g, %g> is parallel to the ground or points up: a "
+                        "view set needs the cloud's shadow on the ground",
+                        params->light_vector[0], params->light_vector[1], params->light_vector[2]);
+    if (distance_to_cloud(params) <= 0.0)
+        return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "the observer stands at the cloud's centre: a view set needs a distance");
+
+    /* The target folder: new, empty, or a previous view set of the same name. */
+    char *dir = duplicate(options->out_dir);
+    if (!dir)
+        return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
+    size_t dl = strlen(dir);
+    while (dl > 1 && dir[dl - 1] == '/') /* "out/" names the folder "out" */
+        dir[--dl] = '\0';
+    size_t manifest_len = strlen(options->name) + 7;
+    char *manifest_name = malloc(manifest_len);
+    if (!manifest_name) {
+        free(dir);
+        return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
+    }
+    snprintf(manifest_name, manifest_len, "%s.views", options->name);
+    struct stat info;
+    int exists = stat(dir, &info) == 0;
+    if (exists && (!S_ISDIR(info.st_mode) || !(folder_is_empty(dir) || is_previous_set(dir, manifest_name)))) {
+        diag_set(d, CLOUD_ERR_IO, dir, 0, 0,
+                 "exists and is not an empty folder or a view set named '%s': not replacing it",
+                 options->name);
+        free(manifest_name);
+        free(dir);
+        return CLOUD_ERR_IO;
+    }
+    char *temp_dir = malloc(dl + 16);
+    if (!temp_dir) {
+        free(manifest_name);
+        free(dir);
+        return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
+    }
+    snprintf(temp_dir, dl + 16, "%s.tmp-XXXXXX", dir);
+    if (!mkdtemp(temp_dir)) {
+        int err = errno;
+        diag_set(d, CLOUD_ERR_IO, dir, 0, 0, "cannot create the view set's folder: %s", strerror(err));
+        free(temp_dir);
+        free(manifest_name);
+        free(dir);
+        return CLOUD_ERR_IO;
+    }
+    chmod(temp_dir, 0755);
+
+    SetWriter w = {temp_dir, duplicate(options->name), params->exposure_ev};
+    ViewSetManifest m;
+    memset(&m, 0, sizeof m);
+    NishitaScene *scene = NULL;
+    Image image = {0, 0, NULL};
+    CloudStatus status = w.name ? CLOUD_OK : diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
+    m.cloud_file = duplicate(params->data_file ? params->data_file : "");
+    m.views = calloc((size_t)options->views, sizeof *m.views);
+    if (status == CLOUD_OK && (!m.cloud_file || !m.views))
+        status = diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
+    memcpy(m.position, params->cloud_position, sizeof m.position);
+    m.grid_size[0] = grid->nx;
+    m.grid_size[1] = grid->ny;
+    m.grid_size[2] = grid->nz;
+    memcpy(m.light_vector, params->light_vector, sizeof m.light_vector);
+
+    double t = now_seconds();
+    if (status == CLOUD_OK)
+        status = nishita_scene_create(grid, params, &scene, d);
+    stats->seconds_sunlight = now_seconds() - t;
+    t = now_seconds();
+    int digits = options->views > 100 ? 3 : 2;
+    for (int i = 0; i < options->views && status == CLOUD_OK; i++) {
+        RenderParams view = viewset_rotated_view(params, 360.0 * i / options->views);
+        status = nishita_scene_render(scene, &view, render_options, &image, NULL, d);
+        char suffix[16];
+        snprintf(suffix, sizeof suffix, "view%0*d", digits, i);
+        if (status == CLOUD_OK)
+            status = write_picture(&w, &image, suffix, 0, &m.views[i].file, d);
+        image_free(&image);
+        if (status == CLOUD_OK) {
+            viewset_describe(&view, &m.views[i]);
+            m.view_count++;
+            stats->pictures++;
+        }
+    }
+    for (int k = 0; k < 2 && status == CLOUD_OK; k++) {
+        if (k == 1 && !options->above)
+            break;
+        RenderParams view = viewset_vertical_view(params, k == 0);
+        ViewPicture *pic = k == 0 ? &m.below : &m.above;
+        status = nishita_scene_render(scene, &view, render_options, &image, NULL, d);
+        if (status == CLOUD_OK)
+            status = write_picture(&w, &image, k == 0 ? "below" : "above", 0, &pic->file, d);
+        image_free(&image);
+        if (status == CLOUD_OK) {
+            viewset_describe(&view, pic);
+            pic->azimuth_deg = 0.0;
+            m.has_above = k == 1;
+            stats->pictures++;
+        }
+    }
+    stats->seconds_views = now_seconds() - t;
+    t = now_seconds();
+    if (status == CLOUD_OK) {
+        RenderVolume volume;
+        volume_init(&volume, grid, params->cloud_position, params->extinction_per_km, params->voxel_size_m);
+        m.ground = options->ground;
+        status = shadow_render(&volume, light, options->ground, 0.5, &image, m.shadow_x, m.shadow_z, d);
+        if (status == CLOUD_OK)
+            status = write_picture(&w, &image, "shadow", 1, &m.shadow_file, d);
+        image_free(&image);
+        if (status == CLOUD_OK)
+            stats->pictures++;
+    }
+    stats->seconds_shadow = now_seconds() - t;
+    if (status == CLOUD_OK) {
+        char *manifest_path = join2(temp_dir, manifest_name);
+        AtomicFile file;
+        status = manifest_path ? atomic_file_open(&file, manifest_path, d)
+                               : diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
+        if (status == CLOUD_OK) {
+            status = viewset_manifest_write(&m, file.stream, manifest_path, d);
+            if (status == CLOUD_OK)
+                status = atomic_file_commit(&file, d);
+            else
+                atomic_file_abort(&file);
+        }
+        free(manifest_path);
+    }
+    /* Into place: the previous set (if any) aside, the new one in, the old one removed. */
+    if (status == CLOUD_OK) {
+        char *old = NULL;
+        if (exists) {
+            old = malloc(dl + 16);
+            if (old) {
+                snprintf(old, dl + 16, "%s.old-XXXXXX", dir);
+                if (!mkdtemp(old) || rmdir(old) != 0 || rename(dir, old) != 0) {
+                    status = diag_set(d, CLOUD_ERR_IO, dir, 0, 0, "cannot move the previous view set aside: %s",
+                                      strerror(errno));
+                    free(old);
+                    old = NULL;
+                }
+            } else {
+                status = diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
+            }
+        }
+        if (status == CLOUD_OK && rename(temp_dir, dir) != 0) {
+            status = diag_set(d, CLOUD_ERR_IO, dir, 0, 0, "cannot move the view set into place: %s", strerror(errno));
+            if (old)
+                rename(old, dir); /* put the previous set back */
+        } else if (old) {
+            remove_folder(old);
+        }
+        free(old);
+    }
+    if (status != CLOUD_OK)
+        remove_folder(temp_dir);
+    nishita_scene_destroy(scene);
+    viewset_manifest_free(&m);
+    free(w.name);
+    free(temp_dir);
+    free(manifest_name);
+    free(dir);
+    stats->seconds_total = now_seconds() - start;
+    return status;
+}

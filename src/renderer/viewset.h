@@ -1,0 +1,63 @@
+/* viewset.h — the pictures the fly-through needs of one cloud (SPEC §7, thesis 5.1.5).
+ *
+ * `views` pictures at the parameter file's observer distance and elevation relative to
+ * the cloud's position, spaced 360°/views in azimuth about the vertical axis through the
+ * cloud, the first at the file's own observer (observer and view direction rotated
+ * together, so picture 0 is exactly the single render); one from straight below at the
+ * same distance, looking up; optionally one from straight above; and the shadow picture:
+ * the sunlight's transmittance through the cloud along L, on the ground plane y = ground,
+ * half a voxel per pixel so its edges are as soft as the cloud's. Every picture but the
+ * shadow has the file's picture plane, pixel distance and resolution. The sunlight pass
+ * is done once for the set. Files (PNG, which the viewer loads, and EXR):
+ *     NAME_view00.png …, NAME_below.png, NAME_above.png, NAME_shadow.png, NAME.views
+ * The set is written into a temporary folder beside `out_dir` and renamed into place only
+ * when complete; an existing `out_dir` is replaced only if it holds a view set.
+ * Shadow picture: R = G = B = transmittance T (linear, not tone mapped), A = 1 − T.
+ */
+#ifndef CLOUD_VIEWSET_H
+#define CLOUD_VIEWSET_H
+
+#include <cglm/struct.h>
+
+#include "diag.h"
+#include "grid.h"
+#include "image.h"
+#include "render.h"
+#include "render_params.h"
+#include "viewset_manifest.h"
+#include "volume.h"
+
+typedef struct ViewSetOptions {
+    int views;              /* ≥ 1 */
+    int above;              /* also a picture from straight above */
+    double ground;          /* height of the ground plane */
+    const char *out_dir;    /* the set's folder */
+    const char *name;       /* stem of the file names */
+} ViewSetOptions;
+
+typedef struct ViewSetStats {
+    double seconds_sunlight, seconds_views, seconds_shadow, seconds_total;
+    int pictures;
+} ViewSetStats;
+
+/* The camera of the picture at azimuth step `rotation_deg` about the vertical axis
+ * through the cloud (0: the file's own), and of the vertical pictures (below: +1 looks
+ * up from below, −1 looks down from above). */
+RenderParams viewset_rotated_view(const RenderParams *base, double rotation_deg);
+RenderParams viewset_vertical_view(const RenderParams *base, int looking_up);
+
+/* Where a view stands: azimuth, elevation, distance and world size at the cloud centre. */
+void viewset_describe(const RenderParams *view, ViewPicture *out);
+
+/* T = exp(−τ) from each ground point towards the sun, on [x0,x1]×[z0,z1] (the shadow's
+ * footprint: the grid's box projected along L onto the ground), `spacing` world units per
+ * pixel (at most 4096 pixels a side: coarser if needed). Refuses a light vector that
+ * does not point down. */
+CloudStatus shadow_render(const RenderVolume *volume, vec3s light, double ground, double spacing,
+                          Image *out, double x_range[2], double z_range[2], Diagnostic *d);
+
+CloudStatus viewset_render(const VoxelGrid *grid, const RenderParams *params,
+                           const ViewSetOptions *options, const RenderOptions *render_options,
+                           ViewSetStats *stats, Diagnostic *d);
+
+#endif
