@@ -52,6 +52,8 @@ static RenderVolume centred_box(int n)
     for (int a = 0; a < 3; a++) {
         box.n[a] = n;
         box.origin.raw[a] = -0.5f * (float)n;
+        box.lo[a] = 0;
+        box.hi[a] = n;
     }
     return box;
 }

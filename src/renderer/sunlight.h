@@ -6,7 +6,8 @@
  * for the scattering pass; the ray casting traces it anew at each of its sample points,
  * because interpolating τ_sun between voxels errs by up to σ·(a voxel) where a cloud's
  * surface cuts across voxels, and that is tens of percent of the sunlight in a dense cloud.
- * Traversal stops once τ exceeds SUN_TAU_MAX (the sunlight left is below e^−30).
+ * Traversal stops once τ exceeds SUN_TAU_MAX (the sunlight left, below e^−16 ≈ 1e−7 of the
+ * sun's, is then taken as that).
  */
 #ifndef CLOUD_SUNLIGHT_H
 #define CLOUD_SUNLIGHT_H
@@ -14,7 +15,7 @@
 #include "diag.h"
 #include "volume.h"
 
-#define SUN_TAU_MAX 30.0f
+#define SUN_TAU_MAX 16.0f
 
 typedef struct SunField {
     float *tau;   /* owned; one optical depth per voxel (0 where the density is 0) */

@@ -14,14 +14,40 @@ void volume_init(RenderVolume *volume, const VoxelGrid *grid, const double posit
     for (int a = 0; a < 3; a++)
         volume->origin.raw[a] = (float)(position[a] - 0.5 * volume->n[a]);
     volume->sigma_per_density = (float)(extinction_per_km * voxel_size_m / 1000.0);
+    for (int a = 0; a < 3; a++) {
+        volume->lo[a] = volume->n[a];
+        volume->hi[a] = 0;
+    }
+    for (int k = 0; k < grid->nz; k++)
+        for (int j = 0; j < grid->ny; j++) {
+            const float *row = grid->density + grid_index(grid, 0, j, k);
+            int first = 0, last = grid->nx - 1;
+            while (first <= last && row[first] <= 0.0f)
+                first++;
+            if (first > last)
+                continue;
+            while (row[last] <= 0.0f)
+                last--;
+            int lo[3] = {first, j, k}, hi[3] = {last + 1, j + 1, k + 1};
+            for (int a = 0; a < 3; a++) {
+                volume->lo[a] = lo[a] < volume->lo[a] ? lo[a] : volume->lo[a];
+                volume->hi[a] = hi[a] > volume->hi[a] ? hi[a] : volume->hi[a];
+            }
+        }
+    if (volume->hi[0] <= volume->lo[0])
+        for (int a = 0; a < 3; a++)
+            volume->lo[a] = volume->hi[a] = 0;
 }
 
 bool volume_intersect(const RenderVolume *volume, vec3s origin, vec3s dir, float *t_enter,
                       float *t_exit)
 {
+    if (volume->hi[0] <= volume->lo[0])
+        return false; /* nothing in the grid */
     float lo = -FLT_MAX, hi = FLT_MAX;
     for (int a = 0; a < 3; a++) {
-        float box_min = volume->origin.raw[a], box_max = box_min + (float)volume->n[a];
+        float box_min = volume->origin.raw[a] + (float)volume->lo[a];
+        float box_max = volume->origin.raw[a] + (float)volume->hi[a];
         if (dir.raw[a] == 0.0f) {
             if (origin.raw[a] < box_min || origin.raw[a] > box_max)
                 return false;
@@ -57,11 +83,14 @@ bool voxel_walk_begin(VoxelWalk *w, const RenderVolume *volume, vec3s origin, ve
     /* The cell is chosen a hair further along the ray, so a start exactly on a voxel
      * boundary picks the voxel the ray goes into. */
     float t_pick = t0 + 1e-4f * (t1 - t0 < 1.0f ? t1 - t0 : 1.0f);
+    w->stride[0] = (size_t)volume->n[0];
+    w->stride[1] = (size_t)volume->n[0] * (size_t)volume->n[1];
     for (int a = 0; a < 3; a++) {
-        w->n[a] = volume->n[a];
+        w->lo[a] = volume->lo[a];
+        w->hi[a] = volume->hi[a];
         float local = origin.raw[a] + dir.raw[a] * t_pick - volume->origin.raw[a];
         int cell = (int)floorf(local);
-        cell = cell < 0 ? 0 : (cell >= w->n[a] ? w->n[a] - 1 : cell);
+        cell = cell < w->lo[a] ? w->lo[a] : (cell >= w->hi[a] ? w->hi[a] - 1 : cell);
         w->cell[a] = cell;
         float local0 = origin.raw[a] + dir.raw[a] * t0 - volume->origin.raw[a];
         if (dir.raw[a] > 0.0f) {

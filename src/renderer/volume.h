@@ -23,12 +23,14 @@ typedef struct RenderVolume {
     int n[3];
     vec3s origin;              /* world position of the grid's minimum corner */
     float sigma_per_density;   /* extinction per world unit at ρ = 1 */
+    int lo[3], hi[3];          /* the box of voxels with density > 0, [lo, hi) (empty:
+                                  lo = hi = 0); walks skip what lies outside it */
 } RenderVolume;
 
 void volume_init(RenderVolume *volume, const VoxelGrid *grid, const double position[3],
                  double extinction_per_km, double voxel_size_m);
 
-/* The parameter interval [*t_enter, *t_exit] where origin + t·dir is inside the grid's box;
+/* The parameter interval [*t_enter, *t_exit] where origin + t·dir is inside the occupied box;
  * false when the ray misses it. dir need not be normalised; components may be 0. */
 bool volume_intersect(const RenderVolume *volume, vec3s origin, vec3s dir, float *t_enter,
                       float *t_exit);
@@ -39,11 +41,13 @@ typedef struct VoxelWalk {
     float t_next[3];   /* ray parameter of the next boundary on each axis */
     float t_delta[3];  /* parameter length of one voxel on each axis */
     float t, t_end;
-    int n[3];
+    int lo[3], hi[3];  /* the cells walked: [lo, hi) */
+    size_t stride[2];  /* index steps of y and z */
 } VoxelWalk;
 
-/* Starts a walk over the part of the ray inside the grid with t in [t_min, t_max]; false
- * when there is none. */
+/* Starts a walk over the part of the ray inside the occupied box with t in [t_min, t_max];
+ * false when there is none. Voxels outside the box have density 0, so optical depths
+ * and emission are those of the whole grid. */
 bool voxel_walk_begin(VoxelWalk *walk, const RenderVolume *volume, vec3s origin, vec3s dir,
                       float t_min, float t_max);
 
@@ -56,15 +60,14 @@ static inline bool voxel_walk_next(VoxelWalk *w, size_t *index, float *t0, float
     int axis = w->t_next[0] < w->t_next[1] ? (w->t_next[0] < w->t_next[2] ? 0 : 2)
                                            : (w->t_next[1] < w->t_next[2] ? 1 : 2);
     float t_leave = w->t_next[axis] < w->t_end ? w->t_next[axis] : w->t_end;
-    *index = (size_t)w->cell[0] +
-             (size_t)w->n[0] * ((size_t)w->cell[1] + (size_t)w->n[1] * (size_t)w->cell[2]);
+    *index = (size_t)w->cell[0] + w->stride[0] * (size_t)w->cell[1] + w->stride[1] * (size_t)w->cell[2];
     *t0 = w->t;
     *t1 = t_leave;
     w->t = t_leave;
     w->cell[axis] += w->step[axis];
     w->t_next[axis] += w->t_delta[axis];
-    if (w->cell[axis] < 0 || w->cell[axis] >= w->n[axis])
-        w->t_end = w->t; /* left the grid */
+    if (w->cell[axis] < w->lo[axis] || w->cell[axis] >= w->hi[axis])
+        w->t_end = w->t; /* left the box */
     return true;
 }
 

@@ -77,6 +77,9 @@ value_for() { # a valid value for an option's argument
         spp) echo 3 ;;
         seed) echo 7 ;;
         error-image) echo "$work/opt-error.exr" ;;
+        views) echo 2 ;;
+        out-dir) echo "$work/optset" ;;
+        ground) echo -5 ;;
         *) return 1 ;;
     esac
 }
@@ -100,14 +103,20 @@ while IFS= read -r line; do
         extra=()
         case $long in
             spp | seed | order-images | error-image) extra=(--method pathtrace --spp 2) ;;
+            views) extra=(--out-dir "$work/optset") ;;
+            out-dir) extra=(--views 2) ;;
+            above | ground) extra=(--views 2 --out-dir "$work/optset") ;;
         esac
+        rm -rf "$work/optset"
         case $long in
             help | version) expect 0 "$cloudrender" $form ;;
             output) expect 0 "$cloudrender" $form "$work/base.render" ;;
+            views | out-dir | above | ground) expect 0 "$cloudrender" "${extra[@]}" $form "$work/base.render" ;;
             *) expect 0 "$cloudrender" "${extra[@]}" $form "$work/base.render" -o "$work/opt.exr" ;;
         esac
         case $long in
             help | version) [ -s "$work/out" ] || fail "'$form' printed nothing" ;;
+            views | out-dir | above | ground) [ -s "$work/optset/base.views" ] || fail "'$form' wrote no view set" ;;
             *) is_exr "$work/opt.exr" || fail "'$form' wrote no EXR image" ;;
         esac
     done
