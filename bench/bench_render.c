@@ -20,6 +20,7 @@
 #include "generator.h"
 #include "pathtrace.h"
 #include "render.h"
+#include "viewset.h"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -207,6 +208,32 @@ int main(int argc, char **argv)
         printf("| %s | %.2f s | %.3g | %.2f %% | %.0f | %.0f s |\n", pt_orders[i] == 0 ? "all" : "1-3",
                x.stats.total_seconds, x.paths_per_second, 100.0 * x.relative_standard_error, 16.0 * factor,
                x.stats.total_seconds * factor);
+    }
+
+    /* A view set: 8 views, below and the shadow, written to a scratch folder. */
+    {
+        VoxelGrid grid;
+        make_grid(cloud_path, 100, &grid);
+        RenderParams p = make_params(100, 256, 11);
+        p.cloud_position[1] = 150.0; /* above the ground plane */
+        p.observer[1] += 150.0;
+        char data_name[] = "bench.txt";
+        p.data_file = data_name;
+        char folder[] = "/tmp/bench_viewset_XXXXXX";
+        if (!mkdtemp(folder))
+            return 1;
+        char out_dir[64];
+        snprintf(out_dir, sizeof out_dir, "%s/set", folder);
+        ViewSetOptions options = {8, 0, 0.0, out_dir, "bench"};
+        ViewSetStats vs;
+        Diagnostic d;
+        if (viewset_render(&grid, &p, &options, NULL, &vs, &d) != CLOUD_OK)
+            fail(&d);
+        printf("\nview set, 100³ voxels, 8 views + below at 256×256 + shadow: %.2f s (target <= 3 s: %s)\n"
+               "  sunlight once %.3f s, %d pictures %.2f s, shadow %.3f s, written to %s\n",
+               vs.seconds_total, vs.seconds_total <= 3.0 ? "met" : "MISSED", vs.seconds_sunlight,
+               vs.pictures - 1, vs.seconds_views, vs.seconds_shadow, out_dir);
+        grid_free(&grid);
     }
     return 0;
 }

@@ -37,6 +37,16 @@ void phase_table_init(PhaseTable *table, double g, double mie_weight)
     integral *= 2.0 * PI;
     for (int i = 0; i < n; i++)
         table->value[i] = (float)(values[i] / integral);
+    /* The table in cos θ: ∫ p dΩ = 2π ∫ p dμ, exact for the piecewise-linear function. */
+    const int m = PHASE_COS_TABLE_SIZE;
+    double by_cos[PHASE_COS_TABLE_SIZE], cos_integral = 0.0;
+    for (int i = 0; i < m; i++)
+        by_cos[i] = phase_exact(-1.0 + 2.0 * i / (m - 1), g, mie_weight);
+    for (int i = 0; i + 1 < m; i++)
+        cos_integral += 0.5 * (by_cos[i] + by_cos[i + 1]) * (2.0 / (m - 1));
+    cos_integral *= 2.0 * PI;
+    for (int i = 0; i < m; i++)
+        table->by_cos[i] = (float)(by_cos[i] / cos_integral);
     /* The sampler's intervals carry the same mass as the table's, integrated exactly. */
     double mass = 0.0;
     table->cdf[0] = 0.0;
@@ -89,9 +99,12 @@ float phase_lookup_angle(const PhaseTable *table, float theta)
 
 float phase_lookup(const PhaseTable *table, float cos_theta)
 {
-    if (cos_theta > 1.0f)
-        cos_theta = 1.0f;
-    if (cos_theta < -1.0f)
-        cos_theta = -1.0f;
-    return phase_lookup_angle(table, acosf(cos_theta));
+    float x = (cos_theta + 1.0f) * (0.5f * (float)(PHASE_COS_TABLE_SIZE - 1));
+    if (!(x > 0.0f))
+        return table->by_cos[0];
+    if (x >= (float)(PHASE_COS_TABLE_SIZE - 1))
+        return table->by_cos[PHASE_COS_TABLE_SIZE - 1];
+    int i = (int)x;
+    float f = x - (float)i;
+    return table->by_cos[i] + f * (table->by_cos[i + 1] - table->by_cos[i]);
 }

@@ -13,11 +13,14 @@
 #define CLOUD_PHASE_H
 
 #define PHASE_TABLE_SIZE 3601 /* 0.05° steps */
+#define PHASE_COS_TABLE_SIZE 16385 /* steps of 1/8192 in cos θ */
 
 typedef struct PhaseTable {
     double g, mie_weight;
     float value[PHASE_TABLE_SIZE]; /* p(θ_i), θ_i = i·π/(PHASE_TABLE_SIZE − 1) */
     double cdf[PHASE_TABLE_SIZE];  /* for sampling: ∫₀^θ_i 2π p sinθ dθ, cdf[last] = 1 */
+    float by_cos[PHASE_COS_TABLE_SIZE]; /* p at cos θ = −1 + 2i/(size − 1), for lookups without
+                                           acos; also renormalised to integrate to 1 */
 } PhaseTable;
 
 /* The phase function in closed form (before tabulation), per steradian. */
@@ -25,7 +28,9 @@ double phase_exact(double cos_theta, double g, double mie_weight);
 
 void phase_table_init(PhaseTable *table, double g, double mie_weight);
 
-/* p for a scattering angle given by its cosine (clamped to [−1,1]). */
+/* p for a scattering angle given by its cosine (clamped to [−1,1]), from the table that
+ * is uniform in cos θ (1/8192 steps resolve the forward peak of g = 0.75, which is about
+ * 0.005 wide in cos θ). */
 float phase_lookup(const PhaseTable *table, float cos_theta);
 
 /* p for an angle given in radians in [0,π]. */

@@ -10,7 +10,8 @@
  * with τ_sun traced exactly (sunlight.h) at the ends and the middle of the voxel's piece of
  * ray — and at its quarter points where it bends there (a shadow edge upstream) — and
  * taken as linear in between, which makes each part of the integral closed-form.
- * θ_pixel is the scattering angle of this pixel's own ray. Rays stop once T < 1e−7.
+ * θ_pixel is the scattering angle of this pixel's own ray. Once T < 1e−5 the rest of the
+ * ray adds nothing visible and is walked for its transmittance (alpha) only.
  */
 #ifndef CLOUD_RENDER_H
 #define CLOUD_RENDER_H
