@@ -21,9 +21,6 @@
 /* How far τ_sun at the middle of a voxel's piece of ray may stray from the straight line
  * through its ends before the piece is traced at its quarter points too. */
 #define BEND 0.005f
-/* How much the upstream slope of τ_sun may change from one voxel to the next, times the
- * piece's length, for the piece to be taken as straight without tracing its middle. */
-#define STRAIGHT 0.005f
 #define TRANSMITTANCE_CUTOFF 1e-5f
 
 static double now_seconds(void)
@@ -90,9 +87,7 @@ static void cast_pixel(const CastContext *cx, int u, int v, float *pixel)
         const float *density = vol->grid->density;
         size_t index;
         float t0, t1;
-        float reuse_t = -1.0f, reuse_tau = 0.0f, upstream_prev = 0.0f;
-        /* d τ_sun / dt inside one voxel, per unit of its σ */
-        const float own_slope = -glms_vec3_dot(dir, cx->to_sun);
+        float reuse_t = -1.0f, reuse_tau = 0.0f;
         while (voxel_walk_next(&walk, &index, &t0, &t1)) {
             float rho = density[index];
             float length = t1 - t0;
@@ -107,31 +102,22 @@ static void cast_pixel(const CastContext *cx, int u, int v, float *pixel)
             float tau_a = reuse_t == t0 ? reuse_tau : sun_at(cx, o, dir, t0 + inset);
             float tau_b = sun_at(cx, o, dir, t1 - inset);
             /* τ_sun is piecewise linear along the ray, with a kink wherever the sun ray
-             * from it slides past a voxel edge upstream. Its slope has two parts: this
-             * voxel's own σ (moving towards the sun shortens the path through it) and the
-             * upstream part. Where the upstream part's slope is what it was in the previous
-             * voxel, the piece is taken as straight; otherwise τ_sun is traced at the
-             * middle too, and where the middle is off the straight line by more than BEND
-             * (a shadow edge), at the quarter points as well. Each piece between traced
-             * points is closed-form. */
-            float upstream = (tau_b - tau_a) / length - sigma * own_slope;
-            int straight = reuse_t == t0 && fabsf(upstream - upstream_prev) * length <= STRAIGHT;
-            upstream_prev = upstream;
-            float ts[5] = {tau_a, 0.0f, 0.0f, 0.0f, tau_b};
-            int pieces = 1;
-            if (!straight) {
-                ts[2] = sun_at(cx, o, dir, 0.5f * (t0 + t1));
-                pieces = 2;
-                if (fabsf(ts[2] - 0.5f * (tau_a + tau_b)) > BEND) {
-                    ts[1] = sun_at(cx, o, dir, t0 + 0.25f * length);
-                    ts[3] = sun_at(cx, o, dir, t0 + 0.75f * length);
-                    pieces = 4;
-                }
+             * from it slides past a voxel edge upstream. Traced at the middle too; where
+             * the middle is off the straight line by more than BEND (a shadow edge), at
+             * the quarter points as well. Each piece between traced points is closed-form. */
+            float tau_m = sun_at(cx, o, dir, 0.5f * (t0 + t1));
+            float ts[5] = {tau_a, 0.0f, tau_m, 0.0f, tau_b};
+            int pieces = 2;
+            if (fabsf(tau_m - 0.5f * (tau_a + tau_b)) > BEND) {
+                ts[1] = sun_at(cx, o, dir, t0 + 0.25f * length);
+                ts[3] = sun_at(cx, o, dir, t0 + 0.75f * length);
+                pieces = 4;
             }
             float piece = length / (float)pieces, through = 1.0f, piece_keep = expf(-sigma * piece);
             float single = 0.0f;
             for (int k = 0; k < pieces; k++) {
-                int a = k * (4 / pieces), b = (k + 1) * (4 / pieces);
+                int a = pieces == 4 ? k : 2 * k;
+                int b = pieces == 4 ? k + 1 : 2 * k + 2;
                 single += through * single_piece(sigma, piece, ts[a], ts[b]);
                 through *= piece_keep;
             }

@@ -23,9 +23,6 @@
 #include "volume.h"
 
 #define PI 3.14159265358979323846
-#define VS_OBLIQUE_BOUND 1.0
-#define VS_SHADOW_BOUND 1.0
-#define VS_SHADOW_RMS_BOUND 1.0
 
 /* ---- helpers ------------------------------------------------------------------------ */
 
@@ -326,7 +323,8 @@ static void test_symmetric_cloud(void)
         CHECK(peak > 0.5);
         if (p.order <= 2) {
             /* 90° steps: the same voxels along the same rays, up to float rounding.
-             * Measured: 1e-6 relative RMSE, 6e-7 largest difference. */
+             * Measured: relative RMSE 1.5e-6 (order 1) and 4.6e-6 (order 2), largest
+             * difference 5.4e-7 (peak 0.8). */
             CHECK(worst_right <= 1e-5);
             CHECK(max_right <= 1e-5 * peak);
         } else {
@@ -339,10 +337,10 @@ static void test_symmetric_cloud(void)
             CHECK(max_right <= 6e-5);
         }
         /* 45°: the staircase of the voxelised column seen along its diagonal. Measured
-         * VS_OBLIQUE_MEASURED relative RMSE; the bound is twice that. It must differ at all,
+         * 0.0457 relative RMSE (order 2); the bound is twice that. It must differ at all,
          * or the views would not have been turned. */
         if (views == 8)
-            CHECK(worst_oblique <= VS_OBLIQUE_BOUND && worst_oblique > 1e-3);
+            CHECK(worst_oblique <= 0.09 && worst_oblique > 1e-3);
         image_free(&first);
     }
     remove_tree(tmp);
@@ -468,10 +466,13 @@ static void test_sphere_shadow(void)
     CHECK(misses > 100);
     CHECK(miss_not_one == 0);
     CHECK(alpha_wrong == 0);
-    /* The staircase: a chord through the voxelised sphere differs from the true one by up
-     * to about a voxel at each end, σ·(that) ≈ 0.04–0.08 in τ. Measured VS_SHADOW_MEASURED. */
-    CHECK(worst <= VS_SHADOW_BOUND);
-    CHECK(worst_rms <= VS_SHADOW_RMS_BOUND);
+    /* The staircase: where a sun ray enters and leaves the voxelised sphere, its chord
+     * differs from the true sphere's by up to about a voxel in all (σ = 0.04 per voxel, so
+     * a few % of τ ≤ 2 and of T). Measured: worst 0.0565, rms 0.0190 over 1432 pixels;
+     * bounds 1.5× that (a bug in the footprint's orientation or the ground points, or a
+     * wrong σ, errs by tens of %). */
+    CHECK(worst <= 0.085);
+    CHECK(worst_rms <= 0.03);
 
     /* A light vector that does not point down casts no shadow. */
     Image none = {0, 0, NULL};
@@ -519,9 +520,11 @@ static void test_cameras(void)
     set3(p.observer, 7, 0, 0);
     viewset_describe(&p, &v);
     CHECK_NEAR(v.azimuth_deg, 90.0, 1e-9);
-    set3(p.observer, -1e-12, 0, 5);
-    viewset_describe(&p, &v);
-    CHECK(v.azimuth_deg >= 0.0 && v.azimuth_deg < 360.0);
+    for (int e = 12; e <= 300; e += 48) {
+        set3(p.observer, -pow(10.0, -e), 0, 5);
+        viewset_describe(&p, &v);
+        CHECK(v.azimuth_deg >= 0.0 && v.azimuth_deg < 360.0);
+    }
 
     /* A 90° turn: from (0, 10, −100) (azimuth 180°) to azimuth 270°, i.e. (−100, 10, 0);
      * the view direction and up vector turn with it. */
@@ -793,6 +796,67 @@ static void test_bad_manifests(void)
     }
 }
 
+/* The manifest of a set from parameters that name no data file (a grid made in memory)
+ * must still be one the parser reads back. */
+static void test_manifest_without_data_file(void)
+{
+    char *tmp = make_temp_folder();
+    char *out = join(tmp, "set");
+    VoxelGrid g = blob_grid(8);
+    RenderParams p = camera_params(30.0, 10.0, 40.0, 8, 12.0);
+    CHECK(p.data_file == NULL);
+    Diagnostic d;
+    CHECK(make_set(&g, &p, 2, 0, out, "mem", &d) == CLOUD_OK);
+    char *manifest = join(out, "mem.views");
+    ViewSetManifest m;
+    CloudStatus s = viewset_manifest_load(manifest, &m, &d);
+    if (s != CLOUD_OK) {
+        char line[1024];
+        diag_format(&d, line, sizeof line);
+        fprintf(stderr, "manifest of a set without a data file: %s\n", line);
+    }
+    CHECK(s == CLOUD_OK);
+    CHECK(m.view_count == 2);
+    viewset_manifest_free(&m);
+    free(manifest);
+    grid_free(&g);
+    remove_tree(tmp);
+    free(out);
+    free(tmp);
+}
+
+/* 360 views parse; the 361st is refused at its own place. */
+static void test_manifest_view_limit(void)
+{
+    size_t cap = 400 * 80 + 400;
+    char *text = malloc(cap);
+    CHECK(text != NULL);
+    if (!text)
+        return;
+    for (int views = 360; views <= 361; views++) {
+        size_t n = (size_t)snprintf(text, cap, "%s", M3);
+        for (int i = 0; i < views; i++)
+            n += (size_t)snprintf(text + n, cap - n, "view v%d.png azimuth %d elevation 0 distance 1 width 1 height 1\n",
+                                  i, i % 360);
+        snprintf(text + n, cap - n, "%s%s", MB, MS);
+        ViewSetManifest m;
+        Diagnostic d;
+        CloudStatus s = viewset_manifest_parse("m.views", text, strlen(text), &m, &d);
+        char line[1024];
+        diag_format(&d, line, sizeof line);
+        if (views == 360) {
+            CHECK(s == CLOUD_OK && m.view_count == 360);
+            if (m.view_count == 360)
+                CHECK_STR(m.views[359].file, "v359.png");
+        } else {
+            CHECK(s == CLOUD_ERR_LIMIT);
+            CHECK_STR(line, "m.views:364:5: error: too many views (limit is 360)");
+        }
+        viewset_manifest_free(&m);
+    }
+    free(text);
+}
+
 /* ---- 7. bad input to viewset_render -------------------------------------------------- */
 
 static void test_refused(void)
@@ -948,6 +1012,8 @@ int main(void)
     test_cameras();
     test_manifest_round_trip();
     test_bad_manifests();
+    test_manifest_view_limit();
+    test_manifest_without_data_file();
     test_refused();
     test_replace();
     CHECK_DONE();
