@@ -193,13 +193,9 @@ CloudStatus render_pathtrace(const VoxelGrid *grid, const RenderParams *params,
             e[3] = 1.0f;
         }
         if (options && options->progress) {
-            int done_now;
-#pragma omp atomic capture
-            done_now = ++rows_done;
-#ifdef _OPENMP
-            if (omp_get_thread_num() == 0)
-#endif
-                options->progress(options->progress_user, (double)done_now / height);
+            /* one report at a time, from whichever thread finished a row */
+#pragma omp critical(render_progress)
+            options->progress(options->progress_user, (double)++rows_done / height);
         }
     }
 #ifdef _OPENMP

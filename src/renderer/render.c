@@ -282,13 +282,9 @@ CloudStatus nishita_scene_render(NishitaScene *scene, const RenderParams *view,
         for (int u = 0; u < width; u++)
             cast_pixel(&cx, u, v, image_pixel(out, u, v));
         if (options && options->progress) {
-            int done_now;
-#pragma omp atomic capture
-            done_now = ++rows_done;
-#ifdef _OPENMP
-            if (omp_get_thread_num() == 0)
-#endif
-                options->progress(options->progress_user, (double)done_now / height);
+            /* one report at a time, from whichever thread finished a row */
+#pragma omp critical(render_progress)
+            options->progress(options->progress_user, (double)++rows_done / height);
         }
     }
     stats->bytes[STAGE_RAYCAST] = sizeof(float) * 4 * (size_t)width * (size_t)height;
