@@ -186,6 +186,8 @@ static int make_view_set(const char *params_path, const RenderParams *params, in
         RenderOptions render_options = {threads, NULL, NULL};
         ViewSetStats set_stats;
         if (viewset_render(&grid, params, &options, &render_options, &set_stats, &diag) != CLOUD_OK) {
+            if (!diag.path[0]) /* a problem of the parameters: say which file */
+                snprintf(diag.path, sizeof diag.path, "%s", params_path);
             diag_write(stderr, &diag);
         } else {
             exit_code = 0;
@@ -453,6 +455,8 @@ int main(int argc, char **argv)
                             "over the cloud's pixels\n",
                     params.samples_per_pixel, traced.samples_per_second, 100.0 * traced.relative_standard_error);
     } else if (render_nishita(&grid, &params, &render_options, &image, &render_stats, &diag) != CLOUD_OK) {
+        if (!diag.path[0])
+            snprintf(diag.path, sizeof diag.path, "%s", params_path);
         diag_write(stderr, &diag);
         goto finish;
     }

@@ -73,11 +73,36 @@ typedef struct TraceContext {
     int max_order; /* 0: all */
 } TraceContext;
 
+/* Density with which direction `next` is drawn at a vertex reached along `dir`: by the
+ * phase function about the path (strategy "path") or about the direction to the sun
+ * (strategy "sun"). */
+static float pdf_path(const TraceContext *cx, vec3s dir, vec3s next)
+{
+    return phase_sample_pdf(cx->phase, glms_vec3_dot(dir, next));
+}
+
+static float pdf_sun(const TraceContext *cx, vec3s next)
+{
+    return phase_sample_pdf(cx->phase, glms_vec3_dot(cx->to_sun, next));
+}
+
+static float phase_between(const TraceContext *cx, vec3s a, vec3s b)
+{
+    return phase_lookup_angle(cx->phase, acosf(fmaxf(-1.0f, fminf(1.0f, glms_vec3_dot(a, b)))));
+}
+
 /* One camera path: its radiance split by order into orders[0..3] (added to).
  * tau_view: the optical depth of the whole camera ray. The first event is forced inside
  * the cloud (its distance drawn from the exponential truncated to the ray, the path
  * weighted by the probability 1 − e^{−τ} of interacting at all): unbiased, and it spares
- * the paths that would have gone through thin cloud without a single event. */
+ * the paths that would have gone through thin cloud without a single event.
+ *
+ * The sun's light reaches each event k through the next event estimate (its phase
+ * value for the angle between L and the path). That value is sharply peaked where the
+ * path came from the sun's direction, which the phase-sampled path rarely does; so each
+ * event also sends one extra direction drawn from the phase lobe towards the sun, and the
+ * two ways of reaching the order-(k+1) event are combined with the balance heuristic
+ * (Veach 1997). The path itself goes on by phase sampling alone. */
 static void trace_path(const TraceContext *cx, Random *rng, vec3s o, vec3s dir, double tau_view,
                        double orders[PATHTRACE_ORDER_IMAGES])
 {
@@ -85,6 +110,7 @@ static void trace_path(const TraceContext *cx, Random *rng, vec3s o, vec3s dir, 
         return;
     double interact = -expm1(-tau_view);
     float throughput = (float)interact;
+    float mis_path = 1.0f;   /* MIS weight of how `dir` was drawn (1 for the camera ray) */
     for (int k = 1; cx->max_order == 0 || k <= cx->max_order; k++) {
         float t;
         double u = random_uniform(rng);
@@ -96,13 +122,34 @@ static void trace_path(const TraceContext *cx, Random *rng, vec3s o, vec3s dir, 
         /* Next event: the sun, travelling L, scattered towards where the path came from. */
         float p = phase_lookup(cx->phase, -glms_vec3_dot(cx->light, dir));
         float sun = expf(-sun_optical_depth(cx->volume, x, cx->to_sun));
-        orders[k <= 3 ? k - 1 : 3] += (double)(throughput * p * sun);
+        orders[k <= 3 ? k - 1 : 3] += (double)(mis_path * throughput * p * sun);
         if (throughput == 0.0f)
             break;
+        int next_order = k + 1;
+        if (cx->max_order == 0 || next_order <= cx->max_order) {
+            /* The extra direction, towards the sun's lobe, for event k+1. */
+            float unused;
+            float c = phase_sample(cx->phase, random_uniform(rng), &unused);
+            vec3s w = scatter_direction(cx->to_sun, c, (float)(2.0 * PI * random_uniform(rng)));
+            float t2;
+            double target2 = -log(1.0 - random_uniform(rng));
+            if (free_path(cx->volume, x, w, target2, &t2)) {
+                vec3s x2 = glms_vec3_add(x, glms_vec3_scale(w, t2));
+                float q_sun = pdf_sun(cx, w), q_path = pdf_path(cx, dir, w);
+                float contribution = throughput * cx->albedo * phase_between(cx, dir, w) / (q_sun + q_path) *
+                                     phase_lookup(cx->phase, -glms_vec3_dot(cx->light, w)) *
+                                     expf(-sun_optical_depth(cx->volume, x2, cx->to_sun));
+                orders[next_order <= 3 ? next_order - 1 : 3] += (double)contribution;
+            }
+        }
+        /* The path goes on, its direction drawn from the phase function about it. */
         float weight;
         float cos_theta = phase_sample(cx->phase, random_uniform(rng), &weight);
+        vec3s next = scatter_direction(dir, cos_theta, (float)(2.0 * PI * random_uniform(rng)));
         throughput *= weight;
-        dir = scatter_direction(dir, cos_theta, (float)(2.0 * PI * random_uniform(rng)));
+        float q_path = pdf_path(cx, dir, next), q_sun = pdf_sun(cx, next);
+        mis_path = q_path / (q_path + q_sun);
+        dir = next;
         o = x;
     }
 }

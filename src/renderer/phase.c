@@ -108,3 +108,19 @@ float phase_lookup(const PhaseTable *table, float cos_theta)
     float f = x - (float)i;
     return table->by_cos[i] + f * (table->by_cos[i + 1] - table->by_cos[i]);
 }
+
+float phase_sample_pdf(const PhaseTable *table, float cos_theta)
+{
+    if (cos_theta > 1.0f)
+        cos_theta = 1.0f;
+    if (cos_theta < -1.0f)
+        cos_theta = -1.0f;
+    const double step = PI / (PHASE_TABLE_SIZE - 1);
+    double theta = acos((double)cos_theta);
+    int i = (int)(theta / step);
+    if (i > PHASE_TABLE_SIZE - 2)
+        i = PHASE_TABLE_SIZE - 2;
+    double mass = table->cdf[i + 1] - table->cdf[i];
+    double s = sin(theta);
+    return (float)(mass / step / (2.0 * PI * (s > 1e-12 ? s : 1e-12)));
+}

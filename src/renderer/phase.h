@@ -41,4 +41,8 @@ float phase_lookup_angle(const PhaseTable *table, float theta);
  * the weight corrects for the difference, so estimates stay unbiased). u in [0,1). */
 float phase_sample(const PhaseTable *table, double u, float *weight);
 
+/* The density over the sphere (per steradian) with which phase_sample draws the angle
+ * whose cosine is cos_theta. */
+float phase_sample_pdf(const PhaseTable *table, float cos_theta);
+
 #endif

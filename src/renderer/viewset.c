@@ -340,7 +340,7 @@ CloudStatus viewset_render(const VoxelGrid *grid, const RenderParams *params,
     NishitaScene *scene = NULL;
     Image image = {0, 0, NULL};
     CloudStatus status = w.name ? CLOUD_OK : diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
-    m.cloud_file = duplicate(params->data_file ? params->data_file : "");
+    m.cloud_file = duplicate(params->data_file ? params->data_file : "-"); /* "-": not from a file */
     m.views = calloc((size_t)options->views, sizeof *m.views);
     if (status == CLOUD_OK && (!m.cloud_file || !m.views))
         status = diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");

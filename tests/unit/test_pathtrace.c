@@ -233,7 +233,9 @@ static void test_agrees_with_nishita(const char *cumulus)
             sum_f += f;
             se2 += se * se;
             diff2 += (t - f) * (t - f);
-            outliers += fabs(t - f) > 4.0 * se;
+            /* at the silhouette the path tracer's noise is ~0 (one voxel, full sun): there the
+             * two differ by float rounding only, so the bound gets a 0.2 % floor */
+            outliers += fabs(t - f) > 4.0 * se + 0.002 * fmax(t, f);
         }
         double mean_t = sum_t / covered;
         double rel_rmse = sqrt(diff2 / covered) / mean_t;

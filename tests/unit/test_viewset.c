@@ -156,8 +156,8 @@ static Image read_image(const char *folder, const char *name)
     return img;
 }
 
-static CloudStatus make_set(const VoxelGrid *g, const RenderParams *p, int views, int above, const char *out_dir,
-                            const char *name, Diagnostic *d)
+static CloudStatus make_set(const VoxelGrid *g, const RenderParams *p, int views, int above,
+                            const char *out_dir, const char *name, Diagnostic *d)
 {
     ViewSetOptions o = {views, above, 0.0, out_dir, name};
     RenderOptions ro = {0, NULL, NULL};
@@ -460,7 +460,9 @@ static void test_sphere_shadow(void)
             compared++;
         }
     worst_rms = sqrt(worst_rms / (compared ? compared : 1));
-    fprintf(stderr, "sphere shadow: %dx%d pixels, %d compared, worst relative error %.4f (rms %.4f), %d miss the box\n",
+    fprintf(stderr,
+            "sphere shadow: %dx%d pixels, %d compared, worst relative error %.4f (rms %.4f), "
+            "%d miss the box\n",
             img.width, img.height, compared, worst, worst_rms, misses);
     CHECK(compared > 1000);
     CHECK(misses > 100);
@@ -738,40 +740,65 @@ typedef struct BadManifest {
 #define VAL CLOUD_ERR_VALUE
 
 static const BadManifest bad_manifests[] = {
-    {"", SYN, "m.views:1:1: error: expected 'view set' at the start of a view-set manifest, found end of file"},
-    {"cloud c.txt", SYN, "m.views:1:1: error: expected 'view set' at the start of a view-set manifest, found 'cloud'"},
-    {"view sets\n", SYN, "m.views:1:6: error: expected 'view set' at the start of a view-set manifest, found 'sets'"},
+    {"", SYN,
+     "m.views:1:1: error: expected 'view set' at the start of a view-set manifest, found end of file"},
+    {"cloud c.txt", SYN,
+     "m.views:1:1: error: expected 'view set' at the start of a view-set manifest, found 'cloud'"},
+    {"view sets\n", SYN,
+     "m.views:1:6: error: expected 'view set' at the start of a view-set manifest, found 'sets'"},
     {M1, SYN, "m.views:2:1: error: expected 'cloud' after 'view set', found end of file"},
     {M1 "cloud", SYN, "m.views:2:6: error: expected a file name after 'cloud', found end of file"},
-    {M1 "cloud c.txt position <0, 0", SYN, "m.views:2:27: error: expected ',' between the triple's numbers, found end of file"},
+    {M1 "cloud c.txt position <0, 0", SYN,
+     "m.views:2:27: error: expected ',' between the triple's numbers, found end of file"},
     {M2, SYN, "m.views:3:1: error: expected 'light vector' after the cloud's size, found end of file"},
     {M3, SYN, "m.views:4:1: error: expected 'view' after the light vector, found end of file"},
     {M3 MB MS, SYN, "m.views:4:1: error: expected 'view' after the light vector, found 'below'"},
-    {M3 "view v0.png azimuth", SYN, "m.views:4:20: error: expected a number for the azimuth, found end of file"},
-    {M3 "view v0.png azimuth 0 elevation 10 distance 60 width 20 height", SYN, "m.views:4:63: error: expected a number for the height, found end of file"},
-    {M3 "view v0.png azimuth 0 elevation 10 distance 60 width 20\n" MB MS, SYN, "m.views:5:1: error: expected 'height' after the width, found 'below'"},
-    {M3 "view v0.png azimuth 360 elevation 10 distance 60 width 20 height 20\n" MB MS, VAL, "m.views:4:21: error: azimuth must be in [0, 360), not 360"},
-    {M3 "view v0.png azimuth -0.5 elevation 10 distance 60 width 20 height 20\n" MB MS, VAL, "m.views:4:21: error: azimuth must be in [0, 360), not -0.5"},
-    {M3 "view v0.png azimuth 0 elevation 91 distance 60 width 20 height 20\n" MB MS, VAL, "m.views:4:33: error: elevation must be in [-90, 90], not 91"},
-    {M3 "view v0.png azimuth 0 elevation 10 distance 0 width 20 height 20\n" MB MS, VAL, "m.views:4:45: error: distance must be positive, not 0"},
-    {M3 "view v0.png azimuth 0 elevation 10 distance 60 width -1 height 20\n" MB MS, VAL, "m.views:4:54: error: width must be positive, not -1"},
-    {M3 "view \"\" azimuth 0 elevation 10 distance 60 width 20 height 20\n" MB MS, VAL, "m.views:4:6: error: the file name must not be empty"},
-    {M3 "view azimuth 0 elevation 10 distance 60 width 20 height 20\n" MB MS, SYN, "m.views:4:14: error: expected 'azimuth' after the view picture's name, found '0'"},
-    {M1 "cloud c.txt position <0, 0, 0> size <16, 1.5, 16>\nlight vector <1, -2, 1>\n" MV MB MS, VAL, "m.views:2:42: error: the grid size must be a whole number of voxels from 1 to 65536, not 1.5"},
-    {M1 "cloud c.txt position <0, 0, 0> size <0, 16, 16>\nlight vector <1, -2, 1>\n" MV MB MS, VAL, "m.views:2:38: error: the grid size must be a whole number of voxels from 1 to 65536, not 0"},
-    {M2 "light vector <1, 2, 1>\n" MV MB MS, VAL, "m.views:3:14: error: the light vector must point down (negative y) for a shadow on the ground"},
-    {M2 "light vector <1, 0, 1>\n" MV MB MS, VAL, "m.views:3:14: error: the light vector must point down (negative y) for a shadow on the ground"},
+    {M3 "view v0.png azimuth", SYN,
+     "m.views:4:20: error: expected a number for the azimuth, found end of file"},
+    {M3 "view v0.png azimuth 0 elevation 10 distance 60 width 20 height", SYN,
+     "m.views:4:63: error: expected a number for the height, found end of file"},
+    {M3 "view v0.png azimuth 0 elevation 10 distance 60 width 20\n" MB MS, SYN,
+     "m.views:5:1: error: expected 'height' after the width, found 'below'"},
+    {M3 "view v0.png azimuth 360 elevation 10 distance 60 width 20 height 20\n" MB MS, VAL,
+     "m.views:4:21: error: azimuth must be in [0, 360), not 360"},
+    {M3 "view v0.png azimuth -0.5 elevation 10 distance 60 width 20 height 20\n" MB MS, VAL,
+     "m.views:4:21: error: azimuth must be in [0, 360), not -0.5"},
+    {M3 "view v0.png azimuth 0 elevation 91 distance 60 width 20 height 20\n" MB MS, VAL,
+     "m.views:4:33: error: elevation must be in [-90, 90], not 91"},
+    {M3 "view v0.png azimuth 0 elevation 10 distance 0 width 20 height 20\n" MB MS, VAL,
+     "m.views:4:45: error: distance must be positive, not 0"},
+    {M3 "view v0.png azimuth 0 elevation 10 distance 60 width -1 height 20\n" MB MS, VAL,
+     "m.views:4:54: error: width must be positive, not -1"},
+    {M3 "view \"\" azimuth 0 elevation 10 distance 60 width 20 height 20\n" MB MS, VAL,
+     "m.views:4:6: error: the file name must not be empty"},
+    {M3 "view azimuth 0 elevation 10 distance 60 width 20 height 20\n" MB MS, SYN,
+     "m.views:4:14: error: expected 'azimuth' after the view picture's name, found '0'"},
+    {M1 "cloud c.txt position <0, 0, 0> size <16, 1.5, 16>\nlight vector <1, -2, 1>\n" MV MB MS, VAL,
+     "m.views:2:42: error: the grid size must be a whole number of voxels from 1 to 65536, not 1.5"},
+    {M1 "cloud c.txt position <0, 0, 0> size <0, 16, 16>\nlight vector <1, -2, 1>\n" MV MB MS, VAL,
+     "m.views:2:38: error: the grid size must be a whole number of voxels from 1 to 65536, not 0"},
+    {M2 "light vector <1, 2, 1>\n" MV MB MS, VAL,
+     "m.views:3:14: error: the light vector must point down (negative y) for a shadow on the ground"},
+    {M2 "light vector <1, 0, 1>\n" MV MB MS, VAL,
+     "m.views:3:14: error: the light vector must point down (negative y) for a shadow on the ground"},
     {M4, SYN, "m.views:5:1: error: expected 'below' after the last view, found end of file"},
     {M4 "below", SYN, "m.views:5:6: error: expected a file name after 'below', found end of file"},
     {M5, SYN, "m.views:6:1: error: expected 'shadow' after the picture from below, found end of file"},
-    {M5 "shadow s.png ground 0 x -10 to", SYN, "m.views:6:31: error: expected a number for the end of the range, found end of file"},
-    {M5 "shadow s.png ground 0 x 10 to 10 z -12 to 12\n", VAL, "m.views:6:31: error: the end of the range must be greater than its start, not 10"},
-    {M5 "shadow s.png ground 0 x -10 to 10 z 12 to -12\n", VAL, "m.views:6:43: error: the end of the range must be greater than its start, not -12"},
-    {M5 MS "view v1.png\n", SYN, "m.views:7:1: error: expected end of file after the shadow picture, found 'view'"},
-    {M5 MA MA MS, SYN, "m.views:7:1: error: expected 'shadow' after the picture from above, found 'above'"},
+    {M5 "shadow s.png ground 0 x -10 to", SYN,
+     "m.views:6:31: error: expected a number for the end of the range, found end of file"},
+    {M5 "shadow s.png ground 0 x 10 to 10 z -12 to 12\n", VAL,
+     "m.views:6:31: error: the end of the range must be greater than its start, not 10"},
+    {M5 "shadow s.png ground 0 x -10 to 10 z 12 to -12\n", VAL,
+     "m.views:6:43: error: the end of the range must be greater than its start, not -12"},
+    {M5 MS "view v1.png\n", SYN,
+     "m.views:7:1: error: expected end of file after the shadow picture, found 'view'"},
+    {M5 MA MA MS, SYN,
+     "m.views:7:1: error: expected 'shadow' after the picture from above, found 'above'"},
     {M4 MA MB MS, SYN, "m.views:5:1: error: expected 'below' after the last view, found 'above'"},
-    {M5 "shadow s.png ground 0 x -10 to 10 z -12 to 12 junk\n", SYN, "m.views:6:47: error: expected end of file after the shadow picture, found 'junk'"},
-    {M5 "shadow \"s.png ground 0\n", SYN, "m.views:6:8: error: unfinished quoted name (it must end on its line)"},
+    {M5 "shadow s.png ground 0 x -10 to 10 z -12 to 12 junk\n", SYN,
+     "m.views:6:47: error: expected end of file after the shadow picture, found 'junk'"},
+    {M5 "shadow \"s.png ground 0\n", SYN,
+     "m.views:6:8: error: unfinished quoted name (it must end on its line)"},
 };
 
 static void test_bad_manifests(void)
@@ -836,8 +863,9 @@ static void test_manifest_view_limit(void)
     for (int views = 360; views <= 361; views++) {
         size_t n = (size_t)snprintf(text, cap, "%s", M3);
         for (int i = 0; i < views; i++)
-            n += (size_t)snprintf(text + n, cap - n, "view v%d.png azimuth %d elevation 0 distance 1 width 1 height 1\n",
-                                  i, i % 360);
+            n += (size_t)snprintf(text + n, cap - n,
+                                  "view v%d.png azimuth %d elevation 0 distance 1 width 1 height 1\n", i,
+                                  i % 360);
         snprintf(text + n, cap - n, "%s%s", MB, MS);
         ViewSetManifest m;
         Diagnostic d;
@@ -934,7 +962,8 @@ static void test_replace(void)
     CHECK(s == CLOUD_OK);
     CHECK(count_entries(tmp, NULL) == 1); /* just set/: no set.old-*, no set.tmp-* */
     CHECK(count_entries(out, NULL) == 9);  /* 2 views, below, shadow (PNG + EXR), manifest */
-    CHECK(!exists_in(out, "c_view03.exr") && !exists_in(out, "c_above.png") && !exists_in(out, "c_above.exr"));
+    CHECK(!exists_in(out, "c_view03.exr") && !exists_in(out, "c_above.png"));
+    CHECK(!exists_in(out, "c_above.exr"));
     Image after = read_image(out, "c_view00.exr");
     CHECK(before.rgba && after.rgba && !same_pixels(&before, &after));
     ViewSetManifest m;
