@@ -40,6 +40,10 @@ pkg_check_modules(CGLM REQUIRED IMPORTED_TARGET cglm)
 find_package(OpenEXR 3.1 REQUIRED CONFIG)
 find_package(PNG REQUIRED)
 find_package(OpenMP COMPONENTS C)
+# The fly-through: GLFW for the window (it loads libGL itself), the GL headers for types
+# and constants; OSMesa is opened at run time for --headless, so nothing links libGL.
+find_package(glfw3 3.3 REQUIRED CONFIG)
+find_path(GL_HEADERS GL/gl.h REQUIRED)
 find_library(MATH_LIBRARY m REQUIRED)
 
 add_subdirectory(src/core)
@@ -47,6 +51,7 @@ add_subdirectory(src/parsers)
 add_subdirectory(src/generator)
 add_subdirectory(src/renderer)
 add_subdirectory(src/tools)
+add_subdirectory(src/scene)
 
 if(BUILD_TESTING)
     add_subdirectory(tests)

@@ -12,7 +12,7 @@ set -euo pipefail
 cd "$(dirname "$0")"
 
 packages=(build-essential cmake ninja-build pkg-config libcglm-dev help2man
-          clang libclang-rt-14-dev libopenexr-dev libpng-dev)
+          clang libclang-rt-14-dev libglfw3-dev libgl-dev libosmesa6-dev xvfb xauth xdotool libopenexr-dev libpng-dev)
 fuzz_seconds=${FUZZ_SECONDS:-20}
 
 install_missing() {
@@ -70,7 +70,7 @@ install_check() {
     local prefix
     prefix=$(mktemp -d)
     cmake --install build/ci --prefix "$prefix" >/dev/null
-    for f in bin/cloudgen share/man/man1/cloudgen.1 bin/cloudcompare share/man/man1/cloudcompare.1 bin/cloudrender share/man/man1/cloudrender.1; do
+    for f in bin/cloudgen share/man/man1/cloudgen.1 bin/cloudcompare share/man/man1/cloudcompare.1 bin/cloudrender share/man/man1/cloudrender.1 bin/cloudscene share/man/man1/cloudscene.1; do
         [ -e "$prefix/$f" ] || { echo "install check: $f is missing"; exit 1; }
     done
     "$prefix/bin/cloudgen" --version

@@ -11,6 +11,7 @@ include(unit/image.cmake)
 include(renderer.cmake)
 include(golden.cmake OPTIONAL)
 include(viewset.cmake OPTIONAL)
+include(scene_file.cmake OPTIONAL)
 
 cloud_add_unit_test(test_grid unit/test_grid.c cloudcore)
 add_test(NAME unit.grid COMMAND test_grid)

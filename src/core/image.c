@@ -827,3 +827,68 @@ CloudStatus image_difference(const Image *test, const Image *reference, Image *d
     }
     return CLOUD_OK;
 }
+
+CloudStatus image_read_png_bytes(const char *path, int *width, int *height, unsigned char **rgba,
+                                 Diagnostic *d)
+{
+    *rgba = NULL;
+    *width = *height = 0;
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return diag_set(d, CLOUD_ERR_IO, path, 0, 0, "cannot open: %s", strerror(errno));
+    png_image png;
+    memset(&png, 0, sizeof png);
+    png.version = PNG_IMAGE_VERSION;
+    CloudStatus status = CLOUD_OK;
+    if (!png_image_begin_read_from_stdio(&png, f)) {
+        status = diag_set(d, CLOUD_ERR_IO, path, 0, 0, "not a readable PNG file: %s", png.message);
+    } else if (png.width < 1 || png.height < 1 || png.width > IMAGE_MAX_SIZE || png.height > IMAGE_MAX_SIZE) {
+        status = diag_set(d, CLOUD_ERR_LIMIT, path, 0, 0, "PNG of %lu x %lu pixels (the limit is %d per side)",
+                          (unsigned long)png.width, (unsigned long)png.height, IMAGE_MAX_SIZE);
+        png_image_free(&png);
+    } else {
+        png.format = PNG_FORMAT_RGBA;
+        size_t bytes = (size_t)png.width * (size_t)png.height * 4;
+        unsigned char *data = malloc(bytes);
+        if (!data) {
+            status = diag_set(d, CLOUD_ERR_NOMEM, path, 0, 0, "out of memory");
+            png_image_free(&png);
+        } else if (!png_image_finish_read(&png, NULL, data, 0, NULL)) {
+            status = diag_set(d, CLOUD_ERR_IO, path, 0, 0, "cannot read PNG: %s", png.message);
+            png_image_free(&png);
+            free(data);
+        } else {
+            png_image_free(&png);
+            *rgba = data;
+            *width = (int)png.width;
+            *height = (int)png.height;
+        }
+    }
+    fclose(f);
+    return status;
+}
+
+CloudStatus image_write_png_bytes(const unsigned char *rgba, int width, int height, const char *path,
+                                  Diagnostic *d)
+{
+    if (width < 1 || height < 1 || width > IMAGE_MAX_SIZE || height > IMAGE_MAX_SIZE)
+        return diag_set(d, CLOUD_ERR_VALUE, path, 0, 0, "image size %d x %d", width, height);
+    AtomicFile file;
+    CloudStatus status = open_output(&file, path, d);
+    if (status != CLOUD_OK)
+        return status;
+    png_image png;
+    memset(&png, 0, sizeof png);
+    png.version = PNG_IMAGE_VERSION;
+    png.width = (png_uint_32)width;
+    png.height = (png_uint_32)height;
+    png.format = PNG_FORMAT_RGBA;
+    if (!png_image_write_to_stdio(&png, file.stream, 0, rgba, 0, NULL)) {
+        status = diag_set(d, CLOUD_ERR_IO, path, 0, 0, "cannot write PNG: %s", png.message);
+        png_image_free(&png);
+        atomic_file_abort(&file);
+        return status;
+    }
+    png_image_free(&png);
+    return atomic_file_commit(&file, d);
+}

@@ -62,6 +62,15 @@ CloudStatus image_write_png_linear(const Image *image, const char *path, Diagnos
  * On failure *image is left empty. */
 CloudStatus image_read(const char *path, Image *image, Diagnostic *d);
 
+/* The 8-bit RGBA bytes of a PNG as stored (straight alpha, no curves): *rgba is newly
+ * allocated, width·height·4 bytes, rows top to bottom. For textures. */
+CloudStatus image_read_png_bytes(const char *path, int *width, int *height, unsigned char **rgba,
+                                 Diagnostic *d);
+
+/* Writes 8-bit RGBA bytes as they are (atomic, like every writer here). For frames. */
+CloudStatus image_write_png_bytes(const unsigned char *rgba, int width, int height, const char *path,
+                                  Diagnostic *d);
+
 /* Differences between two images of the same size, over the pixels' R, G, B and over A.
  * rmse_rgb: over all pixels and the three colour channels; rmse_alpha: over all pixels.
  * A reference pixel is covered when its alpha is > 0. relative_rmse_rgb is the RMSE over

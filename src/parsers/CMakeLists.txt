@@ -3,7 +3,8 @@ add_library(cloudparse STATIC
     lexer.c
     cloud_desc.c
     render_params.c
-    viewset_manifest.c)
+    viewset_manifest.c
+    scene_file.c)
 target_include_directories(cloudparse PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cloudparse PUBLIC cloudcore)
 cloud_target_defaults(cloudparse)

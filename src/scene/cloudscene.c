@@ -1,0 +1,428 @@
+/* cloudscene — the fly-through over a terrain with billboard clouds (SPEC §8), in a window
+ * or headless. A thin front: arguments in, library calls, exit code out (0 success, 1 input
+ * or runtime error, 2 usage error).
+ */
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+#include <time.h>
+
+#include "context.h"
+#include "image.h"
+#include "scene.h"
+#include "version.h"
+
+static void print_usage(FILE *stream)
+{
+    fputs("Usage: cloudscene [OPTION]... SCENE.scene\n"
+          "Fly over a terrain under clouds: each cloud a billboard that cross-fades the\n"
+          "pictures of its view set (cloudrender --views), its shadow on the ground.\n"
+          "Keys: Up/Down move along/against the view, Left/Right turn, Page Up/Down look\n"
+          "up/down, Home/End rotate the viewer about the terrain's centre, F1/F2 move the\n"
+          "clouds along -x/+x and F3/F4 along -z/+z, F12 writes --screenshot, Esc quits.\n"
+          "\n"
+          "Options:\n"
+          "      --headless          no window: draw with OSMesa and write PNG frames\n"
+          "  -o, --output=FILE       headless frames: FILE, or a pattern with one %d\n"
+          "                          (e.g. frame%04d.png) for several (default frame.png)\n"
+          "      --size=WxH          frame or window size (default: the scene's window)\n"
+          "      --camera=X,Z,EYE,HEADING,PITCH\n"
+          "                          the viewer: position on the terrain, eye height above\n"
+          "                          it, heading and pitch in degrees (default: the scene's)\n"
+          "      --path=FILE         headless: one frame per line 'X Z EYE HEADING PITCH'\n"
+          "      --keys=SEQUENCE     headless: key presses replayed at a fixed time step,\n"
+          "                          e.g. 'up:30,left:10,f1:5,wait:3' (key:steps); keys are\n"
+          "                          up down left right pageup pagedown home end f1-f4 wait;\n"
+          "                          one frame after each step with a %d pattern, else the last\n"
+          "      --step=SECONDS      the time step of --keys (default 1/30)\n"
+          "      --benchmark=N       headless: draw N frames, print frames per second\n"
+          "      --screenshot=FILE   window: F12 writes the window's picture to FILE\n"
+          "      --max-texture=N     tile pictures larger than N x N (default: the GL limit)\n"
+          "  -h, --help              show this help and exit\n"
+          "  -V, --version           show the version and exit\n"
+          "\n"
+          "Exit status: 0 on success, 1 on bad input or a failed write, 2 on a usage error.\n",
+          stream);
+}
+
+typedef struct KeyStep {
+    int key; /* SceneKey, or −1 for wait */
+    int steps;
+} KeyStep;
+
+static int parse_keys(const char *text, KeyStep **out, size_t *count)
+{
+    static const char *names[KEY_COUNT] = {"up",   "down", "left", "right", "pageup", "pagedown",
+                                           "home", "end",  "f1",   "f2",    "f3",     "f4"};
+    size_t capacity = 8, n = 0;
+    KeyStep *steps = malloc(capacity * sizeof *steps);
+    const char *p = text;
+    while (steps && *p) {
+        const char *end = p + strcspn(p, ",");
+        char token[32];
+        size_t len = (size_t)(end - p);
+        if (len == 0 || len >= sizeof token) {
+            free(steps);
+            return 0;
+        }
+        memcpy(token, p, len);
+        token[len] = '\0';
+        char *colon = strchr(token, ':');
+        int repeat = 1;
+        if (colon) {
+            *colon = '\0';
+            char *stop;
+            long v = strtol(colon + 1, &stop, 10);
+            if (*stop || v < 1 || v > 100000) {
+                free(steps);
+                return 0;
+            }
+            repeat = (int)v;
+        }
+        int key = -2;
+        if (strcasecmp(token, "wait") == 0)
+            key = -1;
+        for (int k = 0; k < KEY_COUNT; k++)
+            if (strcasecmp(token, names[k]) == 0)
+                key = k;
+        if (key == -2) {
+            free(steps);
+            return 0;
+        }
+        if (n == capacity) {
+            capacity *= 2;
+            KeyStep *grown = realloc(steps, capacity * sizeof *grown);
+            if (!grown) {
+                free(steps);
+                return 0;
+            }
+            steps = grown;
+        }
+        steps[n].key = key;
+        steps[n].steps = repeat;
+        n++;
+        p = *end ? end + 1 : end;
+    }
+    *out = steps;
+    *count = n;
+    return steps != NULL && n > 0;
+}
+
+/* "frame%04d.png" with index → a name; a name without % stays as it is. */
+static void frame_name(const char *pattern, int index, char *buf, size_t size)
+{
+    const char *pc = strchr(pattern, '%');
+    if (!pc) {
+        snprintf(buf, size, "%s", pattern);
+        return;
+    }
+    /* only one conversion, %d or %0Nd, is allowed (checked in main) */
+    const char *digits = pc + 1;
+    int zero = digits[0] == '0';
+    int width = atoi(digits);
+    size_t spec = strspn(digits, "0123456789") + 2; /* '%', digits, 'd' */
+    if (zero)
+        snprintf(buf, size, "%.*s%0*d%s", (int)(pc - pattern), pattern, width, index, pc + spec);
+    else
+        snprintf(buf, size, "%.*s%*d%s", (int)(pc - pattern), pattern, width, index, pc + spec);
+}
+
+static int valid_pattern(const char *pattern)
+{
+    const char *pc = strchr(pattern, '%');
+    if (!pc)
+        return 1;
+    size_t digits = strspn(pc + 1, "0123456789");
+    return pc[1 + digits] == 'd' && !strchr(pc + 2 + digits, '%') && digits <= 2;
+}
+
+static CloudStatus write_frame(const GLApi *gl, int width, int height, const char *path, Diagnostic *d)
+{
+    unsigned char *rgba = malloc((size_t)width * (size_t)height * 4);
+    if (!rgba)
+        return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
+    context_read_frame(gl, width, height, rgba);
+    CloudStatus status = image_write_png_bytes(rgba, width, height, path, d);
+    free(rgba);
+    return status;
+}
+
+static double now_seconds(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+int main(int argc, char **argv)
+{
+    static const struct option options[] = {
+        {"headless", no_argument, NULL, 'H'},       {"output", required_argument, NULL, 'o'},
+        {"size", required_argument, NULL, 's'},     {"camera", required_argument, NULL, 'c'},
+        {"path", required_argument, NULL, 'p'},     {"keys", required_argument, NULL, 'k'},
+        {"step", required_argument, NULL, 't'},     {"benchmark", required_argument, NULL, 'b'},
+        {"screenshot", required_argument, NULL, 'S'}, {"max-texture", required_argument, NULL, 'm'},
+        {"help", no_argument, NULL, 'h'},           {"version", no_argument, NULL, 'V'},
+        {NULL, 0, NULL, 0},
+    };
+    int headless = 0, width = 0, height = 0, have_camera = 0, benchmark = 0, max_texture = 0;
+    const char *output = "frame.png", *path_file = NULL, *keys_text = NULL, *screenshot = NULL;
+    double camera[5] = {0, 0, 0, 0, 0}, step = 1.0 / 30.0;
+    int c;
+    while ((c = getopt_long(argc, argv, "o:hV", options, NULL)) != -1) {
+        switch (c) {
+        case 'H': headless = 1; break;
+        case 'o': output = optarg; break;
+        case 's': {
+            char x;
+            if (sscanf(optarg, "%d%c%d", &width, &x, &height) != 3 || (x != 'x' && x != 'X') || width < 16 ||
+                height < 16 || width > 16384 || height > 16384) {
+                fprintf(stderr, "cloudscene: --size wants WIDTHxHEIGHT, each 16 to 16384, not '%s'\n", optarg);
+                return 2;
+            }
+            break;
+        }
+        case 'c': {
+            int used = 0;
+            if (sscanf(optarg, "%lf,%lf,%lf,%lf,%lf%n", &camera[0], &camera[1], &camera[2], &camera[3], &camera[4],
+                       &used) != 5 || optarg[used] != '\0' || camera[2] < 0.0 || fabs(camera[4]) > 89.0) {
+                fprintf(stderr, "cloudscene: --camera wants X,Z,EYE,HEADING,PITCH (eye >= 0, |pitch| <= 89), not '%s'\n", optarg);
+                return 2;
+            }
+            have_camera = 1;
+            break;
+        }
+        case 'p': path_file = optarg; break;
+        case 'k': keys_text = optarg; break;
+        case 't': {
+            char *end;
+            step = strtod(optarg, &end);
+            if (*end || !(step > 0.0) || step > 10.0) {
+                fprintf(stderr, "cloudscene: --step wants seconds in (0, 10], not '%s'\n", optarg);
+                return 2;
+            }
+            break;
+        }
+        case 'b': {
+            char *end;
+            long v = strtol(optarg, &end, 10);
+            if (*end || v < 1 || v > 100000) {
+                fprintf(stderr, "cloudscene: --benchmark wants a frame count from 1 to 100000, not '%s'\n", optarg);
+                return 2;
+            }
+            benchmark = (int)v;
+            break;
+        }
+        case 'S': screenshot = optarg; break;
+        case 'm': {
+            char *end;
+            long v = strtol(optarg, &end, 10);
+            if (*end || v < 16 || v > 65536) {
+                fprintf(stderr, "cloudscene: --max-texture wants 16 to 65536, not '%s'\n", optarg);
+                return 2;
+            }
+            max_texture = (int)v;
+            break;
+        }
+        case 'h': print_usage(stdout); return 0;
+        case 'V': printf("cloudscene (cloudtools) %s\n", CLOUD_VERSION); return 0;
+        default:
+            fputs("Try 'cloudscene --help' for more information.\n", stderr);
+            return 2;
+        }
+    }
+    if (optind != argc - 1) {
+        fprintf(stderr, "cloudscene: %s\nTry 'cloudscene --help' for more information.\n",
+                optind == argc ? "missing the scene file" : "more than one scene file given");
+        return 2;
+    }
+    if (!headless && (path_file || keys_text || benchmark)) {
+        fputs("cloudscene: --path, --keys and --benchmark are for --headless\n", stderr);
+        return 2;
+    }
+    if (headless && screenshot) {
+        fputs("cloudscene: --screenshot is for the window; headless frames go to -o\n", stderr);
+        return 2;
+    }
+    if ((path_file != NULL) + (keys_text != NULL) + (benchmark != 0) > 1) {
+        fputs("cloudscene: choose one of --path, --keys and --benchmark\n", stderr);
+        return 2;
+    }
+    if (!valid_pattern(output)) {
+        fprintf(stderr, "cloudscene: the output pattern may hold one %%d (or %%0Nd), not '%s'\n", output);
+        return 2;
+    }
+    KeyStep *steps = NULL;
+    size_t step_count = 0;
+    if (keys_text && !parse_keys(keys_text, &steps, &step_count)) {
+        fprintf(stderr, "cloudscene: --keys wants KEY[:STEPS],... with keys up down left right pageup "
+                        "pagedown home end f1 f2 f3 f4 wait, not '%s'\n", keys_text);
+        return 2;
+    }
+
+    Diagnostic diag;
+    diag_clear(&diag);
+    Scene scene;
+    if (scene_load(&scene, argv[optind], &diag) != CLOUD_OK) {
+        diag_write(stderr, &diag);
+        free(steps);
+        return 1;
+    }
+    if (have_camera) {
+        scene.viewer.x = camera[0];
+        scene.viewer.z = camera[1];
+        scene.viewer.eye_height = camera[2];
+        scene.viewer.heading_deg = camera[3];
+        scene.viewer.pitch_deg = camera[4];
+    }
+    if (!width) {
+        width = scene.desc.window_width;
+        height = scene.desc.window_height;
+    }
+    int exit_code = 1;
+    GLApi gl;
+    SceneContext *ctx = NULL;
+    CloudStatus status = headless ? context_open_headless(width, height, &ctx, &gl, &diag)
+                                  : context_open_window(width, height, "cloudscene", &ctx, &gl, &diag);
+    if (status == CLOUD_OK)
+        status = scene_gl_init(&scene, &gl, max_texture, &diag);
+    if (status != CLOUD_OK) {
+        diag_write(stderr, &diag);
+        goto done;
+    }
+    int none[KEY_COUNT] = {0};
+    if (headless && benchmark) {
+        scene_draw(&scene, width, height); /* warm up: textures, the shadow */
+        gl.Finish();
+        double t0 = now_seconds();
+        for (int f = 0; f < benchmark; f++) {
+            scene.viewer.heading_deg += 0.5;
+            scene_draw(&scene, width, height);
+            gl.Finish();
+        }
+        double seconds = now_seconds() - t0;
+        printf("%d frames of %d x %d in %.3f s: %.1f frames per second\n", benchmark, width, height, seconds,
+               benchmark / seconds);
+        exit_code = 0;
+    } else if (headless && path_file) {
+        FILE *f = fopen(path_file, "r");
+        if (!f) {
+            fprintf(stderr, "%s: error: cannot open: %s\n", path_file, strerror(errno));
+            goto done;
+        }
+        char line[512];
+        int number = 0, frames = 0;
+        exit_code = 0;
+        while (fgets(line, sizeof line, f)) {
+            number++;
+            char *hash = strchr(line, '#');
+            if (hash)
+                *hash = '\0';
+            double v[5];
+            int used = 0;
+            if (sscanf(line, " %n", &used), line[used] == '\0' || line[used] == '\n')
+                continue;
+            if (sscanf(line, "%lf %lf %lf %lf %lf %n", &v[0], &v[1], &v[2], &v[3], &v[4], &used) != 5 ||
+                line[used] != '\0' || v[2] < 0.0 || fabs(v[4]) > 89.0) {
+                fprintf(stderr, "%s:%d: error: expected 'X Z EYE HEADING PITCH' (eye >= 0, |pitch| <= 89)\n",
+                        path_file, number);
+                exit_code = 1;
+                break;
+            }
+            if (frames == 1 && !strchr(output, '%')) {
+                fprintf(stderr, "%s:%d: error: a path of several frames needs an output pattern with %%d\n",
+                        path_file, number);
+                exit_code = 1;
+                break;
+            }
+            scene.viewer.x = v[0];
+            scene.viewer.z = v[1];
+            scene.viewer.eye_height = v[2];
+            scene.viewer.heading_deg = v[3];
+            scene.viewer.pitch_deg = v[4];
+            scene_draw(&scene, width, height);
+            char name[4096];
+            frame_name(output, frames, name, sizeof name);
+            if (write_frame(&gl, width, height, name, &diag) != CLOUD_OK) {
+                diag_write(stderr, &diag);
+                exit_code = 1;
+                break;
+            }
+            frames++;
+        }
+        fclose(f);
+        if (exit_code == 0 && frames == 0) {
+            fprintf(stderr, "%s: error: the camera path holds no frame\n", path_file);
+            exit_code = 1;
+        }
+    } else if (headless) {
+        int frame = 0, every = keys_text && strchr(output, '%') != NULL;
+        exit_code = 0;
+        for (size_t i = 0; i < step_count && exit_code == 0; i++)
+            for (int r = 0; r < steps[i].steps && exit_code == 0; r++) {
+                int held[KEY_COUNT] = {0};
+                if (steps[i].key >= 0)
+                    held[steps[i].key] = 1;
+                scene_update(&scene, held, step);
+                if (every) {
+                    char name[4096];
+                    scene_draw(&scene, width, height);
+                    frame_name(output, frame++, name, sizeof name);
+                    if (write_frame(&gl, width, height, name, &diag) != CLOUD_OK) {
+                        diag_write(stderr, &diag);
+                        exit_code = 1;
+                    }
+                }
+            }
+        if (!every && exit_code == 0) {
+            char name[4096];
+            scene_draw(&scene, width, height);
+            frame_name(output, 0, name, sizeof name);
+            if (write_frame(&gl, width, height, name, &diag) != CLOUD_OK) {
+                diag_write(stderr, &diag);
+                exit_code = 1;
+            }
+        }
+    } else {
+        double last = context_time(ctx), shown = last;
+        int quit = 0, frames = 0;
+        exit_code = 0;
+        while (!quit) {
+            int held[KEY_COUNT], shot;
+            context_poll(ctx, held, &quit, &shot);
+            double now = context_time(ctx), dt = now - last;
+            last = now;
+            scene_update(&scene, held, dt > 0.25 ? 0.25 : dt);
+            int w, h;
+            context_size(ctx, &w, &h);
+            scene_draw(&scene, w, h);
+            if (shot && screenshot) {
+                if (write_frame(&gl, w, h, screenshot, &diag) != CLOUD_OK)
+                    diag_write(stderr, &diag);
+                else
+                    fprintf(stderr, "cloudscene: wrote %s\n", screenshot);
+            }
+            context_swap(ctx);
+            frames++;
+            if (now - shown > 0.5) {
+                char title[160];
+                snprintf(title, sizeof title, "cloudscene: x %.0f z %.0f eye %.0f heading %.0f pitch %.0f, %.1f ms a frame",
+                         scene.viewer.x, scene.viewer.z, scene.viewer.eye_height, scene.viewer.heading_deg,
+                         scene.viewer.pitch_deg, 1000.0 * (now - shown) / frames);
+                context_set_title(ctx, title);
+                shown = now;
+                frames = 0;
+            }
+        }
+    }
+    (void)none;
+done:
+    free(steps);
+    scene_free(&scene);
+    context_close(ctx);
+    return exit_code;
+}

@@ -1,0 +1,18 @@
+/* gl_api.c — filling the GL function table (see gl_api.h). */
+#include "gl_api.h"
+
+#include <string.h>
+
+CloudStatus gl_api_load(GLApi *gl, GLGetProc get_proc, Diagnostic *d)
+{
+    memset(gl, 0, sizeof *gl);
+    GLProc p;
+#define GL_API_LOAD(ret, name, args)                                                            \
+    p = get_proc("gl" #name);                                                                   \
+    if (!p)                                                                                     \
+        return diag_set(d, CLOUD_ERR_IO, NULL, 0, 0, "the OpenGL function gl%s is missing", #name); \
+    memcpy(&gl->name, &p, sizeof p);
+    GL_API_FUNCTIONS(GL_API_LOAD)
+#undef GL_API_LOAD
+    return CLOUD_OK;
+}

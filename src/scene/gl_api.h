@@ -1,0 +1,75 @@
+/* gl_api.h — the OpenGL 1.x functions the scene draws with, as a table of pointers.
+ *
+ * The drawing code links no GL library: a window context (GLFW, which loads libGL itself)
+ * and a headless one (OSMesa, opened at run time) each fill this table from their own
+ * GetProcAddress. So one binary can do both without the pitfall of libGL and libOSMesa
+ * exporting the same entry points (ECOSYSTEM.md: OSMesa frames came out black).
+ * Only <GL/gl.h>'s types and constants are used from the headers.
+ */
+#ifndef CLOUD_GL_API_H
+#define CLOUD_GL_API_H
+
+#include <GL/gl.h>
+
+#include "diag.h"
+
+#define GL_API_FUNCTIONS(X)                                                              \
+    X(void, Viewport, (GLint, GLint, GLsizei, GLsizei))                                  \
+    X(void, ClearColor, (GLclampf, GLclampf, GLclampf, GLclampf))                        \
+    X(void, Clear, (GLbitfield))                                                         \
+    X(void, Enable, (GLenum))                                                            \
+    X(void, Disable, (GLenum))                                                           \
+    X(void, MatrixMode, (GLenum))                                                        \
+    X(void, LoadIdentity, (void))                                                        \
+    X(void, LoadMatrixf, (const GLfloat *))                                              \
+    X(void, PushMatrix, (void))                                                          \
+    X(void, PopMatrix, (void))                                                           \
+    X(void, Translatef, (GLfloat, GLfloat, GLfloat))                                     \
+    X(void, Begin, (GLenum))                                                             \
+    X(void, End, (void))                                                                 \
+    X(void, Vertex3f, (GLfloat, GLfloat, GLfloat))                                       \
+    X(void, TexCoord2f, (GLfloat, GLfloat))                                              \
+    X(void, Color4f, (GLfloat, GLfloat, GLfloat, GLfloat))                               \
+    X(void, Lightfv, (GLenum, GLenum, const GLfloat *))                                  \
+    X(void, LightModelfv, (GLenum, const GLfloat *))                                     \
+    X(void, Materialfv, (GLenum, GLenum, const GLfloat *))                               \
+    X(void, ShadeModel, (GLenum))                                                        \
+    X(void, GenTextures, (GLsizei, GLuint *))                                            \
+    X(void, DeleteTextures, (GLsizei, const GLuint *))                                   \
+    X(void, BindTexture, (GLenum, GLuint))                                               \
+    X(void, TexImage2D, (GLenum, GLint, GLint, GLsizei, GLsizei, GLint, GLenum, GLenum, const GLvoid *)) \
+    X(void, TexSubImage2D, (GLenum, GLint, GLint, GLint, GLsizei, GLsizei, GLenum, GLenum, const GLvoid *)) \
+    X(void, TexParameteri, (GLenum, GLenum, GLint))                                      \
+    X(void, TexParameterfv, (GLenum, GLenum, const GLfloat *))                           \
+    X(void, TexEnvi, (GLenum, GLenum, GLint))                                            \
+    X(void, TexEnvfv, (GLenum, GLenum, const GLfloat *))                                 \
+    X(void, TexGeni, (GLenum, GLenum, GLint))                                            \
+    X(void, TexGenfv, (GLenum, GLenum, const GLfloat *))                                 \
+    X(void, BlendFunc, (GLenum, GLenum))                                                 \
+    X(void, DepthMask, (GLboolean))                                                      \
+    X(void, GetIntegerv, (GLenum, GLint *))                                              \
+    X(void, ReadPixels, (GLint, GLint, GLsizei, GLsizei, GLenum, GLenum, GLvoid *))      \
+    X(void, PixelStorei, (GLenum, GLint))                                                \
+    X(void, Finish, (void))                                                              \
+    X(void, EnableClientState, (GLenum))                                                 \
+    X(void, DisableClientState, (GLenum))                                                \
+    X(void, VertexPointer, (GLint, GLenum, GLsizei, const GLvoid *))                     \
+    X(void, NormalPointer, (GLenum, GLsizei, const GLvoid *))                            \
+    X(void, DrawElements, (GLenum, GLsizei, GLenum, const GLvoid *))                     \
+    X(GLenum, GetError, (void))                                                          \
+    X(void, ActiveTexture, (GLenum))                                                     \
+    X(void, MultiTexCoord2f, (GLenum, GLfloat, GLfloat))
+
+typedef struct GLApi {
+#define GL_API_MEMBER(ret, name, args) ret(APIENTRY *name) args;
+    GL_API_FUNCTIONS(GL_API_MEMBER)
+#undef GL_API_MEMBER
+} GLApi;
+
+typedef void (*GLProc)(void);
+typedef GLProc (*GLGetProc)(const char *name);
+
+/* Fills the table through get_proc ("glViewport", ...); fails naming the first missing one. */
+CloudStatus gl_api_load(GLApi *gl, GLGetProc get_proc, Diagnostic *d);
+
+#endif

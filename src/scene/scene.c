@@ -1,0 +1,649 @@
+/* scene.c — loading, moving and drawing the fly-through (see scene.h). */
+#include "scene.h"
+
+#include <cglm/cglm.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "image.h"
+
+#ifndef GL_CLAMP_TO_EDGE
+#define GL_CLAMP_TO_EDGE 0x812F
+#endif
+
+#define PI 3.14159265358979323846
+enum { SHADOW_TEXTURE_MAX = 1024, SKY_TEXTURE_ROWS = 64 };
+/* The part of the ground's light that comes from the sky, which a cloud's shadow leaves. */
+#define SKY_SHARE 0.4f
+
+/* A picture of a view set, in tiles no larger than the texture limit. */
+typedef struct Picture {
+    int width, height;
+    unsigned char *pixels;  /* premultiplied RGBA until uploaded; then freed */
+    int tiles_x, tiles_y, tile_size;
+    unsigned *textures;     /* tiles_x · tiles_y, x fastest */
+} Picture;
+
+struct SceneCloudState {
+    ViewSetManifest m;
+    Picture *views;
+    Picture below, above;
+    float *shadow;          /* transmittance, shadow_width × shadow_height, row 0 at z1 */
+    int shadow_width, shadow_height;
+};
+
+/* ---- loading ------------------------------------------------------------------------ */
+
+static CloudStatus load_picture(const char *path, Picture *p, Diagnostic *d)
+{
+    memset(p, 0, sizeof *p);
+    CloudStatus status = image_read_png_bytes(path, &p->width, &p->height, &p->pixels, d);
+    if (status != CLOUD_OK)
+        return status;
+    size_t n = (size_t)p->width * (size_t)p->height;
+    for (size_t i = 0; i < n; i++) {
+        unsigned char *px = p->pixels + 4 * i;
+        unsigned a = px[3];
+        for (int c = 0; c < 3; c++)
+            px[c] = (unsigned char)((px[c] * a + 127u) / 255u);
+    }
+    return CLOUD_OK;
+}
+
+static CloudStatus load_shadow(const char *path, SceneCloudState *c, Diagnostic *d)
+{
+    unsigned char *bytes;
+    CloudStatus status = image_read_png_bytes(path, &c->shadow_width, &c->shadow_height, &bytes, d);
+    if (status != CLOUD_OK)
+        return status;
+    size_t n = (size_t)c->shadow_width * (size_t)c->shadow_height;
+    c->shadow = malloc(n * sizeof *c->shadow);
+    if (!c->shadow) {
+        free(bytes);
+        return diag_set(d, CLOUD_ERR_NOMEM, path, 0, 0, "out of memory");
+    }
+    for (size_t i = 0; i < n; i++)
+        c->shadow[i] = (float)bytes[4 * i] / 255.0f; /* R = T, linear */
+    free(bytes);
+    return CLOUD_OK;
+}
+
+static void free_picture(Scene *s, Picture *p)
+{
+    if (p->textures && s->gl)
+        s->gl->DeleteTextures(p->tiles_x * p->tiles_y, p->textures);
+    free(p->textures);
+    free(p->pixels);
+    memset(p, 0, sizeof *p);
+}
+
+static CloudStatus load_cloud(const SceneCloud *sc, SceneCloudState *c, Diagnostic *d)
+{
+    CloudStatus status = viewset_manifest_load(sc->manifest_path, &c->m, d);
+    if (status != CLOUD_OK)
+        return status;
+    c->views = calloc(c->m.view_count, sizeof *c->views);
+    if (!c->views)
+        return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
+    for (size_t i = 0; i < c->m.view_count && status == CLOUD_OK; i++)
+        status = load_picture(c->m.views[i].path, &c->views[i], d);
+    if (status == CLOUD_OK)
+        status = load_picture(c->m.below.path, &c->below, d);
+    if (status == CLOUD_OK && c->m.has_above)
+        status = load_picture(c->m.above.path, &c->above, d);
+    if (status == CLOUD_OK)
+        status = load_shadow(c->m.shadow_path, c, d);
+    if (status != CLOUD_OK)
+        return status;
+    /* The combiners blend pictures texel for texel: they must share their size. */
+    for (size_t i = 0; i < c->m.view_count; i++)
+        if (c->views[i].width != c->below.width || c->views[i].height != c->below.height ||
+            (c->m.has_above && (c->above.width != c->below.width || c->above.height != c->below.height)))
+            return diag_set(d, CLOUD_ERR_VALUE, sc->manifest_path, 0, 0,
+                            "the pictures of a view set must all have one size (%s is %d x %d, %s is %d x %d)",
+                            c->m.views[i].file, c->views[i].width, c->views[i].height, c->m.below.file,
+                            c->below.width, c->below.height);
+    return CLOUD_OK;
+}
+
+static void free_cloud(Scene *s, SceneCloudState *c)
+{
+    for (size_t i = 0; c->views && i < c->m.view_count; i++)
+        free_picture(s, &c->views[i]);
+    free(c->views);
+    free_picture(s, &c->below);
+    free_picture(s, &c->above);
+    free(c->shadow);
+    viewset_manifest_free(&c->m);
+}
+
+CloudStatus scene_load(Scene *s, const char *path, Diagnostic *d)
+{
+    memset(s, 0, sizeof *s);
+    CloudStatus status = scene_desc_load(path, &s->desc, d);
+    if (status != CLOUD_OK)
+        return status;
+    status = terrain_build(&s->terrain, s->desc.terrain_size, s->desc.terrain_spacing,
+                           s->desc.height_scale, s->desc.terrain_seed, d);
+    if (status != CLOUD_OK) {
+        scene_free(s);
+        return status;
+    }
+    s->clouds = calloc(s->desc.cloud_count ? s->desc.cloud_count : 1, sizeof *s->clouds);
+    if (!s->clouds) {
+        scene_free(s);
+        return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
+    }
+    for (size_t i = 0; i < s->desc.cloud_count; i++) {
+        s->cloud_count = i + 1;
+        status = load_cloud(&s->desc.clouds[i], &s->clouds[i], d);
+        if (status != CLOUD_OK) {
+            scene_free(s);
+            return status;
+        }
+    }
+    s->viewer.x = s->desc.observer[0];
+    s->viewer.z = s->desc.observer[2];
+    s->viewer.eye_height = s->desc.observer[1];
+    s->viewer.heading_deg = s->desc.heading_deg;
+    s->viewer.pitch_deg = s->desc.pitch_deg;
+    s->shadow_dirty = 1;
+    return CLOUD_OK;
+}
+
+void scene_free(Scene *s)
+{
+    if (!s)
+        return;
+    for (size_t i = 0; i < s->cloud_count; i++)
+        free_cloud(s, &s->clouds[i]);
+    free(s->clouds);
+    if (s->gl) {
+        s->gl->DeleteTextures(1, &s->sky_texture);
+        s->gl->DeleteTextures(1, &s->shadow_texture);
+    }
+    free(s->shadow);
+    free(s->terrain_index);
+    terrain_free(&s->terrain);
+    scene_desc_free(&s->desc);
+    memset(s, 0, sizeof *s);
+}
+
+/* ---- geometry ----------------------------------------------------------------------- */
+
+void scene_eye(const Scene *s, float eye[3])
+{
+    eye[0] = (float)s->viewer.x;
+    eye[2] = (float)s->viewer.z;
+    eye[1] = terrain_height_at(&s->terrain, eye[0], eye[2]) + (float)s->viewer.eye_height;
+}
+
+void scene_cloud_position(const Scene *s, size_t cloud, double out[3])
+{
+    const double *p = s->desc.clouds[cloud].position;
+    out[0] = p[0] + s->cloud_offset[0];
+    out[1] = p[1];
+    out[2] = p[2] + s->cloud_offset[1];
+}
+
+static double wrap360(double a)
+{
+    a = fmod(a, 360.0);
+    return a < 0.0 ? a + 360.0 : a;
+}
+
+void scene_cloud_weights(const Scene *s, size_t cloud, int *k0, int *k1, double *w0, double *w1,
+                         double *vertical, int *vertical_is_below)
+{
+    const SceneCloudState *c = &s->clouds[cloud];
+    double p[3];
+    scene_cloud_position(s, cloud, p);
+    float eye[3];
+    scene_eye(s, eye);
+    double dx = eye[0] - p[0], dy = eye[1] - p[1], dz = eye[2] - p[2];
+    double horizontal = sqrt(dx * dx + dz * dz);
+    double azimuth = wrap360(atan2(dx, dz) * 180.0 / PI);
+    double elevation = atan2(dy, horizontal) * 180.0 / PI;
+    /* the two views whose azimuths bracket the viewer's (views go round in azimuth order) */
+    size_t n = c->m.view_count;
+    *k0 = *k1 = 0;
+    double f = 0.0;
+    for (size_t k = 0; k < n && n > 1; k++) {
+        double a = c->m.views[k].azimuth_deg, b = c->m.views[(k + 1) % n].azimuth_deg;
+        double arc = wrap360(b - a), into = wrap360(azimuth - a);
+        if (arc > 0.0 && into < arc) {
+            *k0 = (int)k;
+            *k1 = (int)((k + 1) % n);
+            f = into / arc;
+            break;
+        }
+    }
+    double e = c->m.views[0].elevation_deg, v = 0.0;
+    *vertical_is_below = 1;
+    if (elevation < e) {
+        v = (e - elevation) / (e + 90.0);
+    } else if (c->m.has_above) {
+        v = (elevation - e) / (90.0 - e);
+        *vertical_is_below = 0;
+    }
+    v = v < 0.0 ? 0.0 : (v > 1.0 ? 1.0 : v);
+    *vertical = v;
+    *w0 = (1.0 - f) * (1.0 - v);
+    *w1 = f * (1.0 - v);
+}
+
+static void combine_shadows(Scene *s)
+{
+    int size = s->shadow_size;
+    float extent = terrain_extent(&s->terrain);
+    for (size_t i = 0; i < (size_t)size * (size_t)size; i++)
+        s->shadow[i] = 1.0f;
+    for (size_t ci = 0; ci < s->cloud_count; ci++) {
+        const SceneCloudState *c = &s->clouds[ci];
+        const ViewSetManifest *m = &c->m;
+        double p[3];
+        scene_cloud_position(s, ci, p);
+        double shift[3] = {p[0] - m->position[0], p[1] - m->position[1], p[2] - m->position[2]};
+        double l[3] = {m->light_vector[0], m->light_vector[1], m->light_vector[2]};
+        double plane = m->ground + shift[1];
+        double sx = (m->shadow_x[1] - m->shadow_x[0]) / c->shadow_width;
+        double sz = (m->shadow_z[1] - m->shadow_z[0]) / c->shadow_height;
+#pragma omp parallel for schedule(static)
+        for (int r = 0; r < size; r++)
+            for (int col = 0; col < size; col++) {
+                double qx = (col + 0.5) / size * extent, qz = (r + 0.5) / size * extent;
+                double qy = terrain_height_at(&s->terrain, (float)qx, (float)qz);
+                /* along the light from the ground point to the cloud's shadow plane */
+                double t = (plane - qy) / l[1];
+                double gx = qx + t * l[0] - shift[0], gz = qz + t * l[2] - shift[2];
+                double u = (gx - m->shadow_x[0]) / sx - 0.5, v = (m->shadow_z[1] - gz) / sz - 0.5;
+                if (u < -0.5 || v < -0.5 || u > c->shadow_width - 0.5 || v > c->shadow_height - 0.5)
+                    continue;
+                int iu = (int)floor(u), iv = (int)floor(v);
+                double fu = u - iu, fv = v - iv, sample = 0.0;
+                for (int b = 0; b < 2; b++)
+                    for (int a = 0; a < 2; a++) {
+                        int x = iu + a, y = iv + b;
+                        x = x < 0 ? 0 : (x >= c->shadow_width ? c->shadow_width - 1 : x);
+                        y = y < 0 ? 0 : (y >= c->shadow_height ? c->shadow_height - 1 : y);
+                        sample += (a ? fu : 1.0 - fu) * (b ? fv : 1.0 - fv) *
+                                  c->shadow[(size_t)y * (size_t)c->shadow_width + (size_t)x];
+                    }
+                float *dst = &s->shadow[(size_t)r * (size_t)size + (size_t)col];
+                *dst -= (float)(1.0 - sample);
+            }
+    }
+    /* The shadow takes the sun away, not the sky: the ground keeps SKY_SHARE of its light. */
+    for (size_t i = 0; i < (size_t)size * (size_t)size; i++) {
+        float t = s->shadow[i] < 0.0f ? 0.0f : s->shadow[i];
+        s->shadow[i] = SKY_SHARE + (1.0f - SKY_SHARE) * t;
+    }
+}
+
+/* ---- GL objects --------------------------------------------------------------------- */
+
+static void upload_picture(const GLApi *gl, Picture *p, int limit)
+{
+    p->tile_size = limit;
+    p->tiles_x = (p->width + limit - 1) / limit;
+    p->tiles_y = (p->height + limit - 1) / limit;
+    p->textures = calloc((size_t)(p->tiles_x * p->tiles_y), sizeof *p->textures);
+    if (!p->textures)
+        return;
+    gl->GenTextures(p->tiles_x * p->tiles_y, p->textures);
+    gl->PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    gl->PixelStorei(GL_UNPACK_ROW_LENGTH, p->width);
+    for (int ty = 0; ty < p->tiles_y; ty++)
+        for (int tx = 0; tx < p->tiles_x; tx++) {
+            int x0 = tx * limit, y0 = ty * limit;
+            int w = p->width - x0 < limit ? p->width - x0 : limit;
+            int h = p->height - y0 < limit ? p->height - y0 : limit;
+            gl->BindTexture(GL_TEXTURE_2D, p->textures[ty * p->tiles_x + tx]);
+            gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+            gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+            gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+            gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+            gl->TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+                           p->pixels + 4 * ((size_t)y0 * (size_t)p->width + (size_t)x0));
+        }
+    gl->PixelStorei(GL_UNPACK_ROW_LENGTH, 0);
+    free(p->pixels);
+    p->pixels = NULL;
+}
+
+CloudStatus scene_gl_init(Scene *s, const GLApi *gl, int max_texture, Diagnostic *d)
+{
+    s->gl = gl;
+    GLint limit = 0;
+    gl->GetIntegerv(GL_MAX_TEXTURE_SIZE, &limit);
+    if (limit < 64)
+        limit = 64;
+    if (max_texture > 0 && max_texture < limit)
+        limit = max_texture;
+    s->max_texture = limit;
+    for (size_t i = 0; i < s->cloud_count; i++) {
+        SceneCloudState *c = &s->clouds[i];
+        for (size_t k = 0; k < c->m.view_count; k++)
+            upload_picture(gl, &c->views[k], limit);
+        upload_picture(gl, &c->below, limit);
+        if (c->m.has_above)
+            upload_picture(gl, &c->above, limit);
+    }
+    /* the sky: horizon colour at the bottom row, zenith at the top */
+    unsigned char sky[SKY_TEXTURE_ROWS * 4];
+    for (int r = 0; r < SKY_TEXTURE_ROWS; r++) {
+        double t = (double)r / (SKY_TEXTURE_ROWS - 1);
+        for (int c = 0; c < 3; c++)
+            sky[4 * r + c] = (unsigned char)lround(255.0 * ((1.0 - t) * s->desc.sky_horizon[c] + t * s->desc.sky_zenith[c]));
+        sky[4 * r + 3] = 255;
+    }
+    gl->GenTextures(1, &s->sky_texture);
+    gl->BindTexture(GL_TEXTURE_2D, s->sky_texture);
+    gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    gl->TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, 1, SKY_TEXTURE_ROWS, 0, GL_RGBA, GL_UNSIGNED_BYTE, sky);
+    /* the ground's shadow texture */
+    s->shadow_size = limit < SHADOW_TEXTURE_MAX ? limit : SHADOW_TEXTURE_MAX;
+    s->shadow = malloc((size_t)s->shadow_size * (size_t)s->shadow_size * sizeof *s->shadow);
+    gl->GenTextures(1, &s->shadow_texture);
+    /* the terrain's triangles */
+    int n = s->terrain.size;
+    s->terrain_index_count = (size_t)(n - 1) * (size_t)(n - 1) * 6;
+    s->terrain_index = malloc(s->terrain_index_count * sizeof *s->terrain_index);
+    if (!s->shadow || !s->terrain_index)
+        return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
+    size_t k = 0;
+    for (int j = 0; j + 1 < n; j++)
+        for (int i = 0; i + 1 < n; i++) {
+            unsigned a = (unsigned)(j * n + i), b = a + 1, c = a + (unsigned)n, e = c + 1;
+            unsigned tri[6] = {a, b, c, e, c, b};
+            memcpy(s->terrain_index + k, tri, sizeof tri);
+            k += 6;
+        }
+    s->shadow_dirty = 1;
+    return gl->GetError() == GL_NO_ERROR ? CLOUD_OK
+                                         : diag_set(d, CLOUD_ERR_IO, NULL, 0, 0, "OpenGL refused the scene's textures");
+}
+
+/* ---- motion ------------------------------------------------------------------------- */
+
+void scene_update(Scene *s, const int held[KEY_COUNT], double dt)
+{
+    Viewer *v = &s->viewer;
+    double h = v->heading_deg * PI / 180.0, extent = terrain_extent(&s->terrain);
+    double move = ((held[KEY_FORWARD] ? 1 : 0) - (held[KEY_BACKWARD] ? 1 : 0)) * SCENE_MOVE_PER_S * dt;
+    v->x += sin(h) * move;
+    v->z += cos(h) * move;
+    v->heading_deg += ((held[KEY_TURN_LEFT] ? 1 : 0) - (held[KEY_TURN_RIGHT] ? 1 : 0)) * SCENE_TURN_DEG_PER_S * dt;
+    v->pitch_deg += ((held[KEY_LOOK_UP] ? 1 : 0) - (held[KEY_LOOK_DOWN] ? 1 : 0)) * SCENE_PITCH_DEG_PER_S * dt;
+    v->pitch_deg = v->pitch_deg > 89.0 ? 89.0 : (v->pitch_deg < -89.0 ? -89.0 : v->pitch_deg);
+    double orbit = ((held[KEY_ORBIT_LEFT] ? 1 : 0) - (held[KEY_ORBIT_RIGHT] ? 1 : 0)) * SCENE_ORBIT_DEG_PER_S * dt;
+    if (orbit != 0.0) {
+        /* about the terrain's centre, the view turning with the position */
+        double cx = 0.5 * extent, cz = 0.5 * extent, a = orbit * PI / 180.0;
+        double ox = v->x - cx, oz = v->z - cz;
+        v->x = cx + cos(a) * ox + sin(a) * oz;
+        v->z = cz - sin(a) * ox + cos(a) * oz;
+        v->heading_deg += orbit;
+    }
+    v->heading_deg = wrap360(v->heading_deg);
+    v->x = v->x < 0.0 ? 0.0 : (v->x > extent ? extent : v->x);
+    v->z = v->z < 0.0 ? 0.0 : (v->z > extent ? extent : v->z);
+    double cloud = SCENE_CLOUD_MOVE_PER_S * dt;
+    double dx = ((held[KEY_CLOUDS_EAST] ? 1 : 0) - (held[KEY_CLOUDS_WEST] ? 1 : 0)) * cloud;
+    double dz = ((held[KEY_CLOUDS_NORTH] ? 1 : 0) - (held[KEY_CLOUDS_SOUTH] ? 1 : 0)) * cloud;
+    if (dx != 0.0 || dz != 0.0) {
+        s->cloud_offset[0] += dx;
+        s->cloud_offset[1] += dz;
+        s->shadow_dirty = 1;
+    }
+}
+
+/* ---- drawing ------------------------------------------------------------------------ */
+
+static void setup_unit(const GLApi *gl, int unit, unsigned texture, float weight)
+{
+    gl->ActiveTexture(GL_TEXTURE0 + (GLenum)unit);
+    gl->Enable(GL_TEXTURE_2D);
+    gl->BindTexture(GL_TEXTURE_2D, texture);
+    if (unit == 0) {
+        gl->TexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_REPLACE);
+        return;
+    }
+    /* previous·(1 − w) + this·w, for colour and alpha alike */
+    float constant[4] = {0.0f, 0.0f, 0.0f, weight};
+    gl->TexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_COMBINE);
+    gl->TexEnvi(GL_TEXTURE_ENV, GL_COMBINE_RGB, GL_INTERPOLATE);
+    gl->TexEnvi(GL_TEXTURE_ENV, GL_COMBINE_ALPHA, GL_INTERPOLATE);
+    gl->TexEnvi(GL_TEXTURE_ENV, GL_SOURCE0_RGB, GL_TEXTURE);
+    gl->TexEnvi(GL_TEXTURE_ENV, GL_SOURCE1_RGB, GL_PREVIOUS);
+    gl->TexEnvi(GL_TEXTURE_ENV, GL_SOURCE2_RGB, GL_CONSTANT);
+    gl->TexEnvi(GL_TEXTURE_ENV, GL_OPERAND0_RGB, GL_SRC_COLOR);
+    gl->TexEnvi(GL_TEXTURE_ENV, GL_OPERAND1_RGB, GL_SRC_COLOR);
+    gl->TexEnvi(GL_TEXTURE_ENV, GL_OPERAND2_RGB, GL_SRC_ALPHA);
+    gl->TexEnvi(GL_TEXTURE_ENV, GL_SOURCE0_ALPHA, GL_TEXTURE);
+    gl->TexEnvi(GL_TEXTURE_ENV, GL_SOURCE1_ALPHA, GL_PREVIOUS);
+    gl->TexEnvi(GL_TEXTURE_ENV, GL_SOURCE2_ALPHA, GL_CONSTANT);
+    gl->TexEnvi(GL_TEXTURE_ENV, GL_OPERAND0_ALPHA, GL_SRC_ALPHA);
+    gl->TexEnvi(GL_TEXTURE_ENV, GL_OPERAND1_ALPHA, GL_SRC_ALPHA);
+    gl->TexEnvi(GL_TEXTURE_ENV, GL_OPERAND2_ALPHA, GL_SRC_ALPHA);
+    gl->TexEnvfv(GL_TEXTURE_ENV, GL_TEXTURE_ENV_COLOR, constant);
+}
+
+static void disable_units(const GLApi *gl, int count)
+{
+    for (int u = count - 1; u >= 0; u--) {
+        gl->ActiveTexture(GL_TEXTURE0 + (GLenum)u);
+        gl->TexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
+        gl->Disable(GL_TEXTURE_2D);
+    }
+}
+
+typedef struct CloudOrder {
+    size_t index;
+    double distance;
+} CloudOrder;
+
+static int farther_first(const void *a, const void *b)
+{
+    double da = ((const CloudOrder *)a)->distance, db = ((const CloudOrder *)b)->distance;
+    return da < db ? 1 : (da > db ? -1 : 0);
+}
+
+static void draw_cloud(Scene *s, size_t ci, const float eye[3])
+{
+    const GLApi *gl = s->gl;
+    SceneCloudState *c = &s->clouds[ci];
+    int k0, k1, below;
+    double w0, w1, vertical;
+    scene_cloud_weights(s, ci, &k0, &k1, &w0, &w1, &vertical, &below);
+    Picture *p0 = &c->views[k0], *p1 = &c->views[k1], *pv = below || !c->m.has_above ? &c->below : &c->above;
+    const ViewPicture *side = &c->m.views[k0], *vert = below || !c->m.has_above ? &c->m.below : &c->m.above;
+    double width = (1.0 - vertical) * side->width + vertical * vert->width;
+    double height = (1.0 - vertical) * side->height + vertical * vert->height;
+    double pos[3];
+    scene_cloud_position(s, ci, pos);
+    vec3 centre = {(float)pos[0], (float)pos[1], (float)pos[2]};
+    vec3 e = {eye[0], eye[1], eye[2]}, dir, up = {0.0f, 1.0f, 0.0f}, right, image_up;
+    glm_vec3_sub(centre, e, dir);
+    glm_vec3_normalize(dir);
+    glm_vec3_cross(dir, up, right);
+    if (glm_vec3_norm(right) < 1e-4f) { /* straight below or above: SPEC §5's vertical rule */
+        up[0] = 0.0f;
+        up[1] = 0.0f;
+        up[2] = dir[1] > 0.0f ? 1.0f : -1.0f;
+        glm_vec3_cross(dir, up, right);
+    }
+    glm_vec3_normalize(right);
+    glm_vec3_cross(right, dir, image_up);
+    float side_weight = (float)(w0 + w1 > 0.0 ? w1 / (w0 + w1) : 0.0);
+    int tiles_x = p0->tiles_x, tiles_y = p0->tiles_y;
+    for (int ty = 0; ty < tiles_y; ty++)
+        for (int tx = 0; tx < tiles_x; tx++) {
+            int t = ty * tiles_x + tx;
+            setup_unit(gl, 0, p0->textures[t], 1.0f);
+            setup_unit(gl, 1, p1->textures[t], side_weight);
+            setup_unit(gl, 2, pv->textures[t], (float)vertical);
+            /* the tile's corners, as fractions of the picture */
+            float u0 = (float)(tx * p0->tile_size) / (float)p0->width;
+            float u1 = (float)((tx + 1) * p0->tile_size < p0->width ? (tx + 1) * p0->tile_size : p0->width) / (float)p0->width;
+            float v0 = (float)(ty * p0->tile_size) / (float)p0->height;
+            float v1 = (float)((ty + 1) * p0->tile_size < p0->height ? (ty + 1) * p0->tile_size : p0->height) / (float)p0->height;
+            float us[4] = {u0, u1, u1, u0}, vs[4] = {v0, v0, v1, v1};
+            float cs[4] = {0.0f, 1.0f, 1.0f, 0.0f}, ct[4] = {0.0f, 0.0f, 1.0f, 1.0f};
+            gl->Begin(GL_QUADS);
+            for (int k = 0; k < 4; k++) {
+                for (int unit = 0; unit < 3; unit++)
+                    gl->MultiTexCoord2f(GL_TEXTURE0 + (GLenum)unit, cs[k], ct[k]);
+                float a = (float)((us[k] - 0.5) * width), b = (float)((0.5 - vs[k]) * height);
+                gl->Vertex3f(centre[0] + a * right[0] + b * image_up[0], centre[1] + a * right[1] + b * image_up[1],
+                             centre[2] + a * right[2] + b * image_up[2]);
+            }
+            gl->End();
+        }
+    disable_units(gl, 3);
+}
+
+static void draw_sky(Scene *s, const float eye[3], float size)
+{
+    const GLApi *gl = s->gl;
+    gl->ActiveTexture(GL_TEXTURE0);
+    gl->Enable(GL_TEXTURE_2D);
+    gl->BindTexture(GL_TEXTURE_2D, s->sky_texture);
+    gl->TexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_REPLACE);
+    float x0 = eye[0] - size, x1 = eye[0] + size, y0 = eye[1] - size, y1 = eye[1] + size;
+    float z0 = eye[2] - size, z1 = eye[2] + size;
+    /* the side walls run from the horizon colour at eye height up to the zenith's */
+    float walls[4][4] = {{x0, z0, x1, z0}, {x1, z0, x1, z1}, {x1, z1, x0, z1}, {x0, z1, x0, z0}};
+    gl->Begin(GL_QUADS);
+    for (int w = 0; w < 4; w++) {
+        gl->TexCoord2f(0.5f, 0.0f);
+        gl->Vertex3f(walls[w][0], y0, walls[w][1]);
+        gl->TexCoord2f(0.5f, 0.0f);
+        gl->Vertex3f(walls[w][2], y0, walls[w][3]);
+        gl->TexCoord2f(0.5f, 0.0f);
+        gl->Vertex3f(walls[w][2], eye[1], walls[w][3]);
+        gl->TexCoord2f(0.5f, 0.0f);
+        gl->Vertex3f(walls[w][0], eye[1], walls[w][1]);
+        gl->TexCoord2f(0.5f, 0.0f);
+        gl->Vertex3f(walls[w][0], eye[1], walls[w][1]);
+        gl->TexCoord2f(0.5f, 0.0f);
+        gl->Vertex3f(walls[w][2], eye[1], walls[w][3]);
+        gl->TexCoord2f(0.5f, 1.0f);
+        gl->Vertex3f(walls[w][2], y1, walls[w][3]);
+        gl->TexCoord2f(0.5f, 1.0f);
+        gl->Vertex3f(walls[w][0], y1, walls[w][1]);
+    }
+    for (int k = 0; k < 4; k++) {
+        static const int corner[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+        gl->TexCoord2f(0.5f, 1.0f);
+        gl->Vertex3f(corner[k][0] ? x1 : x0, y1, corner[k][1] ? z1 : z0);
+    }
+    gl->End();
+    gl->Disable(GL_TEXTURE_2D);
+}
+
+static void draw_terrain(Scene *s, const float sun[3])
+{
+    const GLApi *gl = s->gl;
+    float extent = terrain_extent(&s->terrain);
+    if (s->shadow_dirty) {
+        combine_shadows(s);
+        gl->BindTexture(GL_TEXTURE_2D, s->shadow_texture);
+        gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+        gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+        gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+        gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+        gl->TexImage2D(GL_TEXTURE_2D, 0, GL_LUMINANCE, s->shadow_size, s->shadow_size, 0, GL_LUMINANCE, GL_FLOAT, s->shadow);
+        s->shadow_dirty = 0;
+    }
+    float light_position[4] = {-sun[0], -sun[1], -sun[2], 0.0f};
+    float diffuse[4] = {0.85f, 0.85f, 0.8f, 1.0f}, ambient[4] = {0.35f, 0.37f, 0.42f, 1.0f};
+    float ground[4] = {0.42f, 0.55f, 0.3f, 1.0f}, none[4] = {0.0f, 0.0f, 0.0f, 1.0f};
+    gl->Enable(GL_LIGHTING);
+    gl->Enable(GL_LIGHT0);
+    gl->Lightfv(GL_LIGHT0, GL_POSITION, light_position);
+    gl->Lightfv(GL_LIGHT0, GL_DIFFUSE, diffuse);
+    gl->Lightfv(GL_LIGHT0, GL_AMBIENT, none);
+    gl->LightModelfv(GL_LIGHT_MODEL_AMBIENT, ambient);
+    gl->Materialfv(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE, ground);
+    gl->ShadeModel(GL_SMOOTH);
+    /* the shadow texture over x and z of the whole terrain */
+    gl->ActiveTexture(GL_TEXTURE0);
+    gl->Enable(GL_TEXTURE_2D);
+    gl->BindTexture(GL_TEXTURE_2D, s->shadow_texture);
+    gl->TexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
+    float plane_s[4] = {1.0f / extent, 0.0f, 0.0f, 0.0f}, plane_t[4] = {0.0f, 0.0f, 1.0f / extent, 0.0f};
+    gl->TexGeni(GL_S, GL_TEXTURE_GEN_MODE, GL_OBJECT_LINEAR);
+    gl->TexGeni(GL_T, GL_TEXTURE_GEN_MODE, GL_OBJECT_LINEAR);
+    gl->TexGenfv(GL_S, GL_OBJECT_PLANE, plane_s);
+    gl->TexGenfv(GL_T, GL_OBJECT_PLANE, plane_t);
+    gl->Enable(GL_TEXTURE_GEN_S);
+    gl->Enable(GL_TEXTURE_GEN_T);
+    gl->EnableClientState(GL_VERTEX_ARRAY);
+    gl->EnableClientState(GL_NORMAL_ARRAY);
+    gl->VertexPointer(3, GL_FLOAT, 0, s->terrain.position);
+    gl->NormalPointer(GL_FLOAT, 0, s->terrain.normal);
+    gl->DrawElements(GL_TRIANGLES, (GLsizei)s->terrain_index_count, GL_UNSIGNED_INT, s->terrain_index);
+    gl->DisableClientState(GL_NORMAL_ARRAY);
+    gl->DisableClientState(GL_VERTEX_ARRAY);
+    gl->Disable(GL_TEXTURE_GEN_S);
+    gl->Disable(GL_TEXTURE_GEN_T);
+    gl->Disable(GL_TEXTURE_2D);
+    gl->Disable(GL_LIGHTING);
+}
+
+void scene_draw(Scene *s, int width, int height)
+{
+    const GLApi *gl = s->gl;
+    float eye[3];
+    scene_eye(s, eye);
+    float extent = terrain_extent(&s->terrain);
+    float far = 4.0f * extent + 4000.0f;
+    mat4 projection, view;
+    glm_perspective(glm_rad(60.0f), (float)width / (float)height, 1.0f, far, projection);
+    double h = s->viewer.heading_deg * PI / 180.0, p = s->viewer.pitch_deg * PI / 180.0;
+    vec3 e = {eye[0], eye[1], eye[2]};
+    vec3 target = {eye[0] + (float)(sin(h) * cos(p)), eye[1] + (float)sin(p), eye[2] + (float)(cos(h) * cos(p))};
+    vec3 up = {0.0f, 1.0f, 0.0f};
+    glm_lookat(e, target, up, view);
+
+    gl->Viewport(0, 0, width, height);
+    gl->ClearColor((float)s->desc.sky_horizon[0], (float)s->desc.sky_horizon[1], (float)s->desc.sky_horizon[2], 1.0f);
+    gl->Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    gl->MatrixMode(GL_PROJECTION);
+    gl->LoadMatrixf((const GLfloat *)projection);
+    gl->MatrixMode(GL_MODELVIEW);
+    gl->LoadMatrixf((const GLfloat *)view);
+
+    gl->Disable(GL_DEPTH_TEST);
+    gl->Disable(GL_BLEND);
+    draw_sky(s, eye, 0.4f * far);
+    gl->Enable(GL_DEPTH_TEST);
+    float sun[3] = {(float)s->desc.light_vector[0], (float)s->desc.light_vector[1], (float)s->desc.light_vector[2]};
+    float len = sqrtf(sun[0] * sun[0] + sun[1] * sun[1] + sun[2] * sun[2]);
+    for (int a = 0; a < 3; a++)
+        sun[a] /= len;
+    draw_terrain(s, sun);
+
+    /* clouds back to front, over what is drawn, without writing depth */
+    CloudOrder order[SCENE_MAX_CLOUDS];
+    for (size_t i = 0; i < s->cloud_count; i++) {
+        double pos[3];
+        scene_cloud_position(s, i, pos);
+        double dx = pos[0] - eye[0], dy = pos[1] - eye[1], dz = pos[2] - eye[2];
+        order[i].index = i;
+        order[i].distance = dx * dx + dy * dy + dz * dz;
+    }
+    qsort(order, s->cloud_count, sizeof order[0], farther_first);
+    gl->Enable(GL_BLEND);
+    gl->BlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA); /* premultiplied pictures */
+    gl->DepthMask(GL_FALSE);
+    for (size_t i = 0; i < s->cloud_count; i++)
+        draw_cloud(s, order[i].index, eye);
+    gl->DepthMask(GL_TRUE);
+    gl->Disable(GL_BLEND);
+}

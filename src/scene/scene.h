@@ -1,0 +1,116 @@
+/* scene.h — the fly-through: its state, its motion and its drawing (SPEC §8, thesis 5.1.5).
+ *
+ * One Scene holds the scene file, the terrain, each cloud's view set (pictures as GL
+ * textures, its place) and the viewer. Drawing goes through a GLApi table, so the same
+ * code draws into a GLFW window and into an OSMesa buffer; nothing here creates a context.
+ *
+ * Drawing, OpenGL 1.x fixed function (multitexture of 1.3):
+ *  - the sky: a vertical gradient (the scene's horizon to zenith colour) as a texture on
+ *    the inside of a box around the viewer;
+ *  - the terrain: Gouraud shaded, lit by the scene's sun, with the combined shadow texture
+ *    of all clouds modulated onto it (texture coordinates generated from x and z);
+ *  - each cloud, back to front, as one quad at its place facing the viewer in azimuth and
+ *    elevation, sized by the pictures' world size. It shows an exact weighted average of
+ *    the pictures (premultiplied, through texture combiners): the two views whose
+ *    azimuths bracket the viewer's, weighted linearly by the azimuth differences, and the
+ *    view from below (or above), weighted by how far the viewer's elevation has moved
+ *    from the views' towards −90° (or +90°). Every weight is continuous in the viewer's
+ *    position, so turning around a cloud never shows a jump; right under it the view from
+ *    below has all the weight. Pictures larger than the GL texture limit are tiled.
+ *  - shadows: S = 1 − Σ(1 − T) of every cloud's shadow picture (T its transmittance), each
+ *    projected along the light vector from the terrain point onto the cloud's shadow plane,
+ *    in one ground texture that modulates the terrain by 0.4 + 0.6·S: a shadow takes the
+ *    sun's light, the sky's (40 % of the ground's light here) stays.
+ *
+ * Keys: ↑/↓ move along/against the view direction (the eye keeps its height above the
+ * ground), ←/→ turn, Page Up/Down look up/down, Home/End rotate the viewer about the
+ * terrain's centre, F1/F2 move all clouds along −x/+x and F3/F4 along −z/+z (their shadows
+ * with them). Motion is per second of simulated time, so independent of the frame rate.
+ */
+#ifndef CLOUD_SCENE_H
+#define CLOUD_SCENE_H
+
+#include <stddef.h>
+
+#include "diag.h"
+#include "gl_api.h"
+#include "scene_file.h"
+#include "terrain.h"
+#include "viewset_manifest.h"
+
+typedef enum SceneKey {
+    KEY_FORWARD = 0,
+    KEY_BACKWARD,
+    KEY_TURN_LEFT,
+    KEY_TURN_RIGHT,
+    KEY_LOOK_UP,
+    KEY_LOOK_DOWN,
+    KEY_ORBIT_LEFT,   /* Home */
+    KEY_ORBIT_RIGHT,  /* End */
+    KEY_CLOUDS_WEST,  /* F1: −x */
+    KEY_CLOUDS_EAST,  /* F2: +x */
+    KEY_CLOUDS_SOUTH, /* F3: −z */
+    KEY_CLOUDS_NORTH, /* F4: +z */
+    KEY_COUNT
+} SceneKey;
+
+/* Speeds, per second. */
+#define SCENE_MOVE_PER_S 120.0   /* world units */
+#define SCENE_TURN_DEG_PER_S 60.0
+#define SCENE_PITCH_DEG_PER_S 45.0
+#define SCENE_ORBIT_DEG_PER_S 30.0
+#define SCENE_CLOUD_MOVE_PER_S 60.0
+
+typedef struct Viewer {
+    double x, z;           /* on the terrain */
+    double eye_height;     /* above the ground */
+    double heading_deg;    /* 0 along +z, positive towards +x */
+    double pitch_deg;
+} Viewer;
+
+typedef struct SceneCloudState SceneCloudState;
+
+typedef struct Scene {
+    SceneDesc desc;
+    Terrain terrain;
+    SceneCloudState *clouds;
+    size_t cloud_count;
+    Viewer viewer;
+    double cloud_offset[2];   /* F1–F4 motion of all clouds, x and z */
+    int max_texture;          /* tile size limit; 0: the GL limit */
+    /* GL objects, made by scene_gl_init */
+    const GLApi *gl;
+    unsigned sky_texture, shadow_texture;
+    int shadow_size;
+    float *shadow;            /* the combined shadow on the ground, shadow_size² values */
+    int shadow_dirty;
+    unsigned *terrain_index;  /* triangle list */
+    size_t terrain_index_count;
+} Scene;
+
+/* Reads the scene file, its terrain and every cloud's manifest and pictures. */
+CloudStatus scene_load(Scene *scene, const char *path, Diagnostic *d);
+void scene_free(Scene *scene);
+
+/* Makes the GL textures; call with the context current. max_texture 0: the GL limit. */
+CloudStatus scene_gl_init(Scene *scene, const GLApi *gl, int max_texture, Diagnostic *d);
+
+/* Advances the viewer and the clouds by dt seconds with the given keys held. */
+void scene_update(Scene *scene, const int held[KEY_COUNT], double dt);
+
+/* Draws one frame of width × height pixels. */
+void scene_draw(Scene *scene, int width, int height);
+
+/* The eye's world position (on the ground + eye height). */
+void scene_eye(const Scene *scene, float eye[3]);
+
+/* A cloud's current world position (its scene position + the F1–F4 offset). */
+void scene_cloud_position(const Scene *scene, size_t cloud, double out[3]);
+
+/* The weights a cloud's pictures get for the current viewer (exposed for tests):
+ * views k0, k1 with weights w0, w1 (w0 + w1 = 1 − vertical), and the vertical picture
+ * (below when *vertical_is_below) with weight `vertical`. */
+void scene_cloud_weights(const Scene *scene, size_t cloud, int *k0, int *k1, double *w0, double *w1,
+                         double *vertical, int *vertical_is_below);
+
+#endif
