@@ -130,8 +130,8 @@ void context_close(SceneContext *ctx)
     }
     if (ctx->osmesa && ctx->osmesa_destroy)
         ctx->osmesa_destroy(ctx->osmesa);
-    if (ctx->osmesa_library)
-        dlclose(ctx->osmesa_library);
+    /* libOSMesa stays loaded: unloading it would hide its own allocations' origin from
+     * the leak checker (which is told to ignore OSMesa's ~480 bytes) and saves nothing. */
     free(ctx->buffer);
     free(ctx);
 }
