@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # build.sh — set up, build and run on a fresh Debian/Ubuntu machine.
 #
-#   ./build.sh demo   install what is missing, build, generate a bundled example cloud and
-#                     render it
+#   ./build.sh demo   install what is missing, build, and run the whole pipeline on the
+#                     bundled examples: generate the clouds, render them, bake their view
+#                     sets and open the fly-through (or, with no display, write frames)
 #   ./build.sh test   install what is missing, build, and run the whole test suite:
 #                     warnings-as-errors build + CTest, ASan/UBSan build + CTest,
 #                     a short libFuzzer run over every parser, and an install check
@@ -37,15 +38,24 @@ build() {
 demo() {
     install_missing
     build release
-    mkdir -p build/demo
-    local bin=build/release/src
-    echo "==> cloudgen examples/cumulus.cloud -o build/demo/cumulus.txt --summary"
-    $bin/generator/cloudgen examples/cumulus.cloud -o build/demo/cumulus.txt --summary
-    cp examples/cumulus.render build/demo/cumulus.render   # it names cumulus.txt beside it
-    echo "==> cloudrender build/demo/cumulus.render --stats (method nishita, orders 1-3)"
-    (cd build/demo && ../../$bin/renderer/cloudrender cumulus.render --stats)
-    echo "==> the density grid is build/demo/cumulus.txt; the picture is build/demo/cumulus.png"
-    echo "    (8-bit, tone mapped) and build/demo/cumulus.exr (linear radiance and alpha)"
+    local bin=$PWD/build/release/src demo=build/demo
+    mkdir -p "$demo"
+    cp examples/*.cloud examples/*.render examples/valley.scene "$demo"/
+    cd "$demo"
+    for cloud in cumulus towering wispy noisy_cumulus; do
+        echo "==> cloudgen $cloud.cloud, cloudrender $cloud.render --views 8"
+        "$bin/generator/cloudgen" "$cloud.cloud" -o "$cloud.txt" --summary
+        "$bin/renderer/cloudrender" "$cloud.render" --quiet       # one picture: $cloud.png, .exr
+        "$bin/renderer/cloudrender" "$cloud.render" --views 8     # the view set: $cloud-views/
+    done
+    if [ -n "${DISPLAY:-}" ] && "$bin/scene/cloudscene" valley.scene; then
+        echo "==> the fly-through ran in a window; its files are in $demo/"
+    else
+        printf '%s\n' "700 20 90 10 12" "760 400 60 20 20" "450 470 30 0 80" >flight.path
+        "$bin/scene/cloudscene" valley.scene --headless --path flight.path -o "frame%d.png"
+        echo "==> no display: wrote headless frames $demo/frame0.png, frame1.png, frame2.png"
+        echo "    (run it with a display for the window: cd $demo && $bin/scene/cloudscene valley.scene)"
+    fi
 }
 
 fuzz_smoke() {

@@ -12,6 +12,7 @@ include(renderer.cmake)
 include(golden.cmake OPTIONAL)
 include(viewset.cmake OPTIONAL)
 include(scene_file.cmake OPTIONAL)
+include(scene.cmake OPTIONAL)
 
 cloud_add_unit_test(test_grid unit/test_grid.c cloudcore)
 add_test(NAME unit.grid COMMAND test_grid)
