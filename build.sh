@@ -60,7 +60,7 @@ demo() {
 
 fuzz_smoke() {
     build fuzz
-    for target in cloud_desc render_params density; do
+    for target in cloud_desc render_params density scene_file viewset_manifest; do
         echo "==> fuzzing $target for ${fuzz_seconds} s"
         local scratch
         scratch=$(mktemp -d)

@@ -1,9 +1,11 @@
 # Fuzz targets. With CLOUD_FUZZ (clang), each becomes a libFuzzer binary fuzz_<name>;
 # in every build, replay_<name> runs the kept corpus fuzz/corpus/<name>/ under CTest.
-set(fuzz_targets cloud_desc render_params density)
+set(fuzz_targets cloud_desc render_params density scene_file viewset_manifest)
 set(fuzz_libs_cloud_desc cloudparse)
 set(fuzz_libs_render_params cloudparse)
 set(fuzz_libs_density cloudcore)
+set(fuzz_libs_scene_file cloudparse)
+set(fuzz_libs_viewset_manifest cloudparse)
 
 foreach(name ${fuzz_targets})
     if(CLOUD_FUZZ)

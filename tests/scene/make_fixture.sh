@@ -1,0 +1,77 @@
+#!/usr/bin/env bash
+# make_fixture.sh — the small test world of the scene tests (tests/scene.cmake runs it as
+# the CTest fixture `scene_world`; every scene test requires it).
+#
+# Into DIR: two small clouds made with cloudgen (a 32³ blob and a 24×16×24 one), their view
+# sets baked with `cloudrender NAME.render --views 8 --above` (64x64 pictures, the
+# observer 100 units from the centre at the cloud's height, light vector <1,-2,1>, the
+# ground plane 200 units below the centre), and world.scene: a terrain of 33 × 33 points 16
+# apart (x and z from 0 to 512, heights within ±20) with the blob at <256, 220, 256> and the
+# flat cloud at <400, 200, 120>. Views are 45° apart; view 0 is at azimuth 180° (the
+# observer on the −z side of the cloud), elevation 0.
+#
+# Usage: make_fixture.sh CLOUDGEN CLOUDRENDER DIR        (a few seconds)
+set -u
+export LC_ALL=C
+if [ $# -ne 3 ]; then
+    echo "Usage: make_fixture.sh CLOUDGEN CLOUDRENDER DIR" >&2
+    exit 2
+fi
+cloudgen=$1
+cloudrender=$2
+dir=$3
+rm -rf "$dir"
+mkdir -p "$dir" || exit 1
+die() { echo "FAIL: make_fixture: $*" >&2; exit 1; }
+
+cat >"$dir/blob.cloud" <<'CLOUD'
+cloud
+minimal coordinates <0, 0, 0>
+maximal coordinates <31, 31, 31>
+noise factor 15
+ellipsoid center <16, 15, 16> semiaxis <13, 10, 12> center density 0.9 border density 0.1
+ellipsoid center <11, 20, 14> semiaxis <7, 7, 7> center density 0.8 border density 0.1
+CLOUD
+cat >"$dir/flat.cloud" <<'CLOUD'
+cloud
+minimal coordinates <0, 0, 0>
+maximal coordinates <23, 15, 23>
+ellipsoid center <12, 8, 12> semiaxis <10, 6, 10> center density 0.7 border density 0.1
+CLOUD
+
+# render NAME : NAME.render for NAME.txt, seen from 100 units along −z at the centre's height.
+# 64 pixels × 0.0075 at picture plane distance 1: 48 world units wide at the centre; voxels
+# of 30 m make the blob optically thick (τ ≈ 10 through its middle), so it looks white.
+render() {
+    cat >"$dir/$1.render" <<RENDER
+render parameters
+cloud $1.txt <0, 0, 0>
+observer <0, 0, -100>
+view direction <0, 0, 1>
+light vector <1, -2, 1>
+picture plane distance 1.0
+pixel distance 0.0075
+resolution 64x64
+voxel size 30
+RENDER
+}
+for name in blob flat; do
+    "$cloudgen" "$dir/$name.cloud" -o "$dir/$name.txt" 2>"$dir/$name.gen.err" ||
+        die "cloudgen $name: $(head -c 300 "$dir/$name.gen.err")"
+    render "$name"
+    (cd "$dir" && "$cloudrender" --quiet "$name.render" --views 8 --above --ground -200) 2>"$dir/$name.views.err" ||
+        die "cloudrender --views $name: $(head -c 300 "$dir/$name.views.err")"
+    [ -s "$dir/$name-views/$name.views" ] || die "no $name-views/$name.views"
+done
+
+cat >"$dir/world.scene" <<'SCENE'
+# the scene tests' world (tests/scene/make_fixture.sh)
+scene
+terrain size 33 spacing 16 height 20 seed 1
+sun <1, -2, 1>
+window 320x180
+observer <256, 220, 100> heading 0 pitch 0
+cloud blob-views/blob.views position <256, 220, 256>
+cloud flat-views/flat.views position <400, 200, 120>
+SCENE
+echo "scene fixture in $dir"
