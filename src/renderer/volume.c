@@ -2,6 +2,7 @@
 #include "volume.h"
 
 #include <float.h>
+#include <stddef.h>
 #include <math.h>
 
 void volume_init(RenderVolume *volume, const VoxelGrid *grid, const double position[3],
@@ -108,7 +109,12 @@ bool voxel_walk_begin(VoxelWalk *w, const RenderVolume *volume, vec3s origin, ve
         }
         if (w->t_next[a] < t0)
             w->t_next[a] = t0; /* rounding at a boundary: leave this voxel at once */
+        w->left[a] = w->step[a] > 0 ? w->hi[a] - 1 - cell : (w->step[a] < 0 ? cell - w->lo[a] : 1 << 30);
     }
+    w->index = (size_t)w->cell[0] + w->stride[0] * (size_t)w->cell[1] + w->stride[1] * (size_t)w->cell[2];
+    w->index_step[0] = w->step[0];
+    w->index_step[1] = (ptrdiff_t)w->stride[0] * w->step[1];
+    w->index_step[2] = (ptrdiff_t)w->stride[1] * w->step[2];
     w->t = t0;
     w->t_end = t1;
     return true;

@@ -43,6 +43,9 @@ typedef struct VoxelWalk {
     float t, t_end;
     int lo[3], hi[3];  /* the cells walked: [lo, hi) */
     size_t stride[2];  /* index steps of y and z */
+    size_t index;      /* of cell, kept up to date step by step */
+    ptrdiff_t index_step[3];
+    int left[3];       /* voxel boundaries still to cross on each axis before leaving the box */
 } VoxelWalk;
 
 /* Starts a walk over the part of the ray inside the occupied box with t in [t_min, t_max];
@@ -60,14 +63,17 @@ static inline bool voxel_walk_next(VoxelWalk *w, size_t *index, float *t0, float
     int axis = w->t_next[0] < w->t_next[1] ? (w->t_next[0] < w->t_next[2] ? 0 : 2)
                                            : (w->t_next[1] < w->t_next[2] ? 1 : 2);
     float t_leave = w->t_next[axis] < w->t_end ? w->t_next[axis] : w->t_end;
-    *index = (size_t)w->cell[0] + w->stride[0] * (size_t)w->cell[1] + w->stride[1] * (size_t)w->cell[2];
+    *index = w->index;
     *t0 = w->t;
     *t1 = t_leave;
     w->t = t_leave;
-    w->cell[axis] += w->step[axis];
-    w->t_next[axis] += w->t_delta[axis];
-    if (w->cell[axis] < w->lo[axis] || w->cell[axis] >= w->hi[axis])
+    if (--w->left[axis] < 0) {
         w->t_end = w->t; /* left the box */
+        return true;
+    }
+    w->cell[axis] += w->step[axis];
+    w->index = (size_t)((ptrdiff_t)w->index + w->index_step[axis]);
+    w->t_next[axis] += w->t_delta[axis];
     return true;
 }
 
