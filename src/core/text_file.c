@@ -104,6 +104,12 @@ char *path_dirname(const char *path)
     return folder;
 }
 
+char *path_names_folder(const char *path)
+{
+    int no_folder = !path || strcmp(path, "-") == 0 || strcmp(path, "<stdin>") == 0;
+    return path_dirname(no_folder ? "." : path);
+}
+
 char *path_join(const char *folder, const char *name)
 {
     if (name[0] == '/' || strcmp(folder, ".") == 0)

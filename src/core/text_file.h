@@ -26,6 +26,11 @@ void text_file_free(TextFile *f);
 /* The folder part of a path ("." when it has none), newly allocated; NULL when out of memory. */
 char *path_dirname(const char *path);
 
+/* The folder that names written in the file at `path` are relative to: its own folder, or
+ * "." for standard input ("-" or "<stdin>") and for NULL. Newly allocated; NULL when out
+ * of memory. */
+char *path_names_folder(const char *path);
+
 /* `name` taken relative to `folder` unless it is absolute or folder is ".";
  * newly allocated, NULL when out of memory. */
 char *path_join(const char *folder, const char *name);

@@ -420,9 +420,7 @@ CloudStatus render_params_parse(const char *path, const char *text, size_t lengt
     memset(&p, 0, sizeof p);
     lexer_init(&p.lx, path, text, length, d);
     render_params_init(&p.params);
-    /* Standard input has no folder: its names are taken relative to ".". */
-    int no_folder = !path || strcmp(path, "-") == 0 || strcmp(path, "<stdin>") == 0;
-    p.folder = path_dirname(no_folder ? "." : path);
+    p.folder = path_names_folder(path);
     if (!p.folder)
         return diag_set(d, CLOUD_ERR_NOMEM, path, 0, 0, "out of memory");
 

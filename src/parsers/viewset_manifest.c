@@ -250,7 +250,7 @@ CloudStatus viewset_manifest_parse(const char *path, const char *text, size_t le
     memset(&p, 0, sizeof p);
     memset(out, 0, sizeof *out);
     const char *shown = path ? path : "<manifest>";
-    p.folder = path_dirname(strcmp(shown, "<stdin>") == 0 ? "." : shown);
+    p.folder = path_names_folder(path);
     if (!p.folder)
         return diag_set(d, CLOUD_ERR_NOMEM, shown, 0, 0, "out of memory");
     lexer_init(&p.lx, shown, text, length, d);

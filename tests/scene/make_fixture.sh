@@ -7,8 +7,9 @@
 # observer 100 units from the centre at the cloud's height, light vector <1,-2,1>, the
 # ground plane 200 units below the centre), and world.scene: a terrain of 33 × 33 points 16
 # apart (x and z from 0 to 512, heights within ±20) with the blob at <256, 220, 256> and the
-# flat cloud at <400, 200, 120>. Views are 45° apart; view 0 is at azimuth 180° (the
-# observer on the −z side of the cloud), elevation 0.
+# flat cloud at <400, 200, 120>; level.scene (the blob over flat ground) and bare.scene
+# (no clouds). Views are 45° apart; view 0 is at azimuth 180° (the observer on the −z side
+# of the cloud), elevation 0. The blob's shadow lies ~110 units along +x and +z of it.
 #
 # Usage: make_fixture.sh CLOUDGEN CLOUDRENDER DIR        (a few seconds)
 set -u
@@ -74,4 +75,10 @@ observer <256, 220, 100> heading 0 pitch 0
 cloud blob-views/blob.views position <256, 220, 256>
 cloud flat-views/flat.views position <400, 200, 120>
 SCENE
+# level.scene: the blob alone over flat ground (height 0), so a viewer walking round it
+# keeps one eye height and only the cloud's pictures change (the continuity test).
+sed -e 's/height 20 seed 1/height 0 seed 1/' -e '/flat-views/d' "$dir/world.scene" >"$dir/level.scene"
+# bare.scene: the world's terrain without clouds, the reference for finding clouds and
+# shadows in a frame.
+sed -e '/^cloud /d' "$dir/world.scene" >"$dir/bare.scene"
 echo "scene fixture in $dir"

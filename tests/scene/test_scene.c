@@ -1,0 +1,258 @@
+/* test_scene — the fly-through's state without GL (SPEC §8): the terrain's heights and
+ * normals against the thesis' formula and a hand computation, the pictures' weights
+ * (sum, continuity round a cloud, which view wins where), and the motion (frame-rate
+ * independence, F1 moves the clouds, the pitch's clamp).
+ * Usage: test_scene WORLD.scene   (the fixture of tests/scene/make_fixture.sh: terrain
+ * size 33 spacing 16 height 20 seed 1; cloud 0 at <256, 220, 256> with 8 views 45° apart
+ * from azimuth 180°, elevation 0, and pictures from below and above)
+ */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "../unit/check.h"
+#include "scene.h"
+
+#define PI 3.14159265358979323846
+
+static const float *point(const Terrain *t, int i, int j)
+{
+    return t->position + 3 * ((size_t)j * (size_t)t->size + (size_t)i);
+}
+
+/* the unit normal of triangle a b c, turned to y > 0, in double */
+static void normal_of(const float *a, const float *b, const float *c, double out[3])
+{
+    double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+    double len = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]), s = n[1] < 0.0 ? -1.0 : 1.0;
+    for (int k = 0; k < 3; k++)
+        out[k] = s * n[k] / len;
+}
+
+static void test_terrain(const Scene *s)
+{
+    const Terrain *t = &s->terrain;
+    CHECK(t->size == 33);
+    CHECK_NEAR(t->spacing, 16.0, 0.0);
+    CHECK_NEAR(terrain_extent(t), 512.0, 0.0);
+    int counts[5] = {0, 0, 0, 0, 0}, checked = 0;
+    for (int j = 0; j < t->size; j++)
+        for (int i = 0; i < t->size; i++) {
+            const float *p = point(t, i, j);
+            CHECK_NEAR(p[0], i * 16.0, 1e-4);
+            CHECK_NEAR(p[2], j * 16.0, 1e-4);
+            double base = 20.0 * 0.5 * sin(i / 2.0) * cos(j / 2.0);
+            if (fabs(base) < 0.5) { /* too flat to tell z apart */
+                CHECK(fabs(p[1]) <= 2.0 * fabs(base) + 1e-4);
+                continue;
+            }
+            double z = (p[1] / base - 1.0) * 4.0; /* h = base·(z/4 + 1) */
+            int zi = (int)lround(z);
+            CHECK(zi >= 0 && zi <= 4);
+            CHECK_NEAR(z, zi, 1e-3);
+            if (zi >= 0 && zi <= 4)
+                counts[zi]++;
+            checked++;
+        }
+    CHECK(checked > 800);
+    for (int k = 0; k < 5; k++) /* every z of 0..4 occurs (seeded stream, ~1/5 each) */
+        CHECK(counts[k] > checked / 10);
+    for (int k = 0; k < t->size * t->size; k++) {
+        const float *n = t->normal + 3 * k;
+        CHECK_NEAR(sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]), 1.0, 1e-5);
+        CHECK(n[1] > 0.0f);
+    }
+    /* an interior vertex: its 6 triangles, those with the right angle there weighted twice */
+    for (int sample = 0; sample < 3; sample++) {
+        int i = 5 + 7 * sample, j = 9 + 5 * sample;
+        double sum[3] = {0, 0, 0}, n[3];
+        struct {
+            int a[2], b[2], c[2], w;
+        } tris[6] = {
+            {{i, j}, {i + 1, j}, {i, j + 1}, 2},         /* cell (i,j), A: right angle here */
+            {{i - 1, j}, {i, j}, {i - 1, j + 1}, 1},     /* cell (i-1,j), A */
+            {{i, j + 1}, {i - 1, j + 1}, {i, j}, 1},     /* cell (i-1,j), B */
+            {{i, j - 1}, {i + 1, j - 1}, {i, j}, 1},     /* cell (i,j-1), A */
+            {{i + 1, j}, {i, j}, {i + 1, j - 1}, 1},     /* cell (i,j-1), B */
+            {{i, j}, {i, j - 1}, {i - 1, j}, 2},         /* cell (i-1,j-1), B: right angle here */
+        };
+        for (int k = 0; k < 6; k++) {
+            normal_of(point(t, tris[k].a[0], tris[k].a[1]), point(t, tris[k].b[0], tris[k].b[1]),
+                      point(t, tris[k].c[0], tris[k].c[1]), n);
+            for (int a = 0; a < 3; a++)
+                sum[a] += tris[k].w * n[a];
+        }
+        double len = sqrt(sum[0] * sum[0] + sum[1] * sum[1] + sum[2] * sum[2]);
+        const float *got = t->normal + 3 * ((size_t)j * (size_t)t->size + (size_t)i);
+        for (int a = 0; a < 3; a++)
+            CHECK_NEAR(got[a], sum[a] / len, 2e-5);
+    }
+}
+
+/* every picture's weight for the current viewer: views 0..n-1, then below, then above */
+static void weights(const Scene *s, size_t cloud, double *w, size_t n)
+{
+    int k0, k1, below;
+    double w0, w1, v;
+    scene_cloud_weights(s, cloud, &k0, &k1, &w0, &w1, &v, &below);
+    for (size_t k = 0; k < n + 2; k++)
+        w[k] = 0.0;
+    CHECK(k0 >= 0 && (size_t)k0 < n && k1 >= 0 && (size_t)k1 < n);
+    w[k0] += w0;
+    w[k1] += w1;
+    w[below ? n : n + 1] += v;
+    CHECK(w0 >= 0.0 && w1 >= 0.0 && v >= 0.0 && v <= 1.0);
+    CHECK_NEAR(w0 + w1 + v, 1.0, 1e-12);
+}
+
+/* the viewer at azimuth az (degrees, from +z towards +x, of the cloud-to-eye direction),
+ * horizontal distance r, eye height such that the eye is dy above the cloud's centre */
+static void place(Scene *s, size_t cloud, double az, double r, double dy)
+{
+    double p[3];
+    scene_cloud_position(s, cloud, p);
+    s->viewer.x = p[0] + r * sin(az * PI / 180.0);
+    s->viewer.z = p[2] + r * cos(az * PI / 180.0);
+    s->viewer.eye_height = 0.0;
+    float eye[3];
+    scene_eye(s, eye);
+    s->viewer.eye_height = p[1] + dy - eye[1];
+}
+
+static void test_weights(Scene *s)
+{
+    enum { N = 8 };
+    double w[N + 2], prev[N + 2], largest = 0.0;
+    /* round the cloud in 0.5° steps, the eye 10 below its centre: every weight moves smoothly */
+    for (int step = 0; step <= 720; step++) {
+        place(s, 0, 0.5 * step, 100.0, -10.0);
+        weights(s, 0, w, N);
+        if (step > 0)
+            for (int k = 0; k < N + 2; k++)
+                largest = fmax(largest, fabs(w[k] - prev[k]));
+        memcpy(prev, w, sizeof w);
+    }
+    /* 0.5° of 45° moves a view's weight by 1/90 ≈ 0.011 */
+    CHECK(largest <= 0.02);
+    CHECK(largest > 0.005); /* and the weights did move */
+    /* the same walk, the eye keeping its height above the hilly ground */
+    for (int step = 0; step <= 720; step++) {
+        double p[3];
+        scene_cloud_position(s, 0, p);
+        s->viewer.x = p[0] + 120.0 * sin(0.5 * step * PI / 180.0);
+        s->viewer.z = p[2] + 120.0 * cos(0.5 * step * PI / 180.0);
+        s->viewer.eye_height = 200.0;
+        weights(s, 0, w, N);
+        if (step > 0)
+            for (int k = 0; k < N + 2; k++)
+                CHECK(fabs(w[k] - prev[k]) <= 0.02);
+        memcpy(prev, w, sizeof w);
+    }
+    /* at view k's azimuth (180° + 45°·k) and elevation (0), view k has all the weight */
+    for (int k = 0; k < N; k++) {
+        place(s, 0, fmod(180.0 + 45.0 * k, 360.0), 100.0, 0.0);
+        weights(s, 0, w, N);
+        CHECK_NEAR(w[k], 1.0, 1e-4);
+    }
+    /* halfway between two views at their elevation: half each */
+    place(s, 0, 202.5, 100.0, 0.0);
+    weights(s, 0, w, N);
+    CHECK_NEAR(w[0], 0.5, 1e-4);
+    CHECK_NEAR(w[1], 0.5, 1e-4);
+    /* straight under the cloud: the view from below alone; straight above: from above */
+    place(s, 0, 0.0, 0.0, -150.0);
+    weights(s, 0, w, N);
+    CHECK_NEAR(w[N], 1.0, 1e-12);
+    place(s, 0, 0.0, 0.0, 150.0);
+    weights(s, 0, w, N);
+    CHECK_NEAR(w[N + 1], 1.0, 1e-12);
+    /* 45° below: halfway between the side views (elevation 0) and the view from below */
+    place(s, 0, 180.0, 100.0, -100.0);
+    weights(s, 0, w, N);
+    CHECK_NEAR(w[N], 0.5, 1e-4);
+    CHECK_NEAR(w[0], 0.5, 1e-4);
+}
+
+static void run(Scene *s, int key, double seconds, int steps)
+{
+    int held[KEY_COUNT] = {0};
+    if (key >= 0)
+        held[key] = 1;
+    for (int i = 0; i < steps; i++)
+        scene_update(s, held, seconds / steps);
+}
+
+static void test_motion(Scene *s)
+{
+    Viewer start = {100.0, 120.0, 50.0, 30.0, 5.0};
+    double x30, z30;
+    s->viewer = start;
+    run(s, KEY_FORWARD, 1.0, 30);
+    x30 = s->viewer.x;
+    z30 = s->viewer.z;
+    s->viewer = start;
+    run(s, KEY_FORWARD, 1.0, 120);
+    CHECK_NEAR(s->viewer.x, x30, 1e-9);
+    CHECK_NEAR(s->viewer.z, z30, 1e-9);
+    CHECK_NEAR(s->viewer.x, 100.0 + SCENE_MOVE_PER_S * sin(30.0 * PI / 180.0), 1e-9);
+    CHECK_NEAR(s->viewer.z, 120.0 + SCENE_MOVE_PER_S * cos(30.0 * PI / 180.0), 1e-9);
+    CHECK_NEAR(s->viewer.heading_deg, 30.0, 1e-12);
+    CHECK_NEAR(s->viewer.eye_height, 50.0, 0.0);
+    /* turning: frame-rate independent as well */
+    s->viewer = start;
+    run(s, KEY_TURN_LEFT, 0.5, 15);
+    double h15 = s->viewer.heading_deg;
+    s->viewer = start;
+    run(s, KEY_TURN_LEFT, 0.5, 60);
+    CHECK_NEAR(s->viewer.heading_deg, h15, 1e-9);
+
+    /* F1 for t seconds: every cloud −60·t in x, nothing else */
+    double before[2][3], after[3];
+    for (size_t c = 0; c < s->cloud_count && c < 2; c++)
+        scene_cloud_position(s, c, before[c]);
+    s->viewer = start;
+    s->shadow_dirty = 0;
+    run(s, KEY_CLOUDS_WEST, 0.7, 21);
+    CHECK(s->shadow_dirty);
+    for (size_t c = 0; c < s->cloud_count && c < 2; c++) {
+        scene_cloud_position(s, c, after);
+        CHECK_NEAR(after[0], before[c][0] - SCENE_CLOUD_MOVE_PER_S * 0.7, 1e-9);
+        CHECK_NEAR(after[1], before[c][1], 0.0);
+        CHECK_NEAR(after[2], before[c][2], 0.0);
+    }
+    CHECK_NEAR(s->viewer.x, start.x, 0.0);
+    run(s, KEY_CLOUDS_EAST, 0.7, 7); /* and F2 brings them back */
+    scene_cloud_position(s, 0, after);
+    CHECK_NEAR(after[0], before[0][0], 1e-9);
+
+    /* the pitch stops at ±89° */
+    s->viewer = start;
+    run(s, KEY_LOOK_UP, 10.0, 300);
+    CHECK_NEAR(s->viewer.pitch_deg, 89.0, 0.0);
+    run(s, KEY_LOOK_DOWN, 10.0, 300);
+    CHECK_NEAR(s->viewer.pitch_deg, -89.0, 0.0);
+    run(s, KEY_LOOK_UP, 1.0, 30);
+    CHECK_NEAR(s->viewer.pitch_deg, -89.0 + SCENE_PITCH_DEG_PER_S, 1e-9);
+}
+
+int main(int argc, char **argv)
+{
+    if (argc != 2) {
+        fputs("Usage: test_scene WORLD.scene\n", stderr);
+        return 2;
+    }
+    Diagnostic d;
+    diag_clear(&d);
+    Scene s;
+    if (scene_load(&s, argv[1], &d) != CLOUD_OK) {
+        diag_write(stderr, &d);
+        return 1;
+    }
+    CHECK(s.cloud_count == 2);
+    test_terrain(&s);
+    test_weights(&s);
+    test_motion(&s);
+    scene_free(&s);
+    CHECK_DONE();
+}
