@@ -6,10 +6,11 @@
  *       in 8-bit steps (over the region, x0 <= x < x1, y0 <= y < y1, when given) — and
  *       exits 1 when M > N or X > mean bound (each only when given).
  *   png_diff --centroids REF.png FRAME.png
- *       prints "cloud CX CY COUNT shadow SX SY COUNT": the centroids (pixel centres) of the
- *       pixels of FRAME that are brighter than REF (R+G+B up by more than 30: a cloud
- *       drawn over the ground) and darker (R+G+B down by more than 15, not brighter in
- *       blue: the ground in a shadow). REF is the same view without clouds.
+ *       prints "cloud CX CY COUNT shadow SX SY COUNT changed X Y COUNT": the centroids
+ *       (pixel centres) of the pixels of FRAME that are brighter than REF (R+G+B up by
+ *       more than 30), darker (R+G+B down by more than 15, not brighter in blue: the ground
+ *       in a shadow) and either (|R+G+B| changed by more than 15: a cloud drawn over the
+ *       ground, bright or grey). REF is the same view without clouds; --region limits it.
  * Exit status: 0 within the bounds, 1 outside them, 2 usage, unreadable files or sizes
  * that differ.
  */
@@ -77,13 +78,18 @@ int main(int argc, char **argv)
     int x1 = region[2] > wa ? wa : region[2], y1 = region[3] > ha ? ha : region[3];
     int status = 0;
     if (centroids) {
-        double cx = 0, cy = 0, sx = 0, sy = 0;
-        long nc = 0, ns = 0;
+        double cx = 0, cy = 0, sx = 0, sy = 0, ax = 0, ay = 0;
+        long nc = 0, ns = 0, na = 0;
         for (int y = y0; y < y1; y++)
             for (int x = x0; x < x1; x++) {
                 const unsigned char *p = a + 4 * ((size_t)y * (size_t)wa + (size_t)x);
                 const unsigned char *q = b + 4 * ((size_t)y * (size_t)wa + (size_t)x);
                 int dsum = (q[0] + q[1] + q[2]) - (p[0] + p[1] + p[2]);
+                if (abs(dsum) > 15) {
+                    ax += x + 0.5;
+                    ay += y + 0.5;
+                    na++;
+                }
                 if (dsum > 30) {
                     cx += x + 0.5;
                     cy += y + 0.5;
@@ -94,8 +100,9 @@ int main(int argc, char **argv)
                     ns++;
                 }
             }
-        printf("cloud %.3f %.3f %ld shadow %.3f %.3f %ld\n", nc ? cx / nc : -1.0, nc ? cy / nc : -1.0, nc,
-               ns ? sx / ns : -1.0, ns ? sy / ns : -1.0, ns);
+        printf("cloud %.3f %.3f %ld shadow %.3f %.3f %ld changed %.3f %.3f %ld\n", nc ? cx / (double)nc : -1.0,
+               nc ? cy / (double)nc : -1.0, nc, ns ? sx / (double)ns : -1.0, ns ? sy / (double)ns : -1.0, ns,
+               na ? ax / (double)na : -1.0, na ? ay / (double)na : -1.0, na);
     } else {
         int max = 0;
         double sum = 0.0;
