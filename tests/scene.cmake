@@ -50,5 +50,12 @@ set_tests_properties(cli.scene PROPERTIES LABELS "scene;cli" FIXTURES_REQUIRED s
 add_test(NAME cli.scene_window
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scene/window_test.sh $<TARGET_FILE:cloudscene>
             $<TARGET_FILE:png_diff> ${scene_world})
+set(window_env "${scene_env}")
+if(CLOUD_SANITIZE)
+    # glfwTerminate unloads Mesa's GLX driver, and with it the names LeakSanitizer would
+    # match tests/lsan.supp against: its few kilobytes held for the process's life show as
+    # <unknown module>. Leaks of our own code are checked by every other test.
+    list(APPEND window_env "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+endif()
 set_tests_properties(cli.scene_window PROPERTIES LABELS "scene;cli" FIXTURES_REQUIRED scene_world
-    ENVIRONMENT "${scene_env}" SKIP_RETURN_CODE 77 TIMEOUT 60)
+    ENVIRONMENT "${window_env}" SKIP_RETURN_CODE 77 TIMEOUT 60)

@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# bench_scene.sh — cloudscene's headless frame rate at 1280x720 (issue 6's figure):
+#   1. examples/valley.scene with its 4 clouds;
+#   2. the same terrain under 20 clouds (the 4 view sets placed 5 times each).
+# The view sets are baked into a temporary copy of examples/ (cloudgen each NAME.cloud,
+# then `cloudrender NAME.render --views 8`), so the checkout is left as it is.
+# Target: >= 30 frames per second. Frames go through OSMesa (GALLIUM_DRIVER, default
+# llvmpipe: the CPU), --benchmark 120 turning 0.5° a frame.
+# Usage: bench/bench_scene.sh BUILD_DIR      (e.g. build; needs cloudgen, cloudrender, cloudscene)
+set -u
+export LC_ALL=C
+build=${1:-build}
+cloudgen=$build/src/generator/cloudgen
+cloudrender=$build/src/renderer/cloudrender
+cloudscene=$build/src/scene/cloudscene
+src=$(cd "$(dirname "$0")/.." && pwd)
+for tool in "$cloudgen" "$cloudrender" "$cloudscene"; do
+    [ -x "$tool" ] || { echo "bench_scene: no $tool (build first: cmake --build $build)" >&2; exit 2; }
+done
+export GALLIUM_DRIVER=${GALLIUM_DRIVER:-llvmpipe}
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cp "$src"/examples/* "$work/"
+names=(cumulus towering wispy noisy_cumulus)
+for name in "${names[@]}"; do
+    (cd "$work" && "$cloudgen" "$name.cloud" -o "$name.txt" && "$cloudrender" --quiet "$name.render" --views 8) ||
+        { echo "bench_scene: cannot bake the view set of $name" >&2; exit 1; }
+done
+# 20 clouds: the terrain, sun, window and observer of valley.scene, then a 5 x 4 grid
+grep -v '^[[:space:]]*cloud ' "$work/valley.scene" >"$work/twenty.scene"
+k=0
+for row in 0 1 2 3 4; do
+    for col in 0 1 2 3; do
+        name=${names[$(((row + col) % 4))]}
+        x=$((200 + col * 350 + (row % 2) * 120)) z=$((250 + row * 260)) y=$((250 + (k % 4) * 50))
+        echo "cloud $name-views/$name.views position <$x, $y, $z>" >>"$work/twenty.scene"
+        k=$((k + 1))
+    done
+done
+fps() { # fps SCENE : the frames per second cloudscene reports
+    "$cloudscene" "$1" --headless --size 1280x720 --benchmark 120 | sed -n 's/.*: \([0-9.]*\) frames per second/\1/p'
+}
+valley=$(cd "$work" && fps valley.scene)
+twenty=$(cd "$work" && fps twenty.scene)
+echo "cloudscene --headless 1280x720 (GALLIUM_DRIVER=$GALLIUM_DRIVER, $(nproc) CPUs):"
+echo "  valley.scene, 4 clouds:  ${valley:-?} frames per second"
+echo "  20 clouds:               ${twenty:-?} frames per second"
+echo "  target:                  >= 30 frames per second"
+[ -n "$valley" ] && [ -n "$twenty" ] || exit 1
+awk -v a="$valley" -v b="$twenty" 'BEGIN { exit !(a >= 30 && b >= 30) }' || { echo "below the target"; exit 1; }
