@@ -9,7 +9,7 @@
 # Usage: bench/bench_scene.sh BUILD_DIR      (e.g. build; needs cloudgen, cloudrender, cloudscene)
 set -u
 export LC_ALL=C
-build=${1:-build}
+build=$(cd "${1:-build}" && pwd) || { echo "bench_scene: no build folder ${1:-build}" >&2; exit 2; }
 cloudgen=$build/src/generator/cloudgen
 cloudrender=$build/src/renderer/cloudrender
 cloudscene=$build/src/scene/cloudscene
