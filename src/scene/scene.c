@@ -507,6 +507,20 @@ static void draw_cloud(Scene *s, size_t ci, const float eye[3])
     disable_units(gl, 3);
 }
 
+/* The sky box: its four walls and its lid, each cut into SKY_CELLS² quads whose corners take
+ * the gradient by their elevation seen from the eye (horizon at 0°, zenith at 90°), so the
+ * gradient runs smoothly over the box's edges. Below the horizon the terrain covers it. */
+enum { SKY_CELLS = 8 };
+
+static void sky_vertex(const GLApi *gl, const float eye[3], float x, float y, float z)
+{
+    float dx = x - eye[0], dy = y - eye[1], dz = z - eye[2];
+    float elevation = atan2f(dy, sqrtf(dx * dx + dz * dz));
+    float t = elevation <= 0.0f ? 0.0f : elevation / (float)(0.5 * PI);
+    gl->TexCoord2f(0.5f, t > 1.0f ? 1.0f : t);
+    gl->Vertex3f(x, y, z);
+}
+
 static void draw_sky(Scene *s, const float eye[3], float size)
 {
     const GLApi *gl = s->gl;
@@ -514,33 +528,23 @@ static void draw_sky(Scene *s, const float eye[3], float size)
     gl->Enable(GL_TEXTURE_2D);
     gl->BindTexture(GL_TEXTURE_2D, s->sky_texture);
     gl->TexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_REPLACE);
-    float x0 = eye[0] - size, x1 = eye[0] + size, y0 = eye[1] - size, y1 = eye[1] + size;
-    float z0 = eye[2] - size, z1 = eye[2] + size;
-    /* the side walls run from the horizon colour at eye height up to the zenith's */
-    float walls[4][4] = {{x0, z0, x1, z0}, {x1, z0, x1, z1}, {x1, z1, x0, z1}, {x0, z1, x0, z0}};
+    /* each face: a corner and two edge vectors */
+    const float faces[5][9] = {
+        {-1, -1, -1, 2, 0, 0, 0, 2, 0}, {1, -1, -1, 0, 0, 2, 0, 2, 0}, {1, -1, 1, -2, 0, 0, 0, 2, 0},
+        {-1, -1, 1, 0, 0, -2, 0, 2, 0}, {-1, 1, -1, 2, 0, 0, 0, 0, 2}};
     gl->Begin(GL_QUADS);
-    for (int w = 0; w < 4; w++) {
-        gl->TexCoord2f(0.5f, 0.0f);
-        gl->Vertex3f(walls[w][0], y0, walls[w][1]);
-        gl->TexCoord2f(0.5f, 0.0f);
-        gl->Vertex3f(walls[w][2], y0, walls[w][3]);
-        gl->TexCoord2f(0.5f, 0.0f);
-        gl->Vertex3f(walls[w][2], eye[1], walls[w][3]);
-        gl->TexCoord2f(0.5f, 0.0f);
-        gl->Vertex3f(walls[w][0], eye[1], walls[w][1]);
-        gl->TexCoord2f(0.5f, 0.0f);
-        gl->Vertex3f(walls[w][0], eye[1], walls[w][1]);
-        gl->TexCoord2f(0.5f, 0.0f);
-        gl->Vertex3f(walls[w][2], eye[1], walls[w][3]);
-        gl->TexCoord2f(0.5f, 1.0f);
-        gl->Vertex3f(walls[w][2], y1, walls[w][3]);
-        gl->TexCoord2f(0.5f, 1.0f);
-        gl->Vertex3f(walls[w][0], y1, walls[w][1]);
-    }
-    for (int k = 0; k < 4; k++) {
-        static const int corner[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
-        gl->TexCoord2f(0.5f, 1.0f);
-        gl->Vertex3f(corner[k][0] ? x1 : x0, y1, corner[k][1] ? z1 : z0);
+    for (int f = 0; f < 5; f++) {
+        const float *c = faces[f];
+        for (int b = 0; b < SKY_CELLS; b++)
+            for (int a = 0; a < SKY_CELLS; a++) {
+                static const int corner[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+                for (int k = 0; k < 4; k++) {
+                    float u = (float)(a + corner[k][0]) / SKY_CELLS, v = (float)(b + corner[k][1]) / SKY_CELLS;
+                    sky_vertex(gl, eye, eye[0] + size * (c[0] + u * c[3] + v * c[6]),
+                               eye[1] + size * (c[1] + u * c[4] + v * c[7]),
+                               eye[2] + size * (c[2] + u * c[5] + v * c[8]));
+                }
+            }
     }
     gl->End();
     gl->Disable(GL_TEXTURE_2D);
