@@ -18,7 +18,7 @@
 
 enum {
     ORDER_MAX = 1000,
-    EXTENSION_COUNT = 13 /* the RENDER_SET_* bits */
+    EXTENSION_COUNT = 15 /* the RENDER_SET_* bits */
 };
 
 #define MAX_PIXELS 268435456.0 /* 2^28 */
@@ -33,7 +33,8 @@ typedef struct Parser {
 /* The extensions, by their RENDER_SET_* bit index. */
 static const char *const extension_keyword[EXTENSION_COUNT] = {
     "voxel size", "extinction",   "asymmetry", "mie weight", "albedo",   "up vector", "method",
-    "order",      "pattern size", "samples",   "seed",       "exposure", "output"};
+    "order",      "pattern size", "samples",   "seed",       "exposure", "output",
+    "sky",        "sun colour"};
 
 /* "<subject> must be <rule>, not <value as written>" at tok. */
 static CloudStatus bad_value(Parser *p, const Token *tok, const char *subject, const char *rule)
@@ -110,6 +111,20 @@ static CloudStatus file_name(Parser *p, const char *what, const char *context, c
     else
         free(name);
     *path = joined;
+    return CLOUD_OK;
+}
+
+/* Colour = Tripple — three components, none negative. */
+static CloudStatus colour(Parser *p, const char *context, const char *what, double out[3])
+{
+    Triple t;
+    CloudStatus status = lexer_expect_triple(&p->lx, context, &t);
+    if (status != CLOUD_OK)
+        return status;
+    for (int a = 0; a < 3; a++)
+        if (!(t.v[a] >= 0.0))
+            return bad_value(p, &t.part[a], what, "0 or more in each component");
+    memcpy(out, t.v, sizeof t.v);
     return CLOUD_OK;
 }
 
@@ -254,7 +269,8 @@ static CloudStatus method(Parser *p)
 /* Extension = "voxel size" number | "extinction" number | "asymmetry" number
  *           | "mie weight" number | "albedo" number | "up vector" Tripple
  *           | "method" Method | "order" integer | "pattern size" integer
- *           | "samples" integer | "seed" integer | "exposure" number | "output" name .
+ *           | "samples" integer | "seed" integer | "exposure" number | "output" name
+ *           | "sky" "uniform" Colour ["below" Colour] | "sun colour" Colour .
  * (all extensions; each at most once) */
 static CloudStatus extension(Parser *p, const Token *first)
 {
@@ -339,6 +355,21 @@ static CloudStatus extension(Parser *p, const Token *first)
     case RENDER_SET_OUTPUT:
         status = file_name(p, "the output name", "after 'output'", NULL, &r->output);
         break;
+    case RENDER_SET_SKY: {
+        status = lexer_expect_keyword(&p->lx, "uniform", "after 'sky'", NULL);
+        if (status == CLOUD_OK)
+            status = colour(p, "after 'sky uniform'", "the sky radiance", r->sky_radiance);
+        int below = 0;
+        if (status == CLOUD_OK)
+            status = lexer_accept_word(&p->lx, "below", &below);
+        if (status == CLOUD_OK && below)
+            status = colour(p, "after 'below'", "the radiance from below", r->ground_radiance);
+        r->sky = SKY_UNIFORM;
+        break;
+    }
+    case RENDER_SET_SUN_COLOUR:
+        status = colour(p, "after 'sun colour'", "the sun colour", r->sun_colour);
+        break;
     default:
         break;
     }
@@ -398,6 +429,12 @@ void render_params_init(RenderParams *params)
     params->samples_per_pixel = 64;
     params->seed = 1;
     params->exposure_ev = 0.0;
+    for (int a = 0; a < 3; a++) {
+        params->sun_colour[a] = 1.0;
+        params->sky_radiance[a] = 0.0;
+        params->ground_radiance[a] = 0.0;
+    }
+    params->sky = SKY_NONE;
     params->output = NULL;
     params->set = 0;
 }

@@ -33,8 +33,15 @@ enum {
     RENDER_SET_SAMPLES = 1u << 9,
     RENDER_SET_SEED = 1u << 10,
     RENDER_SET_EXPOSURE = 1u << 11,
-    RENDER_SET_OUTPUT = 1u << 12
+    RENDER_SET_OUTPUT = 1u << 12,
+    RENDER_SET_SKY = 1u << 13,
+    RENDER_SET_SUN_COLOUR = 1u << 14
 };
+
+typedef enum SkyKind {
+    SKY_NONE = 0,   /* sunlight only (the thesis) */
+    SKY_UNIFORM     /* a sky of one radiance over the upper hemisphere, another below */
+} SkyKind;
 
 typedef struct RenderParams {
     char *data_file;               /* as written in the file; owned */
@@ -61,6 +68,11 @@ typedef struct RenderParams {
     uint32_t seed;                 /* path tracing, 1 */
     double exposure_ev;            /* PNG tone mapping, 0 */
     char *output;                  /* output name relative to the parameter file's folder, or NULL; owned */
+    double sun_colour[3];          /* RGB factors of the sun's irradiance, (1, 1, 1) */
+    SkyKind sky;                   /* SKY_NONE */
+    double sky_radiance[3];        /* RGB radiance of the sky (directions with y > 0), in units
+                                      of the sun's irradiance per steradian; 0 */
+    double ground_radiance[3];     /* RGB radiance from below the horizon (y < 0), 0 */
     unsigned set;                  /* RENDER_SET_* bits */
 } RenderParams;
 

@@ -71,6 +71,9 @@ typedef struct TraceContext {
     vec3s light, to_sun;
     float albedo;
     int max_order; /* 0: all */
+    double sun_colour[3];
+    int sky;       /* a uniform sky is on */
+    double sky_radiance[3], ground_radiance[3];
 } TraceContext;
 
 /* Density with which direction `next` is drawn at a vertex reached along `dir`: by the
@@ -103,26 +106,43 @@ static float phase_between(const TraceContext *cx, vec3s a, vec3s b)
  * event also sends one extra direction drawn from the phase lobe towards the sun, and the
  * two ways of reaching the order-(k+1) event are combined with the balance heuristic
  * (Veach 1997). The path itself goes on by phase sampling alone. */
+static void add_colour(double bucket[3], const double colour[3], double weight)
+{
+    for (int c = 0; c < 3; c++)
+        bucket[c] += weight * colour[c];
+}
+
 static void trace_path(const TraceContext *cx, Random *rng, vec3s o, vec3s dir, double tau_view,
-                       double orders[PATHTRACE_ORDER_IMAGES])
+                       double orders[PATHTRACE_ORDER_IMAGES][3])
 {
     if (!(tau_view > 0.0))
         return;
     double interact = -expm1(-tau_view);
     float throughput = (float)interact;
     float mis_path = 1.0f;   /* MIS weight of how `dir` was drawn (1 for the camera ray) */
-    for (int k = 1; cx->max_order == 0 || k <= cx->max_order; k++) {
+    for (int k = 1; k <= MAX_EVENTS; k++) {
+        int beyond = cx->max_order != 0 && k > cx->max_order;
+        if (beyond && !cx->sky)
+            break;
         float t;
         double u = random_uniform(rng);
         double target = k == 1 ? -log1p(-u * interact) : -log(1.0 - u);
-        if (!free_path(cx->volume, o, dir, target, &t) || k > MAX_EVENTS)
+        if (!free_path(cx->volume, o, dir, target, &t)) {
+            /* Out of the cloud after k − 1 events: the sky's light, seen along dir, came in
+             * the other way and is of order k − 1. */
+            if (cx->sky && k >= 2)
+                add_colour(orders[k - 1 <= 3 ? k - 2 : 3], dir.raw[1] >= 0.0f ? cx->sky_radiance : cx->ground_radiance,
+                           (double)throughput);
             break;
+        }
+        if (beyond)
+            break; /* an event past the highest order asked for */
         vec3s x = glms_vec3_add(o, glms_vec3_scale(dir, t));
         throughput *= cx->albedo;
         /* Next event: the sun, travelling L, scattered towards where the path came from. */
         float p = phase_lookup(cx->phase, -glms_vec3_dot(cx->light, dir));
         float sun = expf(-sun_optical_depth(cx->volume, x, cx->to_sun));
-        orders[k <= 3 ? k - 1 : 3] += (double)(mis_path * throughput * p * sun);
+        add_colour(orders[k <= 3 ? k - 1 : 3], cx->sun_colour, (double)(mis_path * throughput * p * sun));
         if (throughput == 0.0f)
             break;
         int next_order = k + 1;
@@ -139,7 +159,7 @@ static void trace_path(const TraceContext *cx, Random *rng, vec3s o, vec3s dir, 
                 float contribution = throughput * cx->albedo * phase_between(cx, dir, w) / (q_sun + q_path) *
                                      phase_lookup(cx->phase, -glms_vec3_dot(cx->light, w)) *
                                      expf(-sun_optical_depth(cx->volume, x2, cx->to_sun));
-                orders[next_order <= 3 ? next_order - 1 : 3] += (double)contribution;
+                add_colour(orders[next_order <= 3 ? next_order - 1 : 3], cx->sun_colour, (double)contribution);
             }
         }
         /* The path goes on, its direction drawn from the phase function about it. */
@@ -200,7 +220,11 @@ CloudStatus render_pathtrace(const VoxelGrid *grid, const RenderParams *params,
     phase_table_init(&phase, params->asymmetry, params->mie_weight);
     vec3s light = glms_vec3_normalize((vec3s){{(float)params->light_vector[0], (float)params->light_vector[1],
                                               (float)params->light_vector[2]}});
-    TraceContext cx = {&volume, &phase, light, glms_vec3_negate(light), (float)params->albedo, params->order};
+    TraceContext cx = {&volume, &phase, light, glms_vec3_negate(light), (float)params->albedo, params->order,
+                       {params->sun_colour[0], params->sun_colour[1], params->sun_colour[2]},
+                       params->sky == SKY_UNIFORM,
+                       {params->sky_radiance[0], params->sky_radiance[1], params->sky_radiance[2]},
+                       {params->ground_radiance[0], params->ground_radiance[1], params->ground_radiance[2]}};
     const int spp = params->samples_per_pixel;
     int rows_done = 0;
 
@@ -211,16 +235,17 @@ CloudStatus render_pathtrace(const VoxelGrid *grid, const RenderParams *params,
             Random rng;
             random_seed(&rng, params->seed, (uint64_t)v * (uint64_t)width + (uint64_t)u);
             double tau_view = volume_optical_depth(&volume, camera.origin, dir, 0.0f, FLT_MAX);
-            double order_sum[PATHTRACE_ORDER_IMAGES] = {0.0, 0.0, 0.0, 0.0};
-            double sum = 0.0, sum2 = 0.0;
+            double order_sum[PATHTRACE_ORDER_IMAGES][3] = {{0.0}};
+            double sum = 0.0, sum2 = 0.0; /* of the mean of R, G and B, for the noise */
             for (int s = 0; s < spp; s++) {
-                double orders[PATHTRACE_ORDER_IMAGES] = {0.0, 0.0, 0.0, 0.0};
+                double orders[PATHTRACE_ORDER_IMAGES][3] = {{0.0}};
                 trace_path(&cx, &rng, camera.origin, dir, tau_view, orders);
                 double total = 0.0;
-                for (int i = 0; i < PATHTRACE_ORDER_IMAGES; i++) {
-                    order_sum[i] += orders[i];
-                    total += orders[i];
-                }
+                for (int i = 0; i < PATHTRACE_ORDER_IMAGES; i++)
+                    for (int c = 0; c < 3; c++) {
+                        order_sum[i][c] += orders[i][c];
+                        total += orders[i][c] / 3.0;
+                    }
                 sum += total;
                 sum2 += total * total;
             }
@@ -228,11 +253,17 @@ CloudStatus render_pathtrace(const VoxelGrid *grid, const RenderParams *params,
             double variance = spp > 1 ? fmax(0.0, (sum2 - spp * mean * mean) / (spp - 1)) : 0.0;
             float alpha = (float)-expm1(-tau_view);
             float *px = image_pixel(&out->image, u, v);
-            px[0] = px[1] = px[2] = (float)mean;
+            for (int c = 0; c < 3; c++) {
+                double all = 0.0;
+                for (int i = 0; i < PATHTRACE_ORDER_IMAGES; i++)
+                    all += order_sum[i][c];
+                px[c] = (float)(all / spp);
+            }
             px[3] = alpha;
             for (int i = 0; i < PATHTRACE_ORDER_IMAGES; i++) {
                 float *o = image_pixel(&out->orders[i], u, v);
-                o[0] = o[1] = o[2] = (float)(order_sum[i] / spp);
+                for (int c = 0; c < 3; c++)
+                    o[c] = (float)(order_sum[i][c] / spp);
                 o[3] = alpha;
             }
             float *e = image_pixel(&out->standard_error, u, v);
@@ -260,7 +291,7 @@ CloudStatus render_pathtrace(const VoxelGrid *grid, const RenderParams *params,
                 continue;
             float se = image_pixel(&out->standard_error, u, v)[0];
             se2 += (double)se * se;
-            mean += px[0];
+            mean += (px[0] + px[1] + px[2]) / 3.0;
             covered++;
         }
     out->relative_standard_error = covered && mean > 0.0 ? sqrt(se2 / (double)covered) / (mean / (double)covered) : 0.0;

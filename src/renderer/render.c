@@ -57,6 +57,7 @@ typedef struct CastContext {
     vec3s light, to_sun;
     float albedo;
     int sun_continuous; /* no zero component in to_sun: τ_sun is continuous across faces */
+    float sun_colour[3];
 } CastContext;
 
 static float sun_at(const CastContext *cx, vec3s o, vec3s dir, float t)
@@ -136,7 +137,9 @@ static void cast_pixel(const CastContext *cx, int u, int v, float *pixel)
             }
         }
     }
-    pixel[0] = pixel[1] = pixel[2] = radiance;
+    /* extinction and scattering do not depend on colour: the sun's colour scales it all */
+    for (int c = 0; c < 3; c++)
+        pixel[c] = radiance * cx->sun_colour[c];
     pixel[3] = 1.0f - transmittance;
 }
 
@@ -183,6 +186,10 @@ CloudStatus nishita_scene_create(const VoxelGrid *grid, const RenderParams *para
     CloudStatus status = check_order_and_pattern(params, d);
     if (status != CLOUD_OK)
         return status;
+    if (params->sky != SKY_NONE)
+        return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0,
+                        "method nishita leaves sky light out, as the thesis did: render a sky with "
+                        "method pathtrace");
     double light_length = sqrt(params->light_vector[0] * params->light_vector[0] +
                                params->light_vector[1] * params->light_vector[1] +
                                params->light_vector[2] * params->light_vector[2]);
@@ -274,7 +281,8 @@ CloudStatus nishita_scene_render(NishitaScene *scene, const RenderParams *view,
     int sun_continuous = fabsf(to_sun.raw[0]) > 1e-6f && fabsf(to_sun.raw[1]) > 1e-6f &&
                          fabsf(to_sun.raw[2]) > 1e-6f;
     CastContext cx = {&scene->volume, jms, &scene->phase, &camera, scene->light, to_sun,
-                      (float)params->albedo, sun_continuous};
+                      (float)params->albedo, sun_continuous,
+                      {(float)params->sun_colour[0], (float)params->sun_colour[1], (float)params->sun_colour[2]}};
     const int width = view->width, height = view->height;
     int rows_done = 0;
 #pragma omp parallel for schedule(dynamic, 1)

@@ -261,8 +261,85 @@ static void test_agrees_with_nishita(const char *cumulus)
     grid_free(&g);
 }
 
+/* A uniform sky of radiance S all round (below the horizon too), no sun, albedo 1: the
+ * radiance field is S everywhere, so every pixel shows S·alpha whatever the cloud — for
+ * each colour channel on its own. */
+static void test_uniform_sky_all_round(void)
+{
+    VoxelGrid g = small_cloud();
+    RenderParams p = base_params();
+    set3(p.observer, 10, 15, -70);
+    set3(p.view_direction, -0.1, -0.2, 1);
+    set3(p.light_vector, 1, -1.5, 0.5);
+    set3(p.sun_colour, 0, 0, 0);
+    p.sky = SKY_UNIFORM;
+    set3(p.sky_radiance, 0.2, 0.3, 0.5);
+    set3(p.ground_radiance, 0.2, 0.3, 0.5);
+    p.voxel_size_m = 30.0; /* thick enough for many orders */
+    p.pixel_distance = 0.012;
+    p.width = p.height = 24;
+    p.samples_per_pixel = 96;
+    p.order = 0;
+    PathTraceResult r = trace(&g, &p, 0);
+    double worst = 0.0;
+    int covered = 0;
+    for (int i = 0; i < 24 * 24; i++) {
+        float a = r.image.rgba[4 * i + 3];
+        if (a <= 0.0f)
+            continue;
+        covered++;
+        for (int c = 0; c < 3; c++)
+            worst = fmax(worst, fabs(r.image.rgba[4 * i + c] - p.sky_radiance[c] * a) / p.sky_radiance[c]);
+    }
+    fprintf(stderr, "uniform sky all round: worst |L - S alpha| / S = %.4f over %d pixels\n", worst, covered);
+    CHECK(covered > 100);
+    CHECK(worst < 0.03);
+    pathtrace_result_free(&r);
+    grid_free(&g);
+}
+
+/* Thin slab under a uniform sky over the upper hemisphere, single scattering, seen from
+ * above: each sky direction of cosine μ' is a sun of irradiance S dω, so
+ * L₁ = 2π S ∫₀¹ p(−μ') μ'/(μ' + 1) (1 − e^{−τ(1/μ' + 1)}) dμ'. */
+static void test_hemisphere_sky_thin_slab(void)
+{
+    const double tau = 0.02;
+    VoxelGrid g = filled_grid(256, 2, 256, 1.0f);
+    RenderParams p = base_params();
+    p.voxel_size_m = tau / 2 / 16.33 * 1000.0;
+    p.order = 1;
+    p.samples_per_pixel = 4000;
+    p.pixel_distance = 0.0005;
+    p.width = p.height = 8;
+    set3(p.light_vector, 0, -1, 0);
+    set3(p.sun_colour, 0, 0, 0);
+    p.sky = SKY_UNIFORM;
+    set3(p.sky_radiance, 1, 1, 1);
+    set3(p.observer, 0, 300, 0);
+    set3(p.view_direction, 0, -1, 0);
+    PathTraceResult r = trace(&g, &p, 0);
+    double want = 0.0;
+    const int n = 20000;
+    for (int i = 0; i < n; i++) {
+        double mu = (i + 0.5) / n;
+        want += phase_exact(-mu, p.asymmetry, p.mie_weight) * mu / (mu + 1.0) * (1.0 - exp(-tau * (1.0 / mu + 1.0)));
+    }
+    want *= 2.0 * PI / n;
+    double mean = 0.0, se2 = 0.0;
+    for (int i = 0; i < 64; i++) {
+        mean += r.image.rgba[4 * i] / 64.0;
+        se2 += pow(r.standard_error.rgba[4 * i], 2) / (64.0 * 64.0);
+    }
+    fprintf(stderr, "hemisphere sky, thin slab: pathtrace %.6g ± %.2g, quadrature %.6g\n", mean, sqrt(se2), want);
+    CHECK(fabs(mean - want) <= 4.0 * sqrt(se2) + 0.01 * want);
+    pathtrace_result_free(&r);
+    grid_free(&g);
+}
+
 int main(int argc, char **argv)
 {
+    test_uniform_sky_all_round();
+    test_hemisphere_sky_thin_slab();
     test_slab();
     test_energy();
     test_orders_and_threads();

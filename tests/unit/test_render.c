@@ -337,6 +337,37 @@ static void test_observer_inside(void)
     grid_free(&g);
 }
 
+/* Extinction and scattering are grey: the sun's colour scales each channel exactly; a sky
+ * is refused (nishita has none, like the thesis). */
+static void test_sun_colour_and_sky(void)
+{
+    VoxelGrid g = filled_grid(12, 12, 12, 0.4f);
+    RenderParams p = base_params();
+    set3(p.observer, 0, 5, -40);
+    set3(p.view_direction, 0, -0.1, 1);
+    set3(p.light_vector, 1, -1, 0.5);
+    p.pixel_distance = 0.03;
+    p.width = p.height = 12;
+    p.pattern_size = 5;
+    Image white = render(&g, &p, 0);
+    set3(p.sun_colour, 1.0, 0.5, 0.25);
+    Image tinted = render(&g, &p, 0);
+    int wrong = 0;
+    for (int i = 0; i < 12 * 12; i++) {
+        wrong += tinted.rgba[4 * i] != white.rgba[4 * i] || tinted.rgba[4 * i + 1] != 0.5f * white.rgba[4 * i + 1] ||
+                 tinted.rgba[4 * i + 2] != 0.25f * white.rgba[4 * i + 2] || tinted.rgba[4 * i + 3] != white.rgba[4 * i + 3];
+    }
+    CHECK(wrong == 0);
+    image_free(&white);
+    image_free(&tinted);
+    p.sky = SKY_UNIFORM;
+    Image img;
+    Diagnostic d;
+    CHECK(render_nishita(&g, &p, NULL, &img, NULL, &d) == CLOUD_ERR_VALUE);
+    CHECK(strstr(d.message, "sky") != NULL);
+    grid_free(&g);
+}
+
 static void test_bad_parameters(void)
 {
     VoxelGrid g = filled_grid(4, 4, 4, 0.5f);
@@ -369,5 +400,6 @@ int main(void)
     test_symmetry_orders_threads();
     test_observer_inside();
     test_bad_parameters();
+    test_sun_colour_and_sky();
     CHECK_DONE();
 }

@@ -445,8 +445,44 @@ static void test_load(void)
     check_empty(&r);
 }
 
+/* The light extensions: sun colour, and a uniform sky with or without its own ground. */
+static void test_light_extensions(void)
+{
+    static const char base[] = "render parameters cloud d.txt <0,0,0> observer <0,0,-9> view direction <0,0,1>\n"
+                               "light vector <0,-1,0> picture plane distance 1 pixel distance 0.1 resolution 4x4\n";
+    char text[512];
+    RenderParams r;
+    Diagnostic d;
+    CHECK(parse(base, &r, &d) == CLOUD_OK);
+    CHECK(r.sky == SKY_NONE && r.sun_colour[0] == 1.0 && r.sun_colour[2] == 1.0 && r.sky_radiance[1] == 0.0);
+    render_params_free(&r);
+    snprintf(text, sizeof text, "%ssun colour <1, 0.9, 0.8>\nsky uniform <0.1, 0.2, 0.4>\n", base);
+    CHECK(parse(text, &r, &d) == CLOUD_OK);
+    CHECK(r.sky == SKY_UNIFORM && r.sun_colour[1] == 0.9 && r.sky_radiance[2] == 0.4 && r.ground_radiance[0] == 0.0);
+    CHECK((r.set & RENDER_SET_SKY) && (r.set & RENDER_SET_SUN_COLOUR));
+    render_params_free(&r);
+    snprintf(text, sizeof text, "%sSKY UNIFORM <0.1, 0.2, 0.4> below <0.05, 0.05, 0.05>\n", base);
+    CHECK(parse(text, &r, &d) == CLOUD_OK);
+    CHECK(r.ground_radiance[1] == 0.05);
+    render_params_free(&r);
+    snprintf(text, sizeof text, "%ssky uniform <0.1, -0.2, 0.4>\n", base);
+    CHECK(parse(text, &r, &d) == CLOUD_ERR_VALUE);
+    char line[600];
+    diag_format(&d, line, sizeof line);
+    CHECK_STR(line, "t.render:3:19: error: the sky radiance must be 0 or more in each component, not -0.2");
+    snprintf(text, sizeof text, "%ssky <1,1,1>\n", base);
+    CHECK(parse(text, &r, &d) == CLOUD_ERR_SYNTAX);
+    diag_format(&d, line, sizeof line);
+    CHECK_STR(line, "t.render:3:5: error: expected 'uniform' after 'sky', found '<'");
+    snprintf(text, sizeof text, "%ssun colour <1,1,1>\nsun colour <1,1,1>\n", base);
+    CHECK(parse(text, &r, &d) == CLOUD_ERR_SYNTAX);
+    diag_format(&d, line, sizeof line);
+    CHECK_STR(line, "t.render:4:1: error: 'sun colour' given twice (first at line 3)");
+}
+
 int main(void)
 {
+    test_light_extensions();
     test_init();
     test_thesis_spellings();
     test_extensions();
