@@ -283,31 +283,49 @@ static void combine_shadows(Scene *s)
 
 /* ---- GL objects --------------------------------------------------------------------- */
 
+/* A tile holds tile_size² texels of the picture and a border of one texel copied from its
+ * neighbours (or repeated at the picture's edge), so linear filtering across a seam reads
+ * the same texels as it would in one texture: tiled and whole pictures look the same. */
+static int tile_extent(const Picture *p, int tile, int total)
+{
+    int start = tile * p->tile_size;
+    return total - start < p->tile_size ? total - start : p->tile_size;
+}
+
 static void upload_picture(const GLApi *gl, Picture *p, int limit)
 {
-    p->tile_size = limit;
-    p->tiles_x = (p->width + limit - 1) / limit;
-    p->tiles_y = (p->height + limit - 1) / limit;
+    p->tile_size = p->width <= limit && p->height <= limit ? (p->width > p->height ? p->width : p->height)
+                                                           : limit - 2;
+    p->tiles_x = (p->width + p->tile_size - 1) / p->tile_size;
+    p->tiles_y = (p->height + p->tile_size - 1) / p->tile_size;
     p->textures = calloc((size_t)(p->tiles_x * p->tiles_y), sizeof *p->textures);
-    if (!p->textures)
+    int border = p->tiles_x * p->tiles_y > 1;
+    unsigned char *tile = malloc((size_t)(p->tile_size + 2) * (size_t)(p->tile_size + 2) * 4);
+    if (!p->textures || !tile) {
+        free(tile);
         return;
+    }
     gl->GenTextures(p->tiles_x * p->tiles_y, p->textures);
     gl->PixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    gl->PixelStorei(GL_UNPACK_ROW_LENGTH, p->width);
     for (int ty = 0; ty < p->tiles_y; ty++)
         for (int tx = 0; tx < p->tiles_x; tx++) {
-            int x0 = tx * limit, y0 = ty * limit;
-            int w = p->width - x0 < limit ? p->width - x0 : limit;
-            int h = p->height - y0 < limit ? p->height - y0 : limit;
+            int w = tile_extent(p, tx, p->width) + 2 * border, h = tile_extent(p, ty, p->height) + 2 * border;
+            for (int y = 0; y < h; y++)
+                for (int x = 0; x < w; x++) {
+                    int sx = tx * p->tile_size + x - border, sy = ty * p->tile_size + y - border;
+                    sx = sx < 0 ? 0 : (sx >= p->width ? p->width - 1 : sx);
+                    sy = sy < 0 ? 0 : (sy >= p->height ? p->height - 1 : sy);
+                    memcpy(tile + 4 * ((size_t)y * (size_t)w + (size_t)x),
+                           p->pixels + 4 * ((size_t)sy * (size_t)p->width + (size_t)sx), 4);
+                }
             gl->BindTexture(GL_TEXTURE_2D, p->textures[ty * p->tiles_x + tx]);
             gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
             gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
             gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
             gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-            gl->TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE,
-                           p->pixels + 4 * ((size_t)y0 * (size_t)p->width + (size_t)x0));
+            gl->TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, tile);
         }
-    gl->PixelStorei(GL_UNPACK_ROW_LENGTH, 0);
+    free(tile);
     free(p->pixels);
     p->pixels = NULL;
 }
@@ -487,13 +505,18 @@ static void draw_cloud(Scene *s, size_t ci, const float eye[3])
             setup_unit(gl, 0, p0->textures[t], 1.0f);
             setup_unit(gl, 1, p1->textures[t], side_weight);
             setup_unit(gl, 2, pv->textures[t], (float)vertical);
-            /* the tile's corners, as fractions of the picture */
+            /* the tile's corners, as fractions of the picture, and its texels without the
+             * border (texture coordinates inset by the border's texel) */
+            int tw = tile_extent(p0, tx, p0->width), th = tile_extent(p0, ty, p0->height);
+            int border = tiles_x * tiles_y > 1;
             float u0 = (float)(tx * p0->tile_size) / (float)p0->width;
-            float u1 = (float)((tx + 1) * p0->tile_size < p0->width ? (tx + 1) * p0->tile_size : p0->width) / (float)p0->width;
+            float u1 = (float)(tx * p0->tile_size + tw) / (float)p0->width;
             float v0 = (float)(ty * p0->tile_size) / (float)p0->height;
-            float v1 = (float)((ty + 1) * p0->tile_size < p0->height ? (ty + 1) * p0->tile_size : p0->height) / (float)p0->height;
+            float v1 = (float)(ty * p0->tile_size + th) / (float)p0->height;
             float us[4] = {u0, u1, u1, u0}, vs[4] = {v0, v0, v1, v1};
-            float cs[4] = {0.0f, 1.0f, 1.0f, 0.0f}, ct[4] = {0.0f, 0.0f, 1.0f, 1.0f};
+            float s0 = (float)border / (float)(tw + 2 * border), s1 = (float)(tw + border) / (float)(tw + 2 * border);
+            float r0 = (float)border / (float)(th + 2 * border), r1 = (float)(th + border) / (float)(th + 2 * border);
+            float cs[4] = {s0, s1, s1, s0}, ct[4] = {r0, r0, r1, r1};
             gl->Begin(GL_QUADS);
             for (int k = 0; k < 4; k++) {
                 for (int unit = 0; unit < 3; unit++)

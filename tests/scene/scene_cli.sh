@@ -141,6 +141,18 @@ expect 1 "$cloudscene" "$world/world.scene" --headless "${size[@]}" -o "$work/cl
 left=$(ls -A "$work" | grep -v -E '^(walk|walk\.path|keys|bare\.png|f1-before\.png|f1-after\.png|f1f2\.png|out|err|bad\.scene|nomanifest\.scene|broken-views|nopicture\.scene|bad\.path|badpath|target\.png|clean)$')
 [ -z "$left" ] || fail "failed writes left files in the output folder: $left"
 
+# Pictures larger than the texture limit are tiled, with a one-texel border copied from
+# the neighbours, so a tiled picture looks exactly like a whole one (the fixture's pictures
+# are 64 x 64: 16 gives 5 x 5 tiles of 14 texels, 34 gives 2 x 2 of 32).
+mkdir "$work/tiles"
+expect 0 "$cloudscene" "$world/world.scene" --headless "${size[@]}" --camera 256,156,220,0,0 -o "$work/tiles/whole.png"
+for limit in 16 34; do
+    expect 0 "$cloudscene" "$world/world.scene" --headless "${size[@]}" --camera 256,156,220,0,0 \
+        --max-texture "$limit" -o "$work/tiles/t$limit.png"
+    "$png_diff" --max 1 "$work/tiles/t$limit.png" "$work/tiles/whole.png" >"$work/out" 2>&1 ||
+        fail "tiles of at most $limit texels differ from the whole picture: $(cat "$work/out")"
+done
+
 if [ "$failures" -ne 0 ]; then
     echo "$failures failure(s)" >&2
     exit 1
