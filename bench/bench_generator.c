@@ -16,6 +16,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "clock.h"
 #include "cloud_desc.h"
 #include "generator.h"
 #include "grid.h"
@@ -43,13 +44,6 @@ static void fill_dense(VoxelGrid *grid)
     }
 }
 
-static double now_seconds(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
 static void fail(const Diagnostic *d)
 {
     diag_write(stderr, d);
@@ -69,7 +63,7 @@ static void run_phase(Phase phase, const char *cloud_path, const char *text_path
     VoxelGrid grid;
     double best = 1e30;
     for (int r = 0; r < repeat; r++) {
-        double t0 = now_seconds();
+        double t0 = clock_seconds();
         switch (phase) {
         case PHASE_GENERATE:
         case PHASE_GENERATE_NOISE:
@@ -79,7 +73,7 @@ static void run_phase(Phase phase, const char *cloud_path, const char *text_path
         case PHASE_WRITE:
             if (r == 0 && generator_build_grid(&desc, NULL, &grid, &d) != CLOUD_OK)
                 fail(&d);
-            t0 = now_seconds();
+            t0 = clock_seconds();
             if (grid_save_text(&grid, text_path, &d) != CLOUD_OK)
                 fail(&d);
             break;
@@ -89,7 +83,7 @@ static void run_phase(Phase phase, const char *cloud_path, const char *text_path
                     fail(&d);
                 fill_dense(&grid);
             }
-            t0 = now_seconds();
+            t0 = clock_seconds();
             if (grid_save_text(&grid, text_path, &d) != CLOUD_OK)
                 fail(&d);
             break;
@@ -99,7 +93,7 @@ static void run_phase(Phase phase, const char *cloud_path, const char *text_path
                 fail(&d);
             break;
         }
-        double t = now_seconds() - t0;
+        double t = clock_seconds() - t0;
         if (t < best)
             best = t;
         if ((phase != PHASE_WRITE && phase != PHASE_WRITE_DENSE) || r == repeat - 1)

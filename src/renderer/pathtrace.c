@@ -7,6 +7,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "clock.h"
 #include "camera.h"
 #include "phase.h"
 #include "random.h"
@@ -19,13 +20,6 @@
 
 #define PI 3.14159265358979323846
 enum { MAX_EVENTS = 1000000 }; /* a guard; albedo-1 paths end by leaving the grid */
-
-static double now_seconds(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 /* Walks from o along dir until the optical depth `target` is used up: true, with the
  * distance in *t_hit, when that happens inside the grid; false when the ray leaves it. */
@@ -194,7 +188,7 @@ CloudStatus render_pathtrace(const VoxelGrid *grid, const RenderParams *params,
     if (params->samples_per_pixel < 1)
         return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "samples per pixel must be at least 1, not %d",
                         params->samples_per_pixel);
-    double start = now_seconds();
+    double start = clock_seconds();
     Camera camera;
     CloudStatus status = camera_init(&camera, params, d);
     if (status != CLOUD_OK)
@@ -279,7 +273,7 @@ CloudStatus render_pathtrace(const VoxelGrid *grid, const RenderParams *params,
 #ifdef _OPENMP
     omp_set_num_threads(saved_threads);
 #endif
-    double elapsed = now_seconds() - start;
+    double elapsed = clock_seconds() - start;
     out->paths = (long long)spp * width * height;
     out->samples_per_second = elapsed > 0.0 ? (double)out->paths / elapsed : 0.0;
     double se2 = 0.0, mean = 0.0;

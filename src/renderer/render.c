@@ -7,6 +7,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "clock.h"
 #include "camera.h"
 #include "pattern.h"
 #include "scatter.h"
@@ -22,13 +23,6 @@
  * through its ends before the piece is traced at its quarter points too. */
 #define BEND 0.005f
 #define TRANSMITTANCE_CUTOFF 1e-5f
-
-static double now_seconds(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 const char *render_stage_name(RenderStage stage)
 {
@@ -201,15 +195,15 @@ CloudStatus nishita_scene_create(const VoxelGrid *grid, const RenderParams *para
     scene->grid = grid;
     scene->physics = *params;
     scene->physics.data_file = scene->physics.data_path = scene->physics.output = NULL;
-    double t = now_seconds();
+    double t = clock_seconds();
     volume_init(&scene->volume, grid, params->cloud_position, params->extinction_per_km, params->voxel_size_m);
     scene->light = to_unit(params->light_vector);
     phase_table_init(&scene->phase, params->asymmetry, params->mie_weight);
     scene->prepared.bytes[STAGE_PHASE] = sizeof scene->phase;
-    scene->prepared.seconds[STAGE_PHASE] = now_seconds() - t;
+    scene->prepared.seconds[STAGE_PHASE] = clock_seconds() - t;
     scene->pattern_density = mean_occupied_density(grid);
     scene->prepared.pattern_density = scene->pattern_density;
-    t = now_seconds();
+    t = clock_seconds();
     if (params->order >= 2) { /* single scattering traces the sun from its own samples */
         status = sun_field_compute(&scene->sun, &scene->volume, scene->light, d);
         if (status != CLOUD_OK) {
@@ -218,7 +212,7 @@ CloudStatus nishita_scene_create(const VoxelGrid *grid, const RenderParams *para
         }
         scene->prepared.bytes[STAGE_SUNLIGHT] = sizeof(float) * grid_voxel_count(grid);
     }
-    scene->prepared.seconds[STAGE_SUNLIGHT] = now_seconds() - t;
+    scene->prepared.seconds[STAGE_SUNLIGHT] = clock_seconds() - t;
     *out = scene;
     return CLOUD_OK;
 }
@@ -240,7 +234,7 @@ CloudStatus nishita_scene_render(NishitaScene *scene, const RenderParams *view,
         stats = &local_stats;
     *stats = scene->prepared;
     out->rgba = NULL;
-    double start = now_seconds(), t = start;
+    double start = clock_seconds(), t = start;
     const RenderParams *params = &scene->physics;
     Camera camera;
     CloudStatus status = camera_init(&camera, view, d);
@@ -266,16 +260,16 @@ CloudStatus nishita_scene_render(NishitaScene *scene, const RenderParams *view,
             goto done;
         stats->bytes[STAGE_PATTERN] = 2 * sizeof(float) * pattern_cell_count(&pattern);
     }
-    stats->seconds[STAGE_PATTERN] = now_seconds() - t;
-    t = now_seconds();
+    stats->seconds[STAGE_PATTERN] = clock_seconds() - t;
+    t = clock_seconds();
     if (params->order >= 2) {
         status = scatter_compute(&scene->volume, &scene->sun, &pattern, params->albedo, params->order, &jms, d);
         if (status != CLOUD_OK)
             goto done;
         stats->bytes[STAGE_SCATTERING] = sizeof(float) * grid_voxel_count(scene->grid);
     }
-    stats->seconds[STAGE_SCATTERING] = now_seconds() - t;
-    t = now_seconds();
+    stats->seconds[STAGE_SCATTERING] = clock_seconds() - t;
+    t = clock_seconds();
 
     vec3s to_sun = glms_vec3_negate(scene->light);
     int sun_continuous = fabsf(to_sun.raw[0]) > 1e-6f && fabsf(to_sun.raw[1]) > 1e-6f &&
@@ -296,10 +290,10 @@ CloudStatus nishita_scene_render(NishitaScene *scene, const RenderParams *view,
         }
     }
     stats->bytes[STAGE_RAYCAST] = sizeof(float) * 4 * (size_t)width * (size_t)height;
-    stats->seconds[STAGE_RAYCAST] = now_seconds() - t;
+    stats->seconds[STAGE_RAYCAST] = clock_seconds() - t;
 
 done:
-    stats->total_seconds = now_seconds() - start + scene->prepared.seconds[STAGE_PHASE] +
+    stats->total_seconds = clock_seconds() - start + scene->prepared.seconds[STAGE_PHASE] +
                            scene->prepared.seconds[STAGE_SUNLIGHT];
     free(jms);
     pattern_free(&pattern);

@@ -13,18 +13,12 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "clock.h"
 #include "atomic_file.h"
 #include "sunlight.h"
 
 #define PI 3.14159265358979323846
 enum { SHADOW_MAX_SIDE = 4096 };
-
-static double now_seconds(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 static void rotate_about_y(double v[3], double c, double s)
 {
@@ -276,7 +270,7 @@ CloudStatus viewset_render(const VoxelGrid *grid, const RenderParams *params,
     if (!stats)
         stats = &local;
     memset(stats, 0, sizeof *stats);
-    double start = now_seconds();
+    double start = clock_seconds();
     if (options->views < 1 || options->views > VIEWSET_MAX_VIEWS)
         return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "a view set needs 1 to %d views, not %d",
                         VIEWSET_MAX_VIEWS, options->views);
@@ -350,11 +344,11 @@ CloudStatus viewset_render(const VoxelGrid *grid, const RenderParams *params,
     m.grid_size[2] = grid->nz;
     memcpy(m.light_vector, params->light_vector, sizeof m.light_vector);
 
-    double t = now_seconds();
+    double t = clock_seconds();
     if (status == CLOUD_OK)
         status = nishita_scene_create(grid, params, &scene, d);
-    stats->seconds_sunlight = now_seconds() - t;
-    t = now_seconds();
+    stats->seconds_sunlight = clock_seconds() - t;
+    t = clock_seconds();
     int digits = options->views > 100 ? 3 : 2;
     for (int i = 0; i < options->views && status == CLOUD_OK; i++) {
         RenderParams view = viewset_rotated_view(params, 360.0 * i / options->views);
@@ -386,8 +380,8 @@ CloudStatus viewset_render(const VoxelGrid *grid, const RenderParams *params,
             stats->pictures++;
         }
     }
-    stats->seconds_views = now_seconds() - t;
-    t = now_seconds();
+    stats->seconds_views = clock_seconds() - t;
+    t = clock_seconds();
     if (status == CLOUD_OK) {
         RenderVolume volume;
         volume_init(&volume, grid, params->cloud_position, params->extinction_per_km, params->voxel_size_m);
@@ -399,7 +393,7 @@ CloudStatus viewset_render(const VoxelGrid *grid, const RenderParams *params,
         if (status == CLOUD_OK)
             stats->pictures++;
     }
-    stats->seconds_shadow = now_seconds() - t;
+    stats->seconds_shadow = clock_seconds() - t;
     if (status == CLOUD_OK) {
         char *manifest_path = join2(temp_dir, manifest_name);
         AtomicFile file;
@@ -448,6 +442,6 @@ CloudStatus viewset_render(const VoxelGrid *grid, const RenderParams *params,
     free(temp_dir);
     free(manifest_name);
     free(dir);
-    stats->seconds_total = now_seconds() - start;
+    stats->seconds_total = clock_seconds() - start;
     return status;
 }

@@ -11,6 +11,7 @@
 #include <strings.h>
 #include <time.h>
 
+#include "clock.h"
 #include "context.h"
 #include "image.h"
 #include "scene.h"
@@ -151,13 +152,6 @@ static CloudStatus write_frame(const GLApi *gl, int width, int height, const cha
     return status;
 }
 
-static double now_seconds(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
 int main(int argc, char **argv)
 {
     static const struct option options[] = {
@@ -294,17 +288,16 @@ int main(int argc, char **argv)
         diag_write(stderr, &diag);
         goto done;
     }
-    int none[KEY_COUNT] = {0};
     if (headless && benchmark) {
         scene_draw(&scene, width, height); /* warm up: textures, the shadow */
         gl.Finish();
-        double t0 = now_seconds();
+        double t0 = clock_seconds();
         for (int f = 0; f < benchmark; f++) {
             scene.viewer.heading_deg += 0.5;
             scene_draw(&scene, width, height);
             gl.Finish();
         }
-        double seconds = now_seconds() - t0;
+        double seconds = clock_seconds() - t0;
         printf("%d frames of %d x %d in %.3f s: %.1f frames per second\n", benchmark, width, height, seconds,
                benchmark / seconds);
         exit_code = 0;
@@ -419,7 +412,6 @@ int main(int argc, char **argv)
             }
         }
     }
-    (void)none;
 done:
     free(steps);
     scene_free(&scene);
