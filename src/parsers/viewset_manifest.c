@@ -14,6 +14,7 @@ typedef struct Parser {
     Lexer lx;
     ViewSetManifest m;
     char *folder;
+    size_t *view_offset; /* where each `view` stands, for messages about its place in the set */
 } Parser;
 
 static CloudStatus bad_value(Parser *p, const Token *tok, const char *subject, const char *rule)
@@ -180,10 +181,14 @@ static CloudStatus view_set(Parser *p)
         if (p->m.view_count == capacity) {
             capacity = capacity ? 2 * capacity : 8;
             ViewPicture *grown = realloc(p->m.views, capacity * sizeof *grown);
-            if (!grown)
+            if (grown)
+                p->m.views = grown;
+            size_t *offsets = grown ? realloc(p->view_offset, capacity * sizeof *offsets) : NULL;
+            if (!offsets)
                 return diag_set(p->lx.diag, CLOUD_ERR_NOMEM, p->lx.path, 0, 0, "out of memory");
-            p->m.views = grown;
+            p->view_offset = offsets;
         }
+        p->view_offset[p->m.view_count] = p->lx.pos;
         ViewPicture *v = &p->m.views[p->m.view_count];
         memset(v, 0, sizeof *v);
         p->m.view_count++;
@@ -192,6 +197,30 @@ static CloudStatus view_set(Parser *p)
             status = placement(p, v, "view");
     }
     Token tok;
+    /* The viewer blends neighbours in list order: the views must go round once, in
+     * increasing azimuth, at one elevation. */
+    for (size_t i = 1; i < p->m.view_count; i++)
+        if (fabs(p->m.views[i].elevation_deg - p->m.views[0].elevation_deg) > 1e-6)
+            return lexer_error_at(&p->lx, CLOUD_ERR_VALUE, p->view_offset[i],
+                                  "the views must share one elevation: this one is at %g, the first at %g",
+                                  p->m.views[i].elevation_deg, p->m.views[0].elevation_deg);
+    if (p->m.view_count > 1) {
+        double turned = 0.0;
+        for (size_t i = 0; i < p->m.view_count; i++) {
+            size_t next = (i + 1) % p->m.view_count;
+            double step = fmod(p->m.views[next].azimuth_deg - p->m.views[i].azimuth_deg + 360.0, 360.0);
+            if (step == 0.0)
+                return lexer_error_at(&p->lx, CLOUD_ERR_VALUE, p->view_offset[next],
+                                      "this view repeats the azimuth %g of the one before",
+                                      p->m.views[i].azimuth_deg);
+            turned += step;
+        }
+        if (fabs(turned - 360.0) > 1e-6)
+            return lexer_error_at(&p->lx, CLOUD_ERR_VALUE, p->view_offset[0],
+                                  "the views must go round once in increasing azimuth (in this order they "
+                                  "turn %g degrees)",
+                                  turned);
+    }
     if (p->m.view_count == 0) {
         status = lexer_peek(&p->lx, &tok);
         return status != CLOUD_OK ? status : lexer_error_found(&p->lx, &tok, "expected 'view' after the light vector");
@@ -256,6 +285,7 @@ CloudStatus viewset_manifest_parse(const char *path, const char *text, size_t le
     lexer_init(&p.lx, shown, text, length, d);
     CloudStatus status = view_set(&p);
     free(p.folder);
+    free(p.view_offset);
     if (status != CLOUD_OK) {
         viewset_manifest_free(&p.m);
         return status;

@@ -3,6 +3,18 @@
 
 #include <math.h>
 
+vec3s direction_to_unit(const double v[3])
+{
+    double scale = fmax(fabs(v[0]), fmax(fabs(v[1]), fabs(v[2])));
+    if (!(scale > 0.0) || !isfinite(scale)) {
+        vec3s zero = {{0.0f, 0.0f, 0.0f}};
+        return zero;
+    }
+    double x = v[0] / scale, y = v[1] / scale, z = v[2] / scale, n = sqrt(x * x + y * y + z * z);
+    vec3s r = {{(float)(x / n), (float)(y / n), (float)(z / n)}};
+    return r;
+}
+
 static vec3s to_vec3(const double v[3])
 {
     vec3s r = {{(float)v[0], (float)v[1], (float)v[2]}};
@@ -11,14 +23,13 @@ static vec3s to_vec3(const double v[3])
 
 CloudStatus camera_init(Camera *c, const RenderParams *params, Diagnostic *d)
 {
-    vec3s dir = to_vec3(params->view_direction);
+    vec3s dir = direction_to_unit(params->view_direction);
     if (glms_vec3_norm(dir) == 0.0f)
         return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "the view direction is zero");
-    c->forward = glms_vec3_normalize(dir);
-    vec3s up = to_vec3(params->up_vector);
+    c->forward = dir;
+    vec3s up = direction_to_unit(params->up_vector);
     if (glms_vec3_norm(up) == 0.0f)
         up = (vec3s){{0.0f, 1.0f, 0.0f}};
-    up = glms_vec3_normalize(up);
     vec3s right = glms_vec3_cross(c->forward, up);
     if (glms_vec3_norm(right) < 1e-6f) {
         /* Looking along the up vector: SPEC §5's rule for a vertical view. */

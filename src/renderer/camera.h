@@ -22,6 +22,10 @@ typedef struct Camera {
 
 CloudStatus camera_init(Camera *camera, const RenderParams *params, Diagnostic *d);
 
+/* A direction given in double as a unit float vector: normalised in double first, so
+ * components of any finite size (1e20, 1e-30) give the right direction; (0,0,0) for zero. */
+vec3s direction_to_unit(const double v[3]);
+
 /* The normalised direction of the ray through the centre of pixel (u, v). */
 static inline vec3s camera_ray(const Camera *c, int u, int v)
 {

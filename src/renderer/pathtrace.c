@@ -212,8 +212,7 @@ CloudStatus render_pathtrace(const VoxelGrid *grid, const RenderParams *params,
     volume_init(&volume, grid, params->cloud_position, params->extinction_per_km, params->voxel_size_m);
     PhaseTable phase;
     phase_table_init(&phase, params->asymmetry, params->mie_weight);
-    vec3s light = glms_vec3_normalize((vec3s){{(float)params->light_vector[0], (float)params->light_vector[1],
-                                              (float)params->light_vector[2]}});
+    vec3s light = direction_to_unit(params->light_vector);
     TraceContext cx = {&volume, &phase, light, glms_vec3_negate(light), (float)params->albedo, params->order,
                        {params->sun_colour[0], params->sun_colour[1], params->sun_colour[2]},
                        params->sky == SKY_UNIFORM,

@@ -37,12 +37,6 @@ const char *render_stage_name(RenderStage stage)
     return "?";
 }
 
-static vec3s to_unit(const double v[3])
-{
-    vec3s r = {{(float)v[0], (float)v[1], (float)v[2]}};
-    return glms_vec3_normalize(r);
-}
-
 typedef struct CastContext {
     const RenderVolume *volume;
     const float *jms;      /* NULL for order 1 */
@@ -121,8 +115,8 @@ static void cast_pixel(const CastContext *cx, int u, int v, float *pixel)
             reuse_t = cx->sun_continuous ? t1 : -1.0f;
             reuse_tau = tau_b;
             if (transmittance < TRANSMITTANCE_CUTOFF) {
-                /* What light could still come is below 1e−5 of what came: only alpha is left
-                 * to find, and that needs no sunlight. */
+                /* Less than 1e−5 of the light from behind gets through: treated as none, and
+                 * only alpha is left to find, which needs no sunlight. */
                 double tau = 0.0;
                 while (voxel_walk_next(&walk, &index, &t0, &t1))
                     tau += (double)density[index] * (double)(t1 - t0);
@@ -197,7 +191,7 @@ CloudStatus nishita_scene_create(const VoxelGrid *grid, const RenderParams *para
     scene->physics.data_file = scene->physics.data_path = scene->physics.output = NULL;
     double t = clock_seconds();
     volume_init(&scene->volume, grid, params->cloud_position, params->extinction_per_km, params->voxel_size_m);
-    scene->light = to_unit(params->light_vector);
+    scene->light = direction_to_unit(params->light_vector);
     phase_table_init(&scene->phase, params->asymmetry, params->mie_weight);
     scene->prepared.bytes[STAGE_PHASE] = sizeof scene->phase;
     scene->prepared.seconds[STAGE_PHASE] = clock_seconds() - t;

@@ -13,6 +13,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "camera.h"
 #include "clock.h"
 #include "atomic_file.h"
 #include "sunlight.h"
@@ -277,8 +278,7 @@ CloudStatus viewset_render(const VoxelGrid *grid, const RenderParams *params,
     if (params->method != RENDER_METHOD_NISHITA)
         return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "view sets are made with method nishita, not %s",
                         render_method_name(params->method));
-    vec3s light = glms_vec3_normalize((vec3s){{(float)params->light_vector[0], (float)params->light_vector[1],
-                                              (float)params->light_vector[2]}});
+    vec3s light = direction_to_unit(params->light_vector);
     if (!(light.raw[1] < -1e-3f))
         return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0,
                         "the light vector <%g, %g, %g> is parallel to the ground or points up: a "
@@ -302,7 +302,14 @@ CloudStatus viewset_render(const VoxelGrid *grid, const RenderParams *params,
     }
     snprintf(manifest_name, manifest_len, "%s.views", options->name);
     struct stat info;
-    int exists = stat(dir, &info) == 0;
+    int exists = lstat(dir, &info) == 0;
+    if (exists && S_ISLNK(info.st_mode)) {
+        /* moving a link aside and emptying it would empty the folder it points to */
+        diag_set(d, CLOUD_ERR_IO, dir, 0, 0, "is a symbolic link: give the folder itself as --out-dir");
+        free(manifest_name);
+        free(dir);
+        return CLOUD_ERR_IO;
+    }
     if (exists && (!S_ISDIR(info.st_mode) || !(folder_is_empty(dir) || is_previous_set(dir, manifest_name)))) {
         diag_set(d, CLOUD_ERR_IO, dir, 0, 0,
                  "exists and is not an empty folder or a view set named '%s': not replacing it",

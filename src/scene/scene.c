@@ -222,9 +222,9 @@ void scene_cloud_weights(const Scene *s, size_t cloud, int *k0, int *k1, double 
     double e = c->m.views[0].elevation_deg, v = 0.0;
     *vertical_is_below = 1;
     if (elevation < e) {
-        v = (e - elevation) / (e + 90.0);
+        v = e > -90.0 ? (e - elevation) / (e + 90.0) : 1.0;
     } else if (c->m.has_above) {
-        v = (elevation - e) / (90.0 - e);
+        v = e < 90.0 ? (elevation - e) / (90.0 - e) : 1.0;
         *vertical_is_below = 0;
     }
     v = v < 0.0 ? 0.0 : (v > 1.0 ? 1.0 : v);
@@ -292,7 +292,7 @@ static int tile_extent(const Picture *p, int tile, int total)
     return total - start < p->tile_size ? total - start : p->tile_size;
 }
 
-static void upload_picture(const GLApi *gl, Picture *p, int limit)
+static CloudStatus upload_picture(const GLApi *gl, Picture *p, int limit, Diagnostic *d)
 {
     p->tile_size = p->width <= limit && p->height <= limit ? (p->width > p->height ? p->width : p->height)
                                                            : limit - 2;
@@ -303,7 +303,7 @@ static void upload_picture(const GLApi *gl, Picture *p, int limit)
     unsigned char *tile = malloc((size_t)(p->tile_size + 2) * (size_t)(p->tile_size + 2) * 4);
     if (!p->textures || !tile) {
         free(tile);
-        return;
+        return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory for the cloud pictures' textures");
     }
     gl->GenTextures(p->tiles_x * p->tiles_y, p->textures);
     gl->PixelStorei(GL_UNPACK_ALIGNMENT, 1);
@@ -328,6 +328,7 @@ static void upload_picture(const GLApi *gl, Picture *p, int limit)
     free(tile);
     free(p->pixels);
     p->pixels = NULL;
+    return CLOUD_OK;
 }
 
 CloudStatus scene_gl_init(Scene *s, const GLApi *gl, int max_texture, Diagnostic *d)
@@ -342,11 +343,15 @@ CloudStatus scene_gl_init(Scene *s, const GLApi *gl, int max_texture, Diagnostic
     s->max_texture = limit;
     for (size_t i = 0; i < s->cloud_count; i++) {
         SceneCloudState *c = &s->clouds[i];
-        for (size_t k = 0; k < c->m.view_count; k++)
-            upload_picture(gl, &c->views[k], limit);
-        upload_picture(gl, &c->below, limit);
-        if (c->m.has_above)
-            upload_picture(gl, &c->above, limit);
+        CloudStatus status = CLOUD_OK;
+        for (size_t k = 0; k < c->m.view_count && status == CLOUD_OK; k++)
+            status = upload_picture(gl, &c->views[k], limit, d);
+        if (status == CLOUD_OK)
+            status = upload_picture(gl, &c->below, limit, d);
+        if (status == CLOUD_OK && c->m.has_above)
+            status = upload_picture(gl, &c->above, limit, d);
+        if (status != CLOUD_OK)
+            return status;
     }
     /* the sky: horizon colour at the bottom row, zenith at the top */
     unsigned char sky[SKY_TEXTURE_ROWS * 4];

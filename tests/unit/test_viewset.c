@@ -637,7 +637,7 @@ static void test_manifest_round_trip(void)
         views[i].file = names[1 + i];
         views[i].path = NULL;
         views[i].azimuth_deg = fmod(1.0 / 3.0 + 120.0 * i, 360.0) + (i == 2 ? 119.0 + 0.1 : 0.0);
-        views[i].elevation_deg = -89.999999999999986 + 37.1 * i;
+        views[i].elevation_deg = -89.999999999999986; /* one elevation for the set, awkward in binary */
         views[i].distance = 1e-7 + PI * 1000 * (i + 1);
         views[i].width = sqrt(2.0) * (i + 1);
         views[i].height = 1.0 / 7.0 + i;
@@ -821,6 +821,49 @@ static void test_bad_manifests(void)
         CHECK(m.views == NULL && m.view_count == 0 && m.cloud_file == NULL && m.shadow_file == NULL);
         viewset_manifest_free(&m);
     }
+}
+
+/* The viewer blends neighbours in list order, so the parser wants the views round once in
+ * increasing azimuth at one elevation. */
+static void test_manifest_view_order(void)
+{
+    static const char *head = "view set\ncloud d.txt position <0,0,0> size <4,4,4>\nlight vector <0,-1,0>\n";
+    static const char *tail = "below b.png azimuth 0 elevation -90 distance 5 width 1 height 1\n"
+                              "shadow s.png ground 0 x 0 to 1 z 0 to 1\n";
+    static const struct {
+        const char *views, *message;
+    } cases[] = {
+        {"view a.png azimuth 0 elevation 5 distance 5 width 1 height 1\n"
+         "view b.png azimuth 240 elevation 5 distance 5 width 1 height 1\n"
+         "view c.png azimuth 120 elevation 5 distance 5 width 1 height 1\n",
+         "the views must go round once in increasing azimuth (in this order they turn 720 degrees)"},
+        {"view a.png azimuth 0 elevation 5 distance 5 width 1 height 1\n"
+         "view b.png azimuth 180 elevation 6 distance 5 width 1 height 1\n",
+         "the views must share one elevation: this one is at 6, the first at 5"},
+        {"view a.png azimuth 10 elevation 5 distance 5 width 1 height 1\n"
+         "view b.png azimuth 10 elevation 5 distance 5 width 1 height 1\n",
+         "this view repeats the azimuth 10 of the one before"},
+    };
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        char text[1024];
+        snprintf(text, sizeof text, "%s%s%s", head, cases[c].views, tail);
+        ViewSetManifest m;
+        Diagnostic d;
+        CHECK(viewset_manifest_parse("o.views", text, strlen(text), &m, &d) == CLOUD_ERR_VALUE);
+        CHECK_STR(d.message, cases[c].message);
+        CHECK(m.views == NULL);
+    }
+    /* round from 300: 300, 60, 180 is increasing mod 360 */
+    char text[1024];
+    snprintf(text, sizeof text, "%s%s%s", head,
+             "view a.png azimuth 300 elevation 5 distance 5 width 1 height 1\n"
+             "view b.png azimuth 60 elevation 5 distance 5 width 1 height 1\n"
+             "view c.png azimuth 180 elevation 5 distance 5 width 1 height 1\n",
+             tail);
+    ViewSetManifest m;
+    Diagnostic d;
+    CHECK(viewset_manifest_parse("o.views", text, strlen(text), &m, &d) == CLOUD_OK);
+    viewset_manifest_free(&m);
 }
 
 /* The manifest of a set from parameters that name no data file (a grid made in memory)
@@ -1035,6 +1078,7 @@ static void test_replace(void)
 
 int main(void)
 {
+    test_manifest_view_order();
     test_view0_is_single_render();
     test_symmetric_cloud();
     test_sphere_shadow();
