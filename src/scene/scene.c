@@ -503,6 +503,11 @@ static void draw_cloud(Scene *s, size_t ci, const float eye[3])
     glm_vec3_normalize(right);
     glm_vec3_cross(right, dir, image_up);
     float side_weight = (float)(w0 + w1 > 0.0 ? w1 / (w0 + w1) : 0.0);
+    double azimuth = atan2((double)eye[0] - pos[0], (double)eye[2] - pos[2]);
+    if (fabs((double)eye[0] - pos[0]) + fabs((double)eye[2] - pos[2]) == 0.0)
+        azimuth = 0.0;
+    float cos_az = (float)cos(azimuth), sin_az = (float)sin(azimuth);
+    below = below || !c->m.has_above;
     int tiles_x = p0->tiles_x, tiles_y = p0->tiles_y;
     for (int ty = 0; ty < tiles_y; ty++)
         for (int tx = 0; tx < tiles_x; tx++) {
@@ -524,9 +529,21 @@ static void draw_cloud(Scene *s, size_t ci, const float eye[3])
             float cs[4] = {s0, s1, s1, s0}, ct[4] = {r0, r0, r1, r1};
             gl->Begin(GL_QUADS);
             for (int k = 0; k < 4; k++) {
-                for (int unit = 0; unit < 3; unit++)
-                    gl->MultiTexCoord2f(GL_TEXTURE0 + (GLenum)unit, cs[k], ct[k]);
                 float a = (float)((us[k] - 0.5) * width), b = (float)((0.5 - vs[k]) * height);
+                for (int unit = 0; unit < 2; unit++)
+                    gl->MultiTexCoord2f(GL_TEXTURE0 + (GLenum)unit, cs[k], ct[k]);
+                if (pv->tiles_x * pv->tiles_y == 1) {
+                    /* The picture from below (above) keeps its place on the sky: the quad turns
+                     * with the viewer's azimuth, its texture turns back. The quad's axes are
+                     * the picture's +x and +z (−z) turned by the azimuth (see the camera's
+                     * vertical rule), so no jump when the viewer passes under the cloud. */
+                    float x = a * cos_az + (below ? b : -b) * sin_az;
+                    float z = -a * sin_az + (below ? b : -b) * cos_az;
+                    gl->MultiTexCoord2f(GL_TEXTURE2, 0.5f + x / (float)vert->width,
+                                        below ? 0.5f - z / (float)vert->height : 0.5f + z / (float)vert->height);
+                } else {
+                    gl->MultiTexCoord2f(GL_TEXTURE2, cs[k], ct[k]); /* tiled: drawn as the side views */
+                }
                 gl->Vertex3f(centre[0] + a * right[0] + b * image_up[0], centre[1] + a * right[1] + b * image_up[1],
                              centre[2] + a * right[2] + b * image_up[2]);
             }
