@@ -68,7 +68,7 @@ static CloudStatus picture_name(Parser *p, const char *context, char **file, cha
 }
 
 /* Placement = "azimuth" number "elevation" number "distance" number
- *             "width" number "height" number . */
+ *             "width" number "height" number ["offset" number number] . */
 static CloudStatus placement(Parser *p, ViewPicture *v, const char *what)
 {
     char context[64];
@@ -82,6 +82,14 @@ static CloudStatus placement(Parser *p, ViewPicture *v, const char *what)
         status = keyword_number(p, "width", "after the distance", 0.0, 0, HUGE_VAL, 0, "positive", &v->width);
     if (status == CLOUD_OK)
         status = keyword_number(p, "height", "after the width", 0.0, 0, HUGE_VAL, 0, "positive", &v->height);
+    int has_offset = 0;
+    if (status == CLOUD_OK)
+        status = lexer_accept_word(&p->lx, "offset", &has_offset);
+    for (int a = 0; a < 2 && has_offset && status == CLOUD_OK; a++) {
+        Token tok;
+        status = lexer_expect_number(&p->lx, a == 0 ? "the offset along the picture's right" : "the offset along the picture's up", &tok);
+        v->offset[a] = tok.number;
+    }
     return status;
 }
 
@@ -322,8 +330,11 @@ static void write_placement(FILE *f, const char *keyword, const ViewPicture *v)
 {
     fprintf(f, "%s ", keyword);
     write_name(f, v->file);
-    fprintf(f, " azimuth %.17g elevation %.17g distance %.17g width %.17g height %.17g\n",
+    fprintf(f, " azimuth %.17g elevation %.17g distance %.17g width %.17g height %.17g",
             v->azimuth_deg, v->elevation_deg, v->distance, v->width, v->height);
+    if (v->offset[0] != 0.0 || v->offset[1] != 0.0)
+        fprintf(f, " offset %.17g %.17g", v->offset[0], v->offset[1]);
+    fputc('\n', f);
 }
 
 CloudStatus viewset_manifest_write(const ViewSetManifest *m, FILE *f, const char *shown_path, Diagnostic *d)

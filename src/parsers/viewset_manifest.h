@@ -25,6 +25,9 @@ typedef struct ViewPicture {
     double elevation_deg;  /* [−90, 90] */
     double distance;       /* observer to cloud centre, > 0 */
     double width, height;  /* world size of the picture at the cloud's centre, > 0 */
+    double offset[2];      /* where the cloud's centre lies in the picture, from its centre,
+                              along its right and up, in world units at the cloud's depth
+                              (0, 0 when the camera aims at the centre) */
 } ViewPicture;
 
 typedef struct ViewSetManifest {

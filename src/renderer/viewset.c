@@ -93,6 +93,21 @@ void viewset_describe(const RenderParams *view, ViewPicture *out)
     double scale = (depth > 0.0 ? depth : out->distance) / view->picture_plane_distance;
     out->width = view->width * view->pixel_distance * scale;
     out->height = view->height * view->pixel_distance * scale;
+    /* where the cloud's centre falls in the picture: its offset along the camera's right
+     * and up, scaled to the centre's depth (the picture plane's offset times depth/f) */
+    out->offset[0] = out->offset[1] = 0.0;
+    Camera camera;
+    if (depth > 0.0 && camera_init(&camera, view, NULL) == CLOUD_OK) {
+        double right = 0.0, up = 0.0, along = 0.0;
+        for (int a = 0; a < 3; a++) {
+            double v = view->cloud_position[a] - view->observer[a];
+            right += v * camera.right.raw[a];
+            up += v * camera.up.raw[a];
+            along += v * camera.forward.raw[a];
+        }
+        out->offset[0] = right * depth / along;
+        out->offset[1] = up * depth / along;
+    }
 }
 
 CloudStatus shadow_render(const RenderVolume *volume, vec3s light, double ground, double spacing,

@@ -487,6 +487,9 @@ static void draw_cloud(Scene *s, size_t ci, const float eye[3])
     const ViewPicture *side = &c->m.views[k0], *vert = below || !c->m.has_above ? &c->m.below : &c->m.above;
     double width = (1.0 - vertical) * side->width + vertical * vert->width;
     double height = (1.0 - vertical) * side->height + vertical * vert->height;
+    /* the picture's centre sits where its offset puts the cloud's centre */
+    double off_right = (1.0 - vertical) * side->offset[0] + vertical * vert->offset[0];
+    double off_up = (1.0 - vertical) * side->offset[1] + vertical * vert->offset[1];
     double pos[3];
     scene_cloud_position(s, ci, pos);
     vec3 centre = {(float)pos[0], (float)pos[1], (float)pos[2]};
@@ -502,6 +505,8 @@ static void draw_cloud(Scene *s, size_t ci, const float eye[3])
     }
     glm_vec3_normalize(right);
     glm_vec3_cross(right, dir, image_up);
+    for (int a = 0; a < 3; a++)
+        centre[a] -= (float)(off_right * right[a] + off_up * image_up[a]);
     float side_weight = (float)(w0 + w1 > 0.0 ? w1 / (w0 + w1) : 0.0);
     double azimuth = atan2((double)eye[0] - pos[0], (double)eye[2] - pos[2]);
     if (fabs((double)eye[0] - pos[0]) + fabs((double)eye[2] - pos[2]) == 0.0)

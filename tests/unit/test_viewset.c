@@ -625,6 +625,7 @@ static void check_picture(const ViewPicture *got, const ViewPicture *want, const
     CHECK(got->distance == want->distance);
     CHECK(got->width == want->width);
     CHECK(got->height == want->height);
+    CHECK(got->offset[0] == want->offset[0] && got->offset[1] == want->offset[1]);
 }
 
 static void test_manifest_round_trip(void)
@@ -641,6 +642,8 @@ static void test_manifest_round_trip(void)
         views[i].distance = 1e-7 + PI * 1000 * (i + 1);
         views[i].width = sqrt(2.0) * (i + 1);
         views[i].height = 1.0 / 7.0 + i;
+        views[i].offset[0] = i == 1 ? 0.1 : 0.0; /* written only where not 0 */
+        views[i].offset[1] = i == 1 ? -1e-3 : 0.0;
     }
     ViewSetManifest m;
     memset(&m, 0, sizeof m);
@@ -652,8 +655,8 @@ static void test_manifest_round_trip(void)
     set3(m.light_vector, 0.1, -1e-10, -PI);
     m.views = views;
     m.view_count = 3;
-    m.below = (ViewPicture){names[4], NULL, 0.0, -90.0, 12.25, 3.0000000000000004, 0.30000000000000004};
-    m.above = (ViewPicture){names[5], NULL, 359.99999999999994, 90.0, 12.25, 1e-300, 5e-324};
+    m.below = (ViewPicture){names[4], NULL, 0.0, -90.0, 12.25, 3.0000000000000004, 0.30000000000000004, {0.0, 0.0}};
+    m.above = (ViewPicture){names[5], NULL, 359.99999999999994, 90.0, 12.25, 1e-300, 5e-324, {-1.5e-7, 3.25}};
     m.shadow_file = names[6];
     m.ground = -0.0;
     m.shadow_x[0] = -1.0 / 3.0;
@@ -821,6 +824,34 @@ static void test_bad_manifests(void)
         CHECK(m.views == NULL && m.view_count == 0 && m.cloud_file == NULL && m.shadow_file == NULL);
         viewset_manifest_free(&m);
     }
+}
+
+/* A camera that does not aim at the cloud's centre: the manifest says where the centre
+ * falls in the picture (README's cumulus: 10 units below the picture's centre). */
+static void test_describe_offset(void)
+{
+    RenderParams p;
+    render_params_init(&p);
+    set3(p.cloud_position, 0, 30, 0);
+    set3(p.observer, 0, 40, -300);
+    set3(p.view_direction, 0, 0, 1);
+    p.picture_plane_distance = 1.0;
+    p.pixel_distance = 0.0021;
+    p.width = p.height = 256;
+    ViewPicture v;
+    viewset_describe(&p, &v);
+    CHECK_NEAR(v.offset[0], 0.0, 1e-9);
+    CHECK_NEAR(v.offset[1], -10.0, 1e-4);
+    /* off to the side as well: right is −x for a camera looking along +z */
+    set3(p.observer, 20, 40, -300);
+    viewset_describe(&p, &v);
+    CHECK_NEAR(v.offset[0], 20.0, 1e-4);
+    /* rotated views keep the same offset */
+    RenderParams r = viewset_rotated_view(&p, 135.0);
+    ViewPicture w;
+    viewset_describe(&r, &w);
+    CHECK_NEAR(w.offset[0], v.offset[0], 1e-4);
+    CHECK_NEAR(w.offset[1], v.offset[1], 1e-4);
 }
 
 /* The viewer blends neighbours in list order, so the parser wants the views round once in
@@ -1079,6 +1110,7 @@ static void test_replace(void)
 int main(void)
 {
     test_manifest_view_order();
+    test_describe_offset();
     test_view0_is_single_render();
     test_symmetric_cloud();
     test_sphere_shadow();
