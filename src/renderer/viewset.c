@@ -299,6 +299,14 @@ CloudStatus viewset_render(const VoxelGrid *grid, const RenderParams *params,
                         "the light vector <%g, %g, %g> is parallel to the ground or points up: a "
                         "view set needs the cloud's shadow on the ground",
                         params->light_vector[0], params->light_vector[1], params->light_vector[2]);
+    /* the manifest quotes these names; its lexer allows no control bytes in them */
+    const char *names[2] = {options->name, params->data_file ? params->data_file : "-"};
+    for (int n = 0; n < 2; n++)
+        for (const unsigned char *c = (const unsigned char *)names[n]; *c; c++)
+            if (*c < 0x20 || *c == 0x7f)
+                return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0,
+                                "the name '%s' holds a control character, which a manifest cannot quote",
+                                names[n]);
     if (distance_to_cloud(params) <= 0.0)
         return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "the observer stands at the cloud's centre: a view set needs a distance");
 
