@@ -82,6 +82,17 @@ static int parse_int(const char *text, long min, long max, int *out)
     return 1;
 }
 
+static int parse_number(const char *text, double min, double max, double *out)
+{
+    char *end;
+    errno = 0;
+    double v = strtod(text, &end);
+    if (errno || end == text || *end || !(v >= min && v <= max))
+        return 0;
+    *out = v;
+    return 1;
+}
+
 static int has_extension(const char *path, const char *ext)
 {
     size_t n = strlen(path), e = strlen(ext);
@@ -300,17 +311,13 @@ int main(int argc, char **argv)
             break;
         case 'D': out_dir = optarg; break;
         case 'A': above = 1; break;
-        case 'G': {
-            char *end;
-            errno = 0;
-            ground = strtod(optarg, &end);
-            if (errno || end == optarg || *end || !(ground == ground) || fabs(ground) > 1e9) {
+        case 'G':
+            if (!parse_number(optarg, -1e9, 1e9, &ground)) {
                 fprintf(stderr, "cloudrender: --ground wants a height, not '%s'\n", optarg);
                 return 2;
             }
             have_ground = 1;
             break;
-        }
         case 'E':
             if (!has_extension(optarg, ".exr") && !has_extension(optarg, ".png")) {
                 fprintf(stderr, "cloudrender: the error image name must end in .exr or .png: '%s'\n", optarg);
@@ -325,17 +332,13 @@ int main(int argc, char **argv)
                 return 2;
             }
             break;
-        case 'e': {
-            char *end;
-            errno = 0;
-            exposure = strtod(optarg, &end);
-            if (errno || end == optarg || *end || exposure != exposure || exposure < -64 || exposure > 64) {
+        case 'e':
+            if (!parse_number(optarg, -64.0, 64.0, &exposure)) {
                 fprintf(stderr, "cloudrender: --exposure wants a number of stops (-64..64), not '%s'\n", optarg);
                 return 2;
             }
             have_exposure = 1;
             break;
-        }
         case 'j':
             if (!parse_int(optarg, 1, 1024, &threads)) {
                 fprintf(stderr, "cloudrender: --threads wants an integer from 1 to 1024, not '%s'\n", optarg);
