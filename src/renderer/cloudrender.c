@@ -192,6 +192,8 @@ static int make_view_set(const char *params_path, const RenderParams *params, in
         fputs("cloudrender: out of memory\n", stderr);
     } else if (grid_load_text(params->data_path, &grid, &diag) != CLOUD_OK) {
         diag_write(stderr, &diag);
+        if (diag.status == CLOUD_ERR_IO && strstr(diag.message, "cannot open"))
+            fprintf(stderr, "note: density grids are made by cloudgen: cloudgen NAME.cloud -o %s\n", params->data_path);
     } else {
         ViewSetOptions options = {views, above, ground, folder, name};
         RenderOptions render_options = {threads, NULL, NULL};
@@ -439,6 +441,8 @@ int main(int argc, char **argv)
     }
     if (grid_load_text(params.data_path, &grid, &diag) != CLOUD_OK) {
         diag_write(stderr, &diag);
+        if (diag.status == CLOUD_ERR_IO && strstr(diag.message, "cannot open"))
+            fprintf(stderr, "note: density grids are made by cloudgen: cloudgen NAME.cloud -o %s\n", params.data_path);
         goto finish;
     }
     Progress progress = {!quiet && isatty(STDERR_FILENO), -1};

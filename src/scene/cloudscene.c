@@ -263,6 +263,12 @@ int main(int argc, char **argv)
     Scene scene;
     if (scene_load(&scene, argv[optind], &diag) != CLOUD_OK) {
         diag_write(stderr, &diag);
+        size_t n = strlen(diag.path);
+        if (diag.status == CLOUD_ERR_IO && strstr(diag.message, "cannot open") && n > 6 &&
+            strcmp(diag.path + n - 6, ".views") == 0)
+            fputs("note: view sets are made by cloudrender: cloudrender NAME.render --views 8 (in the folder\n"
+                  "      the scene names them from; ./build.sh demo bakes the examples' into build/demo)\n",
+                  stderr);
         free(steps);
         return 1;
     }
