@@ -19,3 +19,7 @@ set_tests_properties(fixture.cumulus PROPERTIES FIXTURES_SETUP cumulus LABELS "a
 add_test(NAME analytic.pathtrace COMMAND test_pathtrace ${CMAKE_CURRENT_BINARY_DIR}/cumulus_fixture.txt)
 set_tests_properties(analytic.pathtrace PROPERTIES LABELS "unit;analytic" TIMEOUT 900
     FIXTURES_REQUIRED cumulus)
+
+cloud_add_unit_test(test_sky unit/test_sky.c cloudrenderlib)
+add_test(NAME analytic.sky COMMAND test_sky)
+set_tests_properties(analytic.sky PROPERTIES LABELS "unit;analytic")

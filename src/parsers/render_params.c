@@ -270,7 +270,8 @@ static CloudStatus method(Parser *p)
  *           | "mie weight" number | "albedo" number | "up vector" Tripple
  *           | "method" Method | "order" integer | "pattern size" integer
  *           | "samples" integer | "seed" integer | "exposure" number | "output" name
- *           | "sky" "uniform" Colour ["below" Colour] | "sun colour" Colour .
+ *           | "sky" ("uniform" Colour | "preetham" "turbidity" number ["scale" number])
+ *             ["below" Colour] | "sun colour" Colour .
  * (all extensions; each at most once) */
 static CloudStatus extension(Parser *p, const Token *first)
 {
@@ -356,15 +357,31 @@ static CloudStatus extension(Parser *p, const Token *first)
         status = file_name(p, "the output name", "after 'output'", NULL, &r->output);
         break;
     case RENDER_SET_SKY: {
-        status = lexer_expect_keyword(&p->lx, "uniform", "after 'sky'", NULL);
-        if (status == CLOUD_OK)
-            status = colour(p, "after 'sky uniform'", "the sky radiance", r->sky_radiance);
+        int preetham = 0;
+        status = lexer_accept_word(&p->lx, "preetham", &preetham);
+        if (status == CLOUD_OK && preetham) {
+            /* Sky = "sky" "preetham" "turbidity" number ["scale" number] ["below" Colour] */
+            status = lexer_expect_keyword(&p->lx, "turbidity", "after 'sky preetham'", NULL);
+            if (status == CLOUD_OK)
+                status = number_in(p, "turbidity", BOUND_CLOSED, 1.7, BOUND_CLOSED, 10.0,
+                                   "between 1.7 and 10", &r->sky_turbidity);
+            int scaled = 0;
+            if (status == CLOUD_OK)
+                status = lexer_accept_word(&p->lx, "scale", &scaled);
+            if (status == CLOUD_OK && scaled)
+                status = number_in(p, "sky scale", BOUND_CLOSED, 0, BOUND_NONE, 0, "0 or more", &r->sky_scale);
+            r->sky = SKY_PREETHAM;
+        } else if (status == CLOUD_OK) {
+            status = lexer_expect_keyword(&p->lx, "uniform", "after 'sky'", NULL);
+            if (status == CLOUD_OK)
+                status = colour(p, "after 'sky uniform'", "the sky radiance", r->sky_radiance);
+            r->sky = SKY_UNIFORM;
+        }
         int below = 0;
         if (status == CLOUD_OK)
             status = lexer_accept_word(&p->lx, "below", &below);
         if (status == CLOUD_OK && below)
             status = colour(p, "after 'below'", "the radiance from below", r->ground_radiance);
-        r->sky = SKY_UNIFORM;
         break;
     }
     case RENDER_SET_SUN_COLOUR:
@@ -435,6 +452,8 @@ void render_params_init(RenderParams *params)
         params->ground_radiance[a] = 0.0;
     }
     params->sky = SKY_NONE;
+    params->sky_turbidity = 3.0;
+    params->sky_scale = 0.01;
     params->output = NULL;
     params->set = 0;
 }

@@ -40,7 +40,8 @@ enum {
 
 typedef enum SkyKind {
     SKY_NONE = 0,   /* sunlight only (the thesis) */
-    SKY_UNIFORM     /* a sky of one radiance over the upper hemisphere, another below */
+    SKY_UNIFORM,    /* a sky of one radiance over the upper hemisphere, another below */
+    SKY_PREETHAM    /* Preetham, Shirley & Smits (1999): clear daylight of a turbidity */
 } SkyKind;
 
 typedef struct RenderParams {
@@ -73,6 +74,10 @@ typedef struct RenderParams {
     double sky_radiance[3];        /* RGB radiance of the sky (directions with y > 0), in units
                                       of the sun's irradiance per steradian; 0 */
     double ground_radiance[3];     /* RGB radiance from below the horizon (y < 0), 0 */
+    double sky_turbidity;          /* Preetham: 2 (very clear) .. 10 (hazy), 3 */
+    double sky_scale;              /* Preetham: radiance per kcd/m² of sky luminance, in units of
+                                      the sun's irradiance per steradian: 1/100, as if the sun
+                                      gave 100 000 lux */
     unsigned set;                  /* RENDER_SET_* bits */
 } RenderParams;
 

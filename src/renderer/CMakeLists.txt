@@ -8,7 +8,8 @@ add_library(cloudrenderlib STATIC
     scatter.c
     render.c
     pathtrace.c
-    viewset.c)
+    viewset.c
+    sky.c)
 target_include_directories(cloudrenderlib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cloudrenderlib PUBLIC cloudparse cloudcore)
 cloud_target_defaults(cloudrenderlib)

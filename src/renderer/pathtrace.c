@@ -11,6 +11,7 @@
 #include "camera.h"
 #include "phase.h"
 #include "random.h"
+#include "sky.h"
 #include "sunlight.h"
 #include "volume.h"
 
@@ -66,8 +67,8 @@ typedef struct TraceContext {
     float albedo;
     int max_order; /* 0: all */
     double sun_colour[3];
-    int sky;       /* a uniform sky is on */
-    double sky_radiance[3], ground_radiance[3];
+    int sky;       /* a sky is on */
+    SkyModel sky_model;
 } TraceContext;
 
 /* Density with which direction `next` is drawn at a vertex reached along `dir`: by the
@@ -124,9 +125,11 @@ static void trace_path(const TraceContext *cx, Random *rng, vec3s o, vec3s dir, 
         if (!free_path(cx->volume, o, dir, target, &t)) {
             /* Out of the cloud after k − 1 events: the sky's light, seen along dir, came in
              * the other way and is of order k − 1. */
-            if (cx->sky && k >= 2)
-                add_colour(orders[k - 1 <= 3 ? k - 2 : 3], dir.raw[1] >= 0.0f ? cx->sky_radiance : cx->ground_radiance,
-                           (double)throughput);
+            if (cx->sky && k >= 2) {
+                double rgb[3];
+                sky_radiance(&cx->sky_model, dir, rgb);
+                add_colour(orders[k - 1 <= 3 ? k - 2 : 3], rgb, (double)throughput);
+            }
             break;
         }
         if (beyond)
@@ -215,9 +218,8 @@ CloudStatus render_pathtrace(const VoxelGrid *grid, const RenderParams *params,
     vec3s light = direction_to_unit(params->light_vector);
     TraceContext cx = {&volume, &phase, light, glms_vec3_negate(light), (float)params->albedo, params->order,
                        {params->sun_colour[0], params->sun_colour[1], params->sun_colour[2]},
-                       params->sky == SKY_UNIFORM,
-                       {params->sky_radiance[0], params->sky_radiance[1], params->sky_radiance[2]},
-                       {params->ground_radiance[0], params->ground_radiance[1], params->ground_radiance[2]}};
+                       params->sky != SKY_NONE, {SKY_NONE, {0}, {0}, {0}, 0.0, {0}, {{0}}, 0.0}};
+    sky_model_init(&cx.sky_model, params, glms_vec3_negate(light));
     const int spp = params->samples_per_pixel;
     int rows_done = 0;
 

@@ -474,6 +474,16 @@ static void test_light_extensions(void)
     CHECK(parse(text, &r, &d) == CLOUD_ERR_SYNTAX);
     diag_format(&d, line, sizeof line);
     CHECK_STR(line, "t.render:3:5: error: expected 'uniform' after 'sky', found '<'");
+    snprintf(text, sizeof text, "%ssky preetham turbidity 4.5 scale 0.02 below <0.1,0.1,0.1>\n", base);
+    CHECK(parse(text, &r, &d) == CLOUD_OK);
+    CHECK(r.sky == SKY_PREETHAM && r.sky_turbidity == 4.5 && r.sky_scale == 0.02 && r.ground_radiance[2] == 0.1);
+    render_params_free(&r);
+    snprintf(text, sizeof text, "%ssky preetham turbidity 12\n", base);
+    CHECK(parse(text, &r, &d) == CLOUD_ERR_VALUE);
+    diag_format(&d, line, sizeof line);
+    CHECK_STR(line, "t.render:3:24: error: turbidity must be between 1.7 and 10, not 12");
+    snprintf(text, sizeof text, "%ssky preetham\n", base);
+    CHECK(parse(text, &r, &d) == CLOUD_ERR_SYNTAX);
     snprintf(text, sizeof text, "%ssun colour <1,1,1>\nsun colour <1,1,1>\n", base);
     CHECK(parse(text, &r, &d) == CLOUD_ERR_SYNTAX);
     diag_format(&d, line, sizeof line);
