@@ -5,19 +5,7 @@
 set -u
 cloudgen=$1
 src=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-failures=0
-fail() { echo "FAIL: $*" >&2; failures=$((failures + 1)); }
-
-# expect CODE CMD... : runs CMD, keeps stdout/stderr in $work/out, $work/err
-expect() {
-    local want=$1; shift
-    "$@" >"$work/out" 2>"$work/err"
-    local got=$?
-    [ "$got" -eq "$want" ] || fail "exit $got, wanted $want: $*  ($(head -c 300 "$work/err"))"
-}
-err_has() { grep -qF -- "$1" "$work/err" || fail "stderr lacks '$1': $(head -c 300 "$work/err")"; }
+. "$(dirname "$0")/lib.sh"   # work, fail, expect, err_has, finish
 
 expect 0 "$cloudgen" --help
 grep -q '^Usage: cloudgen' "$work/out" || fail "--help prints no usage on stdout"
@@ -86,8 +74,4 @@ expect 0 "$cloudgen" --summary "$src/examples/cumulus.cloud" -o "$work/sum.txt"
 err_has "120 x 60 x 60 grid (432000 voxels), 5 ellipsoids"
 err_has "occupied:"
 
-if [ "$failures" -ne 0 ]; then
-    echo "$failures failure(s)" >&2
-    exit 1
-fi
-echo "cli.cloudgen: all checks passed"
+finish cli.cloudgen

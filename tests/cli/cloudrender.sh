@@ -8,19 +8,7 @@ set -u
 cloudrender=$1
 cloudgen=$2
 src=$3
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-failures=0
-fail() { echo "FAIL: $*" >&2; failures=$((failures + 1)); }
-
-# expect CODE CMD... : runs CMD, keeps stdout/stderr in $work/out, $work/err
-expect() {
-    local want=$1; shift
-    "$@" >"$work/out" 2>"$work/err"
-    local got=$?
-    [ "$got" -eq "$want" ] || fail "exit $got, wanted $want: $*  ($(head -c 300 "$work/err"))"
-}
-err_has() { grep -qF -- "$1" "$work/err" || fail "stderr lacks '$1': $(head -c 300 "$work/err")"; }
+. "$(dirname "$0")/lib.sh"   # work, fail, expect, err_has, finish
 quiet_run() { # quiet_run WHAT : the last run printed nothing at all
     [ -s "$work/out" ] && fail "$1: wrote to stdout: $(head -c 200 "$work/out")"
     [ -s "$work/err" ] && fail "$1: wrote to stderr: $(head -c 200 "$work/err")"
@@ -372,8 +360,4 @@ cmp -s "$work/upper.EXR" "$work/ref.exr" || fail "-o upper.EXR is not the same E
 leftovers=$(find "$work" -name '*.tmp-*')
 [ -z "$leftovers" ] || fail "temporary files left behind: $leftovers"
 
-if [ "$failures" -ne 0 ]; then
-    echo "$failures failure(s)" >&2
-    exit 1
-fi
-echo "cli.cloudrender: all checks passed"
+finish cli.cloudrender

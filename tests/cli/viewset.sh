@@ -10,19 +10,7 @@ cloudrender=$1
 cloudgen=$2
 src=$3
 [ -d "$src" ] || { echo "FAIL: no source folder '$src'" >&2; exit 1; }
-work=$(mktemp -d)
-trap 'chmod -R u+w "$work" 2>/dev/null; rm -rf "$work"' EXIT
-failures=0
-fail() { echo "FAIL: $*" >&2; failures=$((failures + 1)); }
-
-# expect CODE CMD... : runs CMD, keeps stdout/stderr in $work/out, $work/err
-expect() {
-    local want=$1; shift
-    "$@" >"$work/out" 2>"$work/err"
-    local got=$?
-    [ "$got" -eq "$want" ] || fail "exit $got, wanted $want: $*  ($(head -c 300 "$work/err"))"
-}
-err_has() { grep -qF -- "$1" "$work/err" || fail "stderr lacks '$1': $(head -c 300 "$work/err")"; }
+. "$(dirname "$0")/lib.sh"   # work, fail, expect, err_has, finish
 is_exr() { [ "$(head -c 4 "$1" 2>/dev/null | od -An -tx1 | tr -d ' \n')" = "762f3101" ]; }
 is_png() { [ "$(head -c 8 "$1" 2>/dev/null | od -An -tx1 | tr -d ' \n')" = "89504e470d0a1a0a" ]; }
 listing() { (cd "$1" && ls -A | tr '\n' ' '); }
@@ -232,8 +220,4 @@ refuse "$work/no/such/folder" "$work/base.render" "cannot create the view set's 
 leftovers=$(find "$work" -name '*.tmp-*' -o -name '*.old-*')
 [ -z "$leftovers" ] || fail "temporary files left behind: $leftovers"
 
-if [ "$failures" -ne 0 ]; then
-    echo "$failures failure(s)" >&2
-    exit 1
-fi
-echo "cli.viewset: all checks passed"
+finish cli.viewset
