@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "check.h"
+#include "bad_case.h"
 #include "cloud_desc.h"
 
 static CloudStatus parse_n(const char *text, size_t length, CloudDesc *c, Diagnostic *d)
@@ -218,13 +219,6 @@ static void test_extensions(void)
     cloud_desc_free(&c);
 }
 
-typedef struct BadCase {
-    const char *text;
-    int line;
-    int col;
-    CloudStatus status;
-    const char *message;
-} BadCase;
 
 #define HEAD "cloud minimal coordinates <0,0,0> maximal coordinates <9,9,9>\n"
 #define ELL "ellipsoid center <1,1,1> semiaxis <2,2,2>\n"
@@ -364,16 +358,7 @@ static void test_bad_table(void)
         CloudDesc c;
         Diagnostic d;
         CloudStatus status = parse(b->text, &c, &d);
-        int ok = status == b->status && d.status == b->status && d.line == b->line &&
-                 d.column == b->col && strcmp(d.message, b->message) == 0 &&
-                 strcmp(d.path, "t.cloud") == 0;
-        CHECK(ok);
-        if (!ok)
-            fprintf(stderr,
-                    "  case %zu: got status %d at %d:%d \"%s\"\n"
-                    "          want status %d at %d:%d \"%s\"\n",
-                    i, (int)status, d.line, d.column, d.message, (int)b->status, b->line, b->col,
-                    b->message);
+        check_bad_case(i, b, status, &d, "t.cloud");
         check_empty(&c);
         check_defaults(&c.noise);
         cloud_desc_free(&c);

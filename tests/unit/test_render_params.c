@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "check.h"
+#include "bad_case.h"
 #include "render_params.h"
 
 static CloudStatus parse_at(const char *path, const char *text, RenderParams *r, Diagnostic *d)
@@ -234,13 +235,6 @@ static void test_paths(void)
     render_params_free(&r);
 }
 
-typedef struct BadCase {
-    const char *text;
-    int line;
-    int col;
-    CloudStatus status;
-    const char *message;
-} BadCase;
 
 #define R1 "render parameters cloud d.txt <0,0,0>\n"
 #define R2 R1 "observer <0,0,-100>\n"
@@ -379,16 +373,7 @@ static void test_bad_table(void)
         RenderParams r;
         Diagnostic d;
         CloudStatus status = parse(b->text, &r, &d);
-        int ok = status == b->status && d.status == b->status && d.line == b->line &&
-                 d.column == b->col && strcmp(d.message, b->message) == 0 &&
-                 strcmp(d.path, "t.render") == 0;
-        CHECK(ok);
-        if (!ok)
-            fprintf(stderr,
-                    "  case %zu: got status %d at %d:%d \"%s\"\n"
-                    "          want status %d at %d:%d \"%s\"\n",
-                    i, (int)status, d.line, d.column, d.message, (int)b->status, b->line, b->col,
-                    b->message);
+        check_bad_case(i, b, status, &d, "t.render");
         check_empty(&r);
         render_params_free(&r);
     }

@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "check.h"
+#include "bad_case.h"
 #include "scene_file.h"
 
 static CloudStatus parse_at(const char *path, const char *text, SceneDesc *s, Diagnostic *d)
@@ -285,13 +286,6 @@ static void test_cloud_limit(void)
     free(text);
 }
 
-typedef struct BadCase {
-    const char *text;
-    int line;
-    int col;
-    CloudStatus status;
-    const char *message;
-} BadCase;
 
 #define S1 "scene terrain size 8 spacing 4\n"
 #define S2 S1 "sun <1,-2,1>\n"
@@ -429,16 +423,7 @@ static void test_bad_table(void)
         SceneDesc s;
         Diagnostic d;
         CloudStatus status = parse(b->text, &s, &d);
-        int ok = status == b->status && d.status == b->status && d.line == b->line &&
-                 d.column == b->col && strcmp(d.message, b->message) == 0 &&
-                 strcmp(d.path, "t.scene") == 0;
-        CHECK(ok);
-        if (!ok)
-            fprintf(stderr,
-                    "  case %zu: got status %d at %d:%d \"%s\"\n"
-                    "          want status %d at %d:%d \"%s\"\n",
-                    i, (int)status, d.line, d.column, d.message, (int)b->status, b->line, b->col,
-                    b->message);
+        check_bad_case(i, b, status, &d, "t.scene");
         check_empty(&s);
         scene_desc_free(&s);
     }
