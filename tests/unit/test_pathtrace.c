@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "check.h"
+#include "render_fixture.h"
 #include "pathtrace.h"
 #include "pattern.h"
 #include "phase.h"
@@ -17,21 +18,7 @@
 
 #define PI 3.14159265358979323846
 
-static void set3(double v[3], double x, double y, double z)
-{
-    v[0] = x;
-    v[1] = y;
-    v[2] = z;
-}
 
-static VoxelGrid filled_grid(int nx, int ny, int nz, float density)
-{
-    VoxelGrid g;
-    grid_init(&g, nx, ny, nz, NULL);
-    for (size_t i = 0; i < grid_voxel_count(&g); i++)
-        g.density[i] = density;
-    return g;
-}
 
 static PathTraceResult trace(const VoxelGrid *g, const RenderParams *p, int threads)
 {

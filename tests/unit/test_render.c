@@ -8,6 +8,7 @@
 #include <cglm/struct.h>
 
 #include "check.h"
+#include "render_fixture.h"
 #include "phase.h"
 #include "render.h"
 #include "volume.h"
@@ -33,14 +34,6 @@ static RenderParams base_params(void)
     return p;
 }
 
-static VoxelGrid filled_grid(int nx, int ny, int nz, float density)
-{
-    VoxelGrid g;
-    grid_init(&g, nx, ny, nz, NULL);
-    for (size_t i = 0; i < grid_voxel_count(&g); i++)
-        g.density[i] = density;
-    return g;
-}
 
 static Image render(const VoxelGrid *g, const RenderParams *p, int threads)
 {
@@ -54,12 +47,6 @@ static Image render(const VoxelGrid *g, const RenderParams *p, int threads)
     return img;
 }
 
-static void set3(double v[3], double x, double y, double z)
-{
-    v[0] = x;
-    v[1] = y;
-    v[2] = z;
-}
 
 static void test_empty_grid(void)
 {

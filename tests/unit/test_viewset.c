@@ -17,6 +17,7 @@
 #include <cglm/struct.h>
 
 #include "check.h"
+#include "render_fixture.h"
 #include "render.h"
 #include "viewset.h"
 #include "viewset_manifest.h"
@@ -26,12 +27,6 @@
 
 /* ---- helpers ------------------------------------------------------------------------ */
 
-static void set3(double v[3], double x, double y, double z)
-{
-    v[0] = x;
-    v[1] = y;
-    v[2] = z;
-}
 
 static char *join(const char *a, const char *b)
 {
