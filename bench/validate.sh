@@ -97,37 +97,7 @@ now() { date +%s.%N; }
 elapsed() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.2f", b - a }'; }
 pct() { awk -v x="$1" -v d="${2:-2}" 'BEGIN { printf "%.*f %%", d, 100 * x }'; }
 
-# shrink IN OUT : copies a render parameter file with `resolution W0 x H0` replaced by
-# `resolution W x round(H0*W/W0)` and `pixel distance D` by D*W0/W. Each must occur once,
-# on a line of its own (as in every bundled example; as in tests/golden/run_golden.sh).
-shrink() {
-    local in=$1 dst=$2 line w=0 h=0 d="" n_res=0 n_pix=0
-    shopt -s nocasematch
-    while IFS= read -r line || [ -n "$line" ]; do
-        if [[ $line =~ ^[[:space:]]*resolution[[:space:]]+([0-9]+)[[:space:]]*x[[:space:]]*([0-9]+)[[:space:]]*(#.*)?$ ]]; then
-            w=$((10#${BASH_REMATCH[1]}))
-            h=$((10#${BASH_REMATCH[2]}))
-            n_res=$((n_res + 1))
-        fi
-    done <"$in"
-    [ "$n_res" -eq 1 ] && [ "$w" -gt 0 ] && [ "$h" -gt 0 ] ||
-        die "$in: wanted one 'resolution W x H' line, found $n_res"
-    local new_h=$(((2 * h * width + w) / (2 * w)))
-    [ "$new_h" -ge 1 ] || new_h=1
-    : >"$dst"
-    while IFS= read -r line || [ -n "$line" ]; do
-        if [[ $line =~ ^[[:space:]]*resolution[[:space:]] ]]; then
-            line="resolution ${width}x${new_h}"
-        elif [[ $line =~ ^[[:space:]]*pixel[[:space:]]+distance[[:space:]]+([0-9.eE+-]+)[[:space:]]*(#.*)?$ ]]; then
-            d=$(awk -v d="${BASH_REMATCH[1]}" -v w="$w" -v n="$width" 'BEGIN { printf "%.9g", d * w / n }')
-            line="pixel distance $d"
-            n_pix=$((n_pix + 1))
-        fi
-        printf '%s\n' "$line" >>"$dst"
-    done <"$in"
-    shopt -u nocasematch
-    [ "$n_pix" -eq 1 ] || die "$in: wanted one 'pixel distance D' line, found $n_pix"
-}
+. "$root/tests/golden/shrink_render.sh"   # shrink_render IN OUT WIDTH
 
 # compare TEST REF [DIFF] : sets rel (relative RMSE RGB), ref_mean (the reference's mean
 # over its covered pixels) and covered (their count).
@@ -186,7 +156,7 @@ for name in "${names[@]}"; do
     echo "validate.sh: $name: cloudgen" >&2
     "$cloudgen" "$root/examples/$name.cloud" -o "$dir/$data" 2>"$dir/gen.err" ||
         die "$name: cloudgen failed: $(head -c 500 "$dir/gen.err")"
-    shrink "$params" "$dir/run.render"
+    shrink_render "$params" "$dir/run.render" "$width" || die "cannot shrink $params"
 
     for k in 1 2 3; do
         echo "validate.sh: $name: nishita order $k" >&2

@@ -63,45 +63,7 @@ else
     [ ${#names[@]} -gt 0 ] || { echo "FAIL: no examples/NAME.render with a NAME.cloud in $src" >&2; exit 1; }
 fi
 
-# shrink IN OUT : copies a render parameter file with `resolution W x H` replaced by
-# `resolution 96 x round(H*96/W)` and `pixel distance D` by D*W/96. Each must occur once,
-# on a line of its own (as in every bundled example); anything else is a FAIL, never a
-# silently unchanged file.
-shrink() {
-    local in=$1 out=$2 line w=0 h=0 d="" n_res=0 n_pix=0
-    shopt -s nocasematch
-    # First pass: the full-size resolution (it may come after the pixel distance).
-    while IFS= read -r line || [ -n "$line" ]; do
-        if [[ $line =~ ^[[:space:]]*resolution[[:space:]]+([0-9]+)[[:space:]]*x[[:space:]]*([0-9]+)[[:space:]]*(#.*)?$ ]]; then
-            w=$((10#${BASH_REMATCH[1]}))
-            h=$((10#${BASH_REMATCH[2]}))
-            n_res=$((n_res + 1))
-        fi
-    done <"$in"
-    if [ "$n_res" -ne 1 ] || [ "$w" -le 0 ] || [ "$h" -le 0 ]; then
-        shopt -u nocasematch
-        fail "$in: wanted one 'resolution W x H' line, found $n_res"
-        return 1
-    fi
-    local new_h=$(((2 * h * width + w) / (2 * w)))
-    [ "$new_h" -ge 1 ] || new_h=1
-    : >"$out"
-    while IFS= read -r line || [ -n "$line" ]; do
-        if [[ $line =~ ^[[:space:]]*resolution[[:space:]] ]]; then
-            line="resolution ${width}x${new_h}"
-        elif [[ $line =~ ^[[:space:]]*pixel[[:space:]]+distance[[:space:]]+([0-9.eE+-]+)[[:space:]]*(#.*)?$ ]]; then
-            d=$(awk -v d="${BASH_REMATCH[1]}" -v w="$w" -v n="$width" 'BEGIN { printf "%.9g", d * w / n }')
-            line="pixel distance $d"
-            n_pix=$((n_pix + 1))
-        fi
-        printf '%s\n' "$line" >>"$out"
-    done <"$in"
-    shopt -u nocasematch
-    if [ "$n_pix" -ne 1 ]; then
-        fail "$in: wanted one 'pixel distance D' line, found $n_pix"
-        return 1
-    fi
-}
+. "$(dirname "$0")/shrink_render.sh"   # shrink_render IN OUT WIDTH
 
 for name in "${names[@]}"; do
     cloud=$src/examples/$name.cloud
@@ -124,7 +86,10 @@ for name in "${names[@]}"; do
         fail "$name: cloudgen failed: $(head -c 500 "$dir/gen.err")"
         continue
     fi
-    shrink "$params" "$dir/$name.render" || continue
+    if ! shrink_render "$params" "$dir/$name.render" "$width" 2>"$dir/shrink.err"; then
+        fail "$(cat "$dir/shrink.err")"
+        continue
+    fi
     if ! "$cloudrender" --quiet "$dir/$name.render" -o "$dir/$name.exr" 2>"$dir/render.err"; then
         fail "$name: cloudrender failed: $(head -c 500 "$dir/render.err")"
         continue
