@@ -22,44 +22,6 @@
 #define PI 3.14159265358979323846
 enum { MAX_EVENTS = 1000000 }; /* a guard; albedo-1 paths end by leaving the grid */
 
-/* Walks from o along dir until the optical depth `target` is used up: true, with the
- * distance in *t_hit, when that happens inside the grid; false when the ray leaves it. */
-static bool free_path(const RenderVolume *vol, vec3s o, vec3s dir, double target, float *t_hit)
-{
-    VoxelWalk walk;
-    if (!voxel_walk_begin(&walk, vol, o, dir, 0.0f, FLT_MAX))
-        return false;
-    const float *density = vol->grid->density;
-    double used = 0.0;
-    size_t index;
-    float t0, t1;
-    while (voxel_walk_next(&walk, &index, &t0, &t1)) {
-        double sigma = (double)density[index] * vol->sigma_per_density;
-        double step = sigma * (double)(t1 - t0);
-        if (used + step >= target && sigma > 0.0) {
-            *t_hit = (float)((double)t0 + (target - used) / sigma);
-            if (*t_hit > t1)
-                *t_hit = t1;
-            return true;
-        }
-        used += step;
-    }
-    return false;
-}
-
-/* dir turned by the scattering angle (cos θ) about itself, azimuth phi. */
-static vec3s scatter_direction(vec3s dir, float cos_theta, float phi)
-{
-    vec3s helper = fabsf(dir.raw[0]) < 0.9f ? (vec3s){{1.0f, 0.0f, 0.0f}} : (vec3s){{0.0f, 1.0f, 0.0f}};
-    vec3s t = glms_vec3_normalize(glms_vec3_cross(dir, helper));
-    vec3s b = glms_vec3_cross(dir, t);
-    float sin_theta = sqrtf(fmaxf(0.0f, 1.0f - cos_theta * cos_theta));
-    vec3s out = glms_vec3_add(glms_vec3_scale(dir, cos_theta),
-                              glms_vec3_add(glms_vec3_scale(t, sin_theta * cosf(phi)),
-                                            glms_vec3_scale(b, sin_theta * sinf(phi))));
-    return glms_vec3_normalize(out);
-}
-
 typedef struct TraceContext {
     const RenderVolume *volume;
     const PhaseTable *phase;
@@ -122,7 +84,7 @@ static void trace_path(const TraceContext *cx, Random *rng, vec3s o, vec3s dir, 
         float t;
         double u = random_uniform(rng);
         double target = k == 1 ? -log1p(-u * interact) : -log(1.0 - u);
-        if (!free_path(cx->volume, o, dir, target, &t)) {
+        if (!volume_free_path(cx->volume, o, dir, target, &t, NULL)) {
             /* Out of the cloud after k − 1 events: the sky's light, seen along dir, came in
              * the other way and is of order k − 1. */
             if (cx->sky && k >= 2) {
@@ -147,10 +109,10 @@ static void trace_path(const TraceContext *cx, Random *rng, vec3s o, vec3s dir, 
             /* The extra direction, towards the sun's lobe, for event k+1. */
             float unused;
             float c = phase_sample(cx->phase, random_uniform(rng), &unused);
-            vec3s w = scatter_direction(cx->to_sun, c, (float)(2.0 * PI * random_uniform(rng)));
+            vec3s w = phase_turn(cx->to_sun, c, (float)(2.0 * PI * random_uniform(rng)));
             float t2;
             double target2 = -log(1.0 - random_uniform(rng));
-            if (free_path(cx->volume, x, w, target2, &t2)) {
+            if (volume_free_path(cx->volume, x, w, target2, &t2, NULL)) {
                 vec3s x2 = glms_vec3_add(x, glms_vec3_scale(w, t2));
                 float q_sun = pdf_sun(cx, w), q_path = pdf_path(cx, dir, w);
                 float contribution = throughput * cx->albedo * phase_between(cx, dir, w) / (q_sun + q_path) *
@@ -162,7 +124,7 @@ static void trace_path(const TraceContext *cx, Random *rng, vec3s o, vec3s dir, 
         /* The path goes on, its direction drawn from the phase function about it. */
         float weight;
         float cos_theta = phase_sample(cx->phase, random_uniform(rng), &weight);
-        vec3s next = scatter_direction(dir, cos_theta, (float)(2.0 * PI * random_uniform(rng)));
+        vec3s next = phase_turn(dir, cos_theta, (float)(2.0 * PI * random_uniform(rng)));
         throughput *= weight;
         float q_path = pdf_path(cx, dir, next), q_sun = pdf_sun(cx, next);
         mis_path = q_path / (q_path + q_sun);

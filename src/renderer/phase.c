@@ -124,3 +124,15 @@ float phase_sample_pdf(const PhaseTable *table, float cos_theta)
     double s = sin(theta);
     return (float)(mass / step / (2.0 * PI * (s > 1e-12 ? s : 1e-12)));
 }
+
+vec3s phase_turn(vec3s dir, float cos_theta, float phi)
+{
+    vec3s helper = fabsf(dir.raw[0]) < 0.9f ? (vec3s){{1.0f, 0.0f, 0.0f}} : (vec3s){{0.0f, 1.0f, 0.0f}};
+    vec3s t = glms_vec3_normalize(glms_vec3_cross(dir, helper));
+    vec3s b = glms_vec3_cross(dir, t);
+    float sin_theta = sqrtf(fmaxf(0.0f, 1.0f - cos_theta * cos_theta));
+    vec3s out = glms_vec3_add(glms_vec3_scale(dir, cos_theta),
+                              glms_vec3_add(glms_vec3_scale(t, sin_theta * cosf(phi)),
+                                            glms_vec3_scale(b, sin_theta * sinf(phi))));
+    return glms_vec3_normalize(out);
+}

@@ -12,6 +12,8 @@
 #ifndef CLOUD_PHASE_H
 #define CLOUD_PHASE_H
 
+#include <cglm/struct.h>
+
 #define PHASE_TABLE_SIZE 3601 /* 0.05° steps */
 #define PHASE_COS_TABLE_SIZE 16385 /* steps of 1/8192 in cos θ */
 
@@ -44,5 +46,9 @@ float phase_sample(const PhaseTable *table, double u, float *weight);
 /* The density over the sphere (per steradian) with which phase_sample draws the angle
  * whose cosine is cos_theta. */
 float phase_sample_pdf(const PhaseTable *table, float cos_theta);
+
+/* dir turned by the scattering angle whose cosine is cos_theta, at azimuth phi about
+ * itself; unit in, unit out. */
+vec3s phase_turn(vec3s dir, float cos_theta, float phi);
 
 #endif

@@ -38,19 +38,15 @@ const char *render_stage_name(RenderStage stage)
 }
 
 typedef struct CastContext {
-    const RenderVolume *volume;
-    const float *jms;      /* NULL for order 1 */
-    const PhaseTable *phase;
+    const RaycastInput *in;
     const Camera *camera;
-    vec3s light, to_sun;
-    float albedo;
+    vec3s to_sun;
     int sun_continuous; /* no zero component in to_sun: τ_sun is continuous across faces */
-    float sun_colour[3];
 } CastContext;
 
 static float sun_at(const CastContext *cx, vec3s o, vec3s dir, float t)
 {
-    return sun_optical_depth(cx->volume, glms_vec3_add(o, glms_vec3_scale(dir, t)), cx->to_sun);
+    return sun_optical_depth(cx->in->volume, glms_vec3_add(o, glms_vec3_scale(dir, t)), cx->to_sun);
 }
 
 /* ∫₀^len σ e^{−σs} e^{−(τa + (τb−τa)s/len)} ds: single scattering of sunlight over a piece
@@ -65,13 +61,15 @@ static float single_piece(float sigma, float len, float tau_a, float tau_b)
 
 static void cast_pixel(const CastContext *cx, int u, int v, float *pixel)
 {
-    const RenderVolume *vol = cx->volume;
+    const RaycastInput *in = cx->in;
+    const RenderVolume *vol = in->volume;
     vec3s dir = camera_ray(cx->camera, u, v);
     vec3s o = cx->camera->origin;
     /* Scattering angle at every point of this ray: light travels L, leaves towards the eye. */
-    float p_sun = phase_lookup(cx->phase, -glms_vec3_dot(cx->light, dir));
+    float p_sun = phase_lookup(in->phase, -glms_vec3_dot(in->light, dir));
     VoxelWalk walk;
     float radiance = 0.0f, transmittance = 1.0f;
+    float sky[3] = {0.0f, 0.0f, 0.0f};
     if (voxel_walk_begin(&walk, vol, o, dir, 0.0f, FLT_MAX)) {
         const float *density = vol->grid->density;
         size_t index;
@@ -84,7 +82,7 @@ static void cast_pixel(const CastContext *cx, int u, int v, float *pixel)
                 continue;
             float sigma = rho * vol->sigma_per_density;
             float keep = expf(-sigma * length);
-            float multiple = cx->jms ? cx->jms[index] : 0.0f;
+            float multiple = in->multiple ? in->multiple[index] : 0.0f;
             /* τ_sun is traced a hair inside the voxel at both ends of its piece of ray: a sun
              * ray from a point on a face it runs along would see two columns of voxels. */
             float inset = 1e-3f * length;
@@ -110,7 +108,12 @@ static void cast_pixel(const CastContext *cx, int u, int v, float *pixel)
                 single += through * single_piece(sigma, piece, ts[a], ts[b]);
                 through *= piece_keep;
             }
-            radiance += transmittance * cx->albedo * (p_sun * single + multiple * (1.0f - keep));
+            radiance += transmittance * in->albedo * (p_sun * single + multiple * (1.0f - keep));
+            if (in->multiple_rgb) {
+                const float *rgb = in->multiple_rgb + 3 * index;
+                for (int c = 0; c < 3; c++)
+                    sky[c] += transmittance * in->albedo * rgb[c] * (1.0f - keep);
+            }
             transmittance *= keep;
             reuse_t = cx->sun_continuous ? t1 : -1.0f;
             reuse_tau = tau_b;
@@ -125,10 +128,53 @@ static void cast_pixel(const CastContext *cx, int u, int v, float *pixel)
             }
         }
     }
-    /* extinction and scattering do not depend on colour: the sun's colour scales it all */
+    /* extinction and scattering do not depend on colour: the sun's colour scales its light */
     for (int c = 0; c < 3; c++)
-        pixel[c] = radiance * cx->sun_colour[c];
+        pixel[c] = radiance * in->sun_colour[c] + sky[c];
     pixel[3] = 1.0f - transmittance;
+}
+
+static void raycast_with_camera(const RaycastInput *in, const Camera *camera, const RenderOptions *options,
+                                Image *out)
+{
+    vec3s to_sun = glms_vec3_negate(in->light);
+    int sun_continuous = fabsf(to_sun.raw[0]) > 1e-6f && fabsf(to_sun.raw[1]) > 1e-6f &&
+                         fabsf(to_sun.raw[2]) > 1e-6f;
+    CastContext cx = {in, camera, to_sun, sun_continuous};
+    const int width = camera->width, height = camera->height;
+    int rows_done = 0;
+#pragma omp parallel for schedule(dynamic, 1)
+    for (int v = 0; v < height; v++) {
+        for (int u = 0; u < width; u++)
+            cast_pixel(&cx, u, v, image_pixel(out, u, v));
+        if (options && options->progress) {
+            /* one report at a time, from whichever thread finished a row */
+#pragma omp critical(render_progress)
+            options->progress(options->progress_user, (double)++rows_done / height);
+        }
+    }
+}
+
+CloudStatus raycast_image(const RaycastInput *in, const RenderParams *view, const RenderOptions *options,
+                          Image *out, Diagnostic *d)
+{
+    out->rgba = NULL;
+    Camera camera;
+    CloudStatus status = camera_init(&camera, view, d);
+    if (status == CLOUD_OK)
+        status = image_create(out, view->width, view->height, d);
+    if (status != CLOUD_OK)
+        return status;
+#ifdef _OPENMP
+    int saved_threads = omp_get_max_threads();
+    if (options && options->threads > 0)
+        omp_set_num_threads(options->threads);
+#endif
+    raycast_with_camera(in, &camera, options, out);
+#ifdef _OPENMP
+    omp_set_num_threads(saved_threads);
+#endif
+    return CLOUD_OK;
 }
 
 static double mean_occupied_density(const VoxelGrid *grid)
@@ -265,25 +311,11 @@ CloudStatus nishita_scene_render(NishitaScene *scene, const RenderParams *view,
     stats->seconds[STAGE_SCATTERING] = clock_seconds() - t;
     t = clock_seconds();
 
-    vec3s to_sun = glms_vec3_negate(scene->light);
-    int sun_continuous = fabsf(to_sun.raw[0]) > 1e-6f && fabsf(to_sun.raw[1]) > 1e-6f &&
-                         fabsf(to_sun.raw[2]) > 1e-6f;
-    CastContext cx = {&scene->volume, jms, &scene->phase, &camera, scene->light, to_sun,
-                      (float)params->albedo, sun_continuous,
-                      {(float)params->sun_colour[0], (float)params->sun_colour[1], (float)params->sun_colour[2]}};
-    const int width = view->width, height = view->height;
-    int rows_done = 0;
-#pragma omp parallel for schedule(dynamic, 1)
-    for (int v = 0; v < height; v++) {
-        for (int u = 0; u < width; u++)
-            cast_pixel(&cx, u, v, image_pixel(out, u, v));
-        if (options && options->progress) {
-            /* one report at a time, from whichever thread finished a row */
-#pragma omp critical(render_progress)
-            options->progress(options->progress_user, (double)++rows_done / height);
-        }
-    }
-    stats->bytes[STAGE_RAYCAST] = sizeof(float) * 4 * (size_t)width * (size_t)height;
+    RaycastInput input = {&scene->volume, &scene->phase, scene->light, (float)params->albedo,
+                          {(float)params->sun_colour[0], (float)params->sun_colour[1], (float)params->sun_colour[2]},
+                          jms, NULL};
+    raycast_with_camera(&input, &camera, options, out);
+    stats->bytes[STAGE_RAYCAST] = sizeof(float) * 4 * (size_t)view->width * (size_t)view->height;
     stats->seconds[STAGE_RAYCAST] = clock_seconds() - t;
 
 done:

@@ -21,7 +21,9 @@
 #include "diag.h"
 #include "grid.h"
 #include "image.h"
+#include "phase.h"
 #include "render_params.h"
+#include "volume.h"
 
 typedef enum RenderStage {
     STAGE_PHASE = 0,
@@ -66,6 +68,26 @@ void nishita_scene_destroy(NishitaScene *scene);
 CloudStatus nishita_scene_render(NishitaScene *scene, const RenderParams *view,
                                  const RenderOptions *options, Image *out, RenderStats *stats,
                                  Diagnostic *d);
+
+/* The ray casting step on its own, for the methods that feed it their own light of
+ * orders ≥ 2 (nishita: the pattern convolution; full: the light traced from sun and sky).
+ * Per voxel, `multiple` is the phase-weighted radiance ∫p(ω→eye)L(ω)dω of the light that
+ * has scattered at least once, in units of the sun's irradiance per steradian (scaled by
+ * the sun's colour); `multiple_rgb` is the same for light of any order from the sky, RGB,
+ * added as it is. Either may be NULL. Single scattering of sunlight is exact as above. */
+typedef struct RaycastInput {
+    const RenderVolume *volume;
+    const PhaseTable *phase;
+    vec3s light;                /* unit: the direction sunlight travels */
+    float albedo;
+    float sun_colour[3];
+    const float *multiple;      /* one per voxel, or NULL */
+    const float *multiple_rgb;  /* three per voxel, or NULL */
+} RaycastInput;
+
+/* The image of `view`'s camera into *out (free with image_free). */
+CloudStatus raycast_image(const RaycastInput *in, const RenderParams *view, const RenderOptions *options,
+                          Image *out, Diagnostic *d);
 
 /* Renders params (order 1..3, pattern size odd) into *out (free with image_free). */
 CloudStatus render_nishita(const VoxelGrid *grid, const RenderParams *params,

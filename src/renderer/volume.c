@@ -134,3 +134,29 @@ double volume_optical_depth(const RenderVolume *volume, vec3s origin, vec3s dir,
         tau += (double)density[index] * (double)(t1 - t0);
     return tau * volume->sigma_per_density;
 }
+
+bool volume_free_path(const RenderVolume *volume, vec3s origin, vec3s dir, double target,
+                      float *t_hit, size_t *index_hit)
+{
+    VoxelWalk walk;
+    if (!voxel_walk_begin(&walk, volume, origin, dir, 0.0f, FLT_MAX))
+        return false;
+    const float *density = volume->grid->density;
+    double used = 0.0;
+    size_t index;
+    float t0, t1;
+    while (voxel_walk_next(&walk, &index, &t0, &t1)) {
+        double sigma = (double)density[index] * volume->sigma_per_density;
+        double step = sigma * (double)(t1 - t0);
+        if (used + step >= target && sigma > 0.0) {
+            *t_hit = (float)((double)t0 + (target - used) / sigma);
+            if (*t_hit > t1)
+                *t_hit = t1;
+            if (index_hit)
+                *index_hit = index;
+            return true;
+        }
+        used += step;
+    }
+    return false;
+}

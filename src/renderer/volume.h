@@ -81,4 +81,11 @@ static inline bool voxel_walk_next(VoxelWalk *w, size_t *index, float *t0, float
 double volume_optical_depth(const RenderVolume *volume, vec3s origin, vec3s dir, float t_min,
                             float t_max);
 
+/* Walks from origin along dir (normalised) until the optical depth `target` is used up:
+ * true, with the distance in *t_hit (and the voxel's index in *index when not NULL), when
+ * that happens inside the grid; false when the ray leaves it first. Exact for the
+ * piecewise-constant voxels (regular tracking): no majorant, no rejected events. */
+bool volume_free_path(const RenderVolume *volume, vec3s origin, vec3s dir, double target,
+                      float *t_hit, size_t *index);
+
 #endif
