@@ -23,3 +23,7 @@ set_tests_properties(analytic.pathtrace PROPERTIES LABELS "unit;analytic" TIMEOU
 cloud_add_unit_test(test_sky unit/test_sky.c cloudrenderlib)
 add_test(NAME analytic.sky COMMAND test_sky)
 set_tests_properties(analytic.sky PROPERTIES LABELS "unit;analytic")
+
+cloud_add_unit_test(test_full unit/test_full.c cloudrenderlib)
+add_test(NAME analytic.full COMMAND test_full)
+set_tests_properties(analytic.full PROPERTIES LABELS "unit;analytic" TIMEOUT 600)

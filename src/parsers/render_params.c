@@ -18,7 +18,7 @@
 
 enum {
     ORDER_MAX = 1000,
-    EXTENSION_COUNT = 15 /* the RENDER_SET_* bits */
+    EXTENSION_COUNT = 16 /* the RENDER_SET_* bits */
 };
 
 #define MAX_PIXELS 268435456.0 /* 2^28 */
@@ -34,7 +34,7 @@ typedef struct Parser {
 static const char *const extension_keyword[EXTENSION_COUNT] = {
     "voxel size", "extinction",   "asymmetry", "mie weight", "albedo",   "up vector", "method",
     "order",      "pattern size", "samples",   "seed",       "exposure", "output",
-    "sky",        "sun colour"};
+    "sky",        "sun colour", "photons"};
 
 /* "<subject> must be <rule>, not <value as written>" at tok. */
 static CloudStatus bad_value(Parser *p, const Token *tok, const char *subject, const char *rule)
@@ -271,7 +271,7 @@ static CloudStatus method(Parser *p)
  *           | "method" Method | "order" integer | "pattern size" integer
  *           | "samples" integer | "seed" integer | "exposure" number | "output" name
  *           | "sky" ("uniform" Colour | "preetham" "turbidity" number ["scale" number])
- *             ["below" Colour] | "sun colour" Colour .
+ *             ["below" Colour] | "sun colour" Colour | "photons" integer .
  * (all extensions; each at most once) */
 static CloudStatus extension(Parser *p, const Token *first)
 {
@@ -387,6 +387,10 @@ static CloudStatus extension(Parser *p, const Token *first)
     case RENDER_SET_SUN_COLOUR:
         status = colour(p, "after 'sun colour'", "the sun colour", r->sun_colour);
         break;
+    case RENDER_SET_PHOTONS:
+        status = integer_in(p, keyword, 1, (double)RENDER_MAX_PHOTONS, &v);
+        r->photons = (long long)v;
+        break;
     default:
         break;
     }
@@ -445,6 +449,7 @@ void render_params_init(RenderParams *params)
     params->pattern_size = 11;
     params->samples_per_pixel = 64;
     params->seed = 1;
+    params->photons = RENDER_DEFAULT_PHOTONS;
     params->exposure_ev = 0.0;
     for (int a = 0; a < 3; a++) {
         params->sun_colour[a] = 1.0;

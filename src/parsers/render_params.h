@@ -35,7 +35,8 @@ enum {
     RENDER_SET_EXPOSURE = 1u << 11,
     RENDER_SET_OUTPUT = 1u << 12,
     RENDER_SET_SKY = 1u << 13,
-    RENDER_SET_SUN_COLOUR = 1u << 14
+    RENDER_SET_SUN_COLOUR = 1u << 14,
+    RENDER_SET_PHOTONS = 1u << 15
 };
 
 typedef enum SkyKind {
@@ -78,6 +79,8 @@ typedef struct RenderParams {
     double sky_scale;              /* Preetham: radiance per kcd/m² of sky luminance, in units of
                                       the sun's irradiance per steradian: 1/100, as if the sun
                                       gave 100 000 lux */
+    long long photons;             /* method full: photons traced from sun and sky,
+                                      RENDER_DEFAULT_PHOTONS */
     unsigned set;                  /* RENDER_SET_* bits */
 } RenderParams;
 
@@ -86,6 +89,8 @@ enum {
     RENDER_MAX_RESOLUTION = 16384,   /* per side */
     RENDER_MAX_PATTERN_SIZE = 63
 };
+#define RENDER_DEFAULT_PHOTONS 2000000LL
+#define RENDER_MAX_PHOTONS 1000000000000LL
 
 /* Defaults for everything (the thesis items zero, no file names). */
 void render_params_init(RenderParams *params);

@@ -9,7 +9,9 @@ add_library(cloudrenderlib STATIC
     render.c
     pathtrace.c
     viewset.c
-    sky.c)
+    sky.c
+    lighttrace.c
+    full.c)
 target_include_directories(cloudrenderlib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cloudrenderlib PUBLIC cloudparse cloudcore)
 cloud_target_defaults(cloudrenderlib)

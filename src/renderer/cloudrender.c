@@ -17,6 +17,7 @@
 #include "image.h"
 #include "pathtrace.h"
 #include "render.h"
+#include "full.h"
 #include "render_params.h"
 #include "viewset.h"
 #include "version.h"
@@ -35,14 +36,21 @@ static void print_usage(FILE *stream)
           "                          and alpha, 32-bit float) or .png (8-bit, tone mapped,\n"
           "                          straight alpha); default: PARAMS' name with .exr and\n"
           "                          .png, in the current folder\n"
-          "  -m, --method=NAME       nishita (the thesis method, the default) or pathtrace\n"
+          "  -m, --method=NAME       nishita (the thesis method, the default), pathtrace\n"
           "                          (unbiased Monte-Carlo path tracing, the ground truth)\n"
-          "  -n, --order=N           highest scattering order (default 3; 1 is single\n"
-          "                          scattering of sunlight): 1 to 3 for nishita, any for\n"
-          "                          pathtrace, where 0 means all orders\n"
+          "                          or full (every order and the sky's light, in about a\n"
+          "                          second: exact single scattering plus light traced from\n"
+          "                          sun and sky)\n"
+          "  -n, --order=N           highest scattering order (1 is single scattering of\n"
+          "                          sunlight; 0 means all orders): 1 to 3 for nishita\n"
+          "                          (default 3), any for pathtrace (default 3) and full\n"
+          "                          (default 0)\n"
           "  -p, --pattern-size=N    reference pattern edge in voxels, odd (default 11)\n"
           "  -s, --spp=N             pathtrace: camera paths per pixel (default 64)\n"
-          "      --seed=N            pathtrace: random seed, 0 to 4294967295 (default 1)\n"
+          "      --seed=N            pathtrace and full: random seed, 0 to 4294967295\n"
+          "                          (default 1)\n"
+          "      --photons=N         full: photons traced from sun and sky (default\n"
+          "                          2000000; the error falls as 1/sqrt(N))\n"
           "      --order-images      pathtrace: also write each order's share of the light,\n"
           "                          OUTPUT.order1.exr, .order2.exr, .order3.exr and\n"
           "                          .order4plus.exr beside the first output\n"
@@ -50,7 +58,8 @@ static void print_usage(FILE *stream)
           "      --views=N           make a view set instead of one picture: N pictures\n"
           "                          around the cloud (the first at the file's observer), one\n"
           "                          from below, the shadow on the ground, and a manifest\n"
-          "                          NAME.views (see grammars/viewset.ebnf); nishita only\n"
+          "                          NAME.views (see grammars/viewset.ebnf); nishita or\n"
+          "                          full (which traces its light once for the whole set)\n"
           "      --out-dir=DIR       the view set's folder (default: NAME-views, here)\n"
           "      --above             the view set also gets a picture from straight above\n"
           "      --ground=HEIGHT     the view set's ground plane height (default 0)\n"
@@ -127,6 +136,23 @@ static void print_stats(const RenderStats *s, const RenderParams *p, const Voxel
                 p->order == 0 ? " (all)" : "");
         fprintf(stderr, "%-24s %8.3f s %7.2f MB\n", "path tracing", s->seconds[STAGE_RAYCAST],
                 (double)s->bytes[STAGE_RAYCAST] / (1024.0 * 1024.0));
+        return;
+    }
+    if (p->method == RENDER_METHOD_FULL) {
+        fprintf(stderr, "%d x %d x %d voxels, %d x %d pixels, full, order %d%s\n", grid->nx, grid->ny, grid->nz,
+                p->width, p->height, p->order, p->order == 0 ? " (all)" : "");
+        fprintf(stderr, "light traced: %lld photons from the sun, %lld from the sky, %lld scattering events; "
+                        "cells of %d voxel(s), smoothed by %d binomial pass(es)\n",
+                s->photons_sun, s->photons_sky, s->events, s->cell, s->smoothing_passes);
+        static const char *rows[3] = {"phase function table", "light tracing", "image (ray casting)"};
+        static const RenderStage stage[3] = {STAGE_PHASE, STAGE_SCATTERING, STAGE_RAYCAST};
+        size_t total = sizeof(float) * grid_voxel_count(grid);
+        for (int i = 0; i < 3; i++) {
+            fprintf(stderr, "%-24s %8.3f s %7.2f MB\n", rows[i], s->seconds[stage[i]],
+                    (double)s->bytes[stage[i]] / (1024.0 * 1024.0));
+            total += s->bytes[stage[i]];
+        }
+        fprintf(stderr, "%-24s %8.3f s %7.2f MB\n", "renderer total", s->total_seconds, (double)total / (1024.0 * 1024.0));
         return;
     }
     /* SPEC §9: the thesis' table (AMD K6-II 400 MHz, 100³ voxels, 256×256). */
@@ -246,6 +272,7 @@ int main(int argc, char **argv)
         {"exposure", required_argument, NULL, 'e'},
         {"spp", required_argument, NULL, 's'},
         {"seed", required_argument, NULL, 'R'},
+        {"photons", required_argument, NULL, 'P'},
         {"order-images", no_argument, NULL, 'O'},
         {"error-image", required_argument, NULL, 'E'},
         {"views", required_argument, NULL, 'W'},
@@ -262,7 +289,7 @@ int main(int argc, char **argv)
     const char *output = NULL, *error_image = NULL;
     int order = -1, pattern_size = -1, threads = 0, stats = 0, quiet = 0, spp = 0, order_images = 0;
     int method = -1, views = 0, above = 0, have_ground = 0;
-    long long seed = -1;
+    long long seed = -1, photons = 0;
     const char *out_dir = NULL;
     double ground = 0.0;
     double exposure = 0.0;
@@ -276,8 +303,10 @@ int main(int argc, char **argv)
                 method = RENDER_METHOD_NISHITA;
             } else if (strcmp(optarg, "pathtrace") == 0) {
                 method = RENDER_METHOD_PATHTRACE;
+            } else if (strcmp(optarg, "full") == 0) {
+                method = RENDER_METHOD_FULL;
             } else {
-                fprintf(stderr, "cloudrender: unknown method '%s' (this version offers: nishita, pathtrace)\n", optarg);
+                fprintf(stderr, "cloudrender: unknown method '%s' (this version offers: nishita, pathtrace, full)\n", optarg);
                 return 2;
             }
             break;
@@ -302,6 +331,18 @@ int main(int argc, char **argv)
                 return 2;
             }
             seed = v;
+            break;
+        }
+        case 'P': {
+            char *end;
+            errno = 0;
+            long long v = strtoll(optarg, &end, 10);
+            if (errno || end == optarg || *end || v < 1 || v > RENDER_MAX_PHOTONS) {
+                fprintf(stderr, "cloudrender: --photons wants an integer from 1 to %lld, not '%s'\n",
+                        RENDER_MAX_PHOTONS, optarg);
+                return 2;
+            }
+            photons = v;
             break;
         }
         case 'O': order_images = 1; break;
@@ -390,6 +431,10 @@ int main(int argc, char **argv)
         params.method = (RenderMethod)method;
     if (order >= 0)
         params.order = order;
+    else if (params.method == RENDER_METHOD_FULL && !(params.set & RENDER_SET_ORDER))
+        params.order = 0; /* full is for all orders unless asked otherwise */
+    if (photons > 0)
+        params.photons = photons;
     if (pattern_size > 0)
         params.pattern_size = pattern_size;
     if (have_exposure)
@@ -398,11 +443,6 @@ int main(int argc, char **argv)
         params.samples_per_pixel = spp;
     if (seed >= 0)
         params.seed = (uint32_t)seed;
-    if (params.method == RENDER_METHOD_FULL) {
-        fprintf(stderr, "%s: error: method 'full' is not available in this version (it offers nishita and pathtrace)\n",
-                params_path);
-        goto finish;
-    }
     if (params.method == RENDER_METHOD_NISHITA && (params.order < 1 || params.order > 3)) {
         if (order >= 0) {
             fprintf(stderr, "cloudrender: --order wants 1, 2 or 3 for method nishita, not %d\n", order);
@@ -413,14 +453,24 @@ int main(int argc, char **argv)
         }
         goto finish;
     }
-    if (params.method != RENDER_METHOD_PATHTRACE && (order_images || error_image || spp > 0 || seed >= 0)) {
-        fprintf(stderr, "cloudrender: --spp, --seed, --order-images and --error-image are for method pathtrace\n");
+    if (params.method != RENDER_METHOD_PATHTRACE && (order_images || error_image || spp > 0)) {
+        fprintf(stderr, "cloudrender: --spp, --order-images and --error-image are for method pathtrace\n");
+        exit_code = 2;
+        goto finish;
+    }
+    if (params.method == RENDER_METHOD_NISHITA && seed >= 0) {
+        fprintf(stderr, "cloudrender: --seed is for methods pathtrace and full (nishita draws no random numbers)\n");
+        exit_code = 2;
+        goto finish;
+    }
+    if (params.method != RENDER_METHOD_FULL && photons > 0) {
+        fprintf(stderr, "cloudrender: --photons is for method full\n");
         exit_code = 2;
         goto finish;
     }
     if (views) {
-        if (params.method != RENDER_METHOD_NISHITA) {
-            fputs("cloudrender: view sets (--views) are made with method nishita\n", stderr);
+        if (params.method == RENDER_METHOD_PATHTRACE) {
+            fputs("cloudrender: view sets (--views) are made with method nishita or full\n", stderr);
             exit_code = 2;
             goto finish;
         }
@@ -461,7 +511,9 @@ int main(int argc, char **argv)
             fprintf(stderr, "pathtrace: %d paths per pixel, %.3g paths/s, relative standard error %.2f %% "
                             "over the cloud's pixels\n",
                     params.samples_per_pixel, traced.samples_per_second, 100.0 * traced.relative_standard_error);
-    } else if (render_nishita(&grid, &params, &render_options, &image, &render_stats, &diag) != CLOUD_OK) {
+    } else if ((params.method == RENDER_METHOD_FULL
+                    ? render_full(&grid, &params, &render_options, &image, &render_stats, &diag)
+                    : render_nishita(&grid, &params, &render_options, &image, &render_stats, &diag)) != CLOUD_OK) {
         if (!diag.path[0])
             snprintf(diag.path, sizeof diag.path, "%s", params_path);
         diag_write(stderr, &diag);

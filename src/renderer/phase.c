@@ -61,11 +61,24 @@ void phase_table_init(PhaseTable *table, double g, double mie_weight)
     for (int i = 1; i < n; i++)
         table->cdf[i] /= mass;
     table->cdf[n - 1] = 1.0;
+    for (int b = 0; b < PHASE_GUIDE_SIZE; b++) {
+        double lo = (double)b / PHASE_GUIDE_SIZE, hi = (double)(b + 1) / PHASE_GUIDE_SIZE;
+        int i = 0;
+        while (i + 1 < n && table->cdf[i + 1] <= lo)
+            i++;
+        table->guide_lo[b] = i;
+        int j = i;
+        while (j < n - 1 && table->cdf[j] <= hi)
+            j++;
+        table->guide_hi[b] = j;
+    }
 }
 
 float phase_sample(const PhaseTable *table, double u, float *weight)
 {
-    int lo = 0, hi = PHASE_TABLE_SIZE - 1; /* cdf[lo] <= u < cdf[hi] */
+    int bucket = (int)(u * PHASE_GUIDE_SIZE);
+    bucket = bucket < 0 ? 0 : (bucket >= PHASE_GUIDE_SIZE ? PHASE_GUIDE_SIZE - 1 : bucket);
+    int lo = table->guide_lo[bucket], hi = table->guide_hi[bucket]; /* cdf[lo] <= u < cdf[hi] */
     while (hi - lo > 1) {
         int mid = (lo + hi) / 2;
         if (table->cdf[mid] <= u)
@@ -95,18 +108,6 @@ float phase_lookup_angle(const PhaseTable *table, float theta)
     int i = (int)x;
     float f = x - (float)i;
     return table->value[i] + f * (table->value[i + 1] - table->value[i]);
-}
-
-float phase_lookup(const PhaseTable *table, float cos_theta)
-{
-    float x = (cos_theta + 1.0f) * (0.5f * (float)(PHASE_COS_TABLE_SIZE - 1));
-    if (!(x > 0.0f))
-        return table->by_cos[0];
-    if (x >= (float)(PHASE_COS_TABLE_SIZE - 1))
-        return table->by_cos[PHASE_COS_TABLE_SIZE - 1];
-    int i = (int)x;
-    float f = x - (float)i;
-    return table->by_cos[i] + f * (table->by_cos[i + 1] - table->by_cos[i]);
 }
 
 float phase_sample_pdf(const PhaseTable *table, float cos_theta)

@@ -16,11 +16,14 @@
 
 #define PHASE_TABLE_SIZE 3601 /* 0.05° steps */
 #define PHASE_COS_TABLE_SIZE 16385 /* steps of 1/8192 in cos θ */
+#define PHASE_GUIDE_SIZE 1024      /* buckets of u that narrow the sampler's search */
 
 typedef struct PhaseTable {
     double g, mie_weight;
     float value[PHASE_TABLE_SIZE]; /* p(θ_i), θ_i = i·π/(PHASE_TABLE_SIZE − 1) */
     double cdf[PHASE_TABLE_SIZE];  /* for sampling: ∫₀^θ_i 2π p sinθ dθ, cdf[last] = 1 */
+    int guide_lo[PHASE_GUIDE_SIZE];     /* for u in bucket b: the last i with cdf[i] ≤ b/size … */
+    int guide_hi[PHASE_GUIDE_SIZE];     /* … and the first with cdf[i] > (b+1)/size (or the last) */
     float by_cos[PHASE_COS_TABLE_SIZE]; /* p at cos θ = −1 + 2i/(size − 1), for lookups without
                                            acos; also renormalised to integrate to 1 */
 } PhaseTable;
@@ -33,7 +36,17 @@ void phase_table_init(PhaseTable *table, double g, double mie_weight);
 /* p for a scattering angle given by its cosine (clamped to [−1,1]), from the table that
  * is uniform in cos θ (1/8192 steps resolve the forward peak of g = 0.75, which is about
  * 0.005 wide in cos θ). */
-float phase_lookup(const PhaseTable *table, float cos_theta);
+static inline float phase_lookup(const PhaseTable *table, float cos_theta)
+{
+    float x = (cos_theta + 1.0f) * (0.5f * (float)(PHASE_COS_TABLE_SIZE - 1));
+    if (!(x > 0.0f))
+        return table->by_cos[0];
+    if (x >= (float)(PHASE_COS_TABLE_SIZE - 1))
+        return table->by_cos[PHASE_COS_TABLE_SIZE - 1];
+    int i = (int)x;
+    float f = x - (float)i;
+    return table->by_cos[i] + f * (table->by_cos[i + 1] - table->by_cos[i]);
+}
 
 /* p for an angle given in radians in [0,π]. */
 float phase_lookup_angle(const PhaseTable *table, float theta);

@@ -39,6 +39,9 @@ typedef struct RenderStats {
     size_t bytes[STAGE_COUNT];  /* memory each stage's results hold */
     double pattern_density;     /* ρ_p the pattern assumed */
     double total_seconds;
+    /* method full: what its light tracing did */
+    long long events, photons_sun, photons_sky;
+    int cell, smoothing_passes;
 } RenderStats;
 
 /* Called now and then from the ray casting, with the fraction of rows done. */

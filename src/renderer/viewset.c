@@ -13,9 +13,10 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "atomic_file.h"
 #include "camera.h"
 #include "clock.h"
-#include "atomic_file.h"
+#include "full.h"
 #include "sunlight.h"
 
 #define PI 3.14159265358979323846
@@ -290,8 +291,8 @@ CloudStatus viewset_render(const VoxelGrid *grid, const RenderParams *params,
     if (options->views < 1 || options->views > VIEWSET_MAX_VIEWS)
         return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "a view set needs 1 to %d views, not %d",
                         VIEWSET_MAX_VIEWS, options->views);
-    if (params->method != RENDER_METHOD_NISHITA)
-        return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "view sets are made with method nishita, not %s",
+    if (params->method == RENDER_METHOD_PATHTRACE)
+        return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "view sets are made with method nishita or full, not %s",
                         render_method_name(params->method));
     vec3s light = direction_to_unit(params->light_vector);
     if (!(light.raw[1] < -1e-3f))
@@ -362,6 +363,7 @@ CloudStatus viewset_render(const VoxelGrid *grid, const RenderParams *params,
     ViewSetManifest m;
     memset(&m, 0, sizeof m);
     NishitaScene *scene = NULL;
+    FullScene *full = NULL;
     Image image = {0, 0, NULL};
     CloudStatus status = w.name ? CLOUD_OK : diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
     m.cloud_file = duplicate(params->data_file ? params->data_file : "-"); /* "-": not from a file */
@@ -374,40 +376,45 @@ CloudStatus viewset_render(const VoxelGrid *grid, const RenderParams *params,
     m.grid_size[2] = grid->nz;
     memcpy(m.light_vector, params->light_vector, sizeof m.light_vector);
 
+    /* Every camera of the set, known before any light is traced: method full traces its
+     * light once for all of them. */
+    int vertical = options->above ? 2 : 1, camera_count = options->views + vertical;
+    RenderParams *cameras = calloc((size_t)camera_count, sizeof *cameras);
+    if (status == CLOUD_OK && !cameras)
+        status = diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
+    for (int i = 0; cameras && i < camera_count; i++)
+        cameras[i] = i < options->views ? viewset_rotated_view(params, 360.0 * i / options->views)
+                                        : viewset_vertical_view(params, i == options->views);
     double t = clock_seconds();
     if (status == CLOUD_OK)
-        status = nishita_scene_create(grid, params, &scene, d);
+        status = params->method == RENDER_METHOD_FULL
+                     ? full_scene_create(grid, params, cameras, camera_count, render_options, &full, d)
+                     : nishita_scene_create(grid, params, &scene, d);
     stats->seconds_sunlight = clock_seconds() - t;
     t = clock_seconds();
     int digits = options->views > 100 ? 3 : 2;
-    for (int i = 0; i < options->views && status == CLOUD_OK; i++) {
-        RenderParams view = viewset_rotated_view(params, 360.0 * i / options->views);
-        status = nishita_scene_render(scene, &view, render_options, &image, NULL, d);
+    for (int i = 0; i < camera_count && status == CLOUD_OK; i++) {
+        const RenderParams *view = &cameras[i];
+        status = full ? full_scene_render(full, i, render_options, &image, NULL, d)
+                      : nishita_scene_render(scene, view, render_options, &image, NULL, d);
         char suffix[16];
-        snprintf(suffix, sizeof suffix, "view%0*d", digits, i);
+        ViewPicture *pic = i < options->views ? &m.views[i] : i == options->views ? &m.below : &m.above;
+        if (i < options->views)
+            snprintf(suffix, sizeof suffix, "view%0*d", digits, i);
+        else
+            snprintf(suffix, sizeof suffix, "%s", i == options->views ? "below" : "above");
         if (status == CLOUD_OK)
-            status = write_picture(&w, &image, suffix, 0, &m.views[i].file, d);
+            status = write_picture(&w, &image, suffix, 0, &pic->file, d);
         image_free(&image);
-        if (status == CLOUD_OK) {
-            viewset_describe(&view, &m.views[i]);
-            m.view_count++;
-            stats->pictures++;
-        }
-    }
-    for (int k = 0; k < 2 && status == CLOUD_OK; k++) {
-        if (k == 1 && !options->above)
+        if (status != CLOUD_OK)
             break;
-        RenderParams view = viewset_vertical_view(params, k == 0);
-        ViewPicture *pic = k == 0 ? &m.below : &m.above;
-        status = nishita_scene_render(scene, &view, render_options, &image, NULL, d);
-        if (status == CLOUD_OK)
-            status = write_picture(&w, &image, k == 0 ? "below" : "above", 0, &pic->file, d);
-        image_free(&image);
-        if (status == CLOUD_OK) {
-            viewset_describe(&view, pic);
+        viewset_describe(view, pic);
+        stats->pictures++;
+        if (i < options->views) {
+            m.view_count++;
+        } else {
             pic->azimuth_deg = 0.0;
-            m.has_above = k == 1;
-            stats->pictures++;
+            m.has_above = i > options->views;
         }
     }
     stats->seconds_views = clock_seconds() - t;
@@ -467,6 +474,8 @@ CloudStatus viewset_render(const VoxelGrid *grid, const RenderParams *params,
     if (status != CLOUD_OK)
         remove_folder(temp_dir);
     nishita_scene_destroy(scene);
+    full_scene_destroy(full);
+    free(cameras);
     viewset_manifest_free(&m);
     free(w.name);
     free(temp_dir);

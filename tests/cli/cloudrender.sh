@@ -64,6 +64,7 @@ value_for() { # a valid value for an option's argument
         threads) echo 2 ;;
         spp) echo 3 ;;
         seed) echo 7 ;;
+        photons) echo 20000 ;;
         error-image) echo "$work/opt-error.exr" ;;
         views) echo 2 ;;
         out-dir) echo "$work/optset" ;;
@@ -91,6 +92,7 @@ while IFS= read -r line; do
         extra=()
         case $long in
             spp | seed | order-images | error-image) extra=(--method pathtrace --spp 2) ;;
+            photons) extra=(--method full) ;;
             views) extra=(--out-dir "$work/optset") ;;
             out-dir) extra=(--views 2) ;;
             above | ground) extra=(--views 2 --out-dir "$work/optset") ;;
@@ -127,11 +129,20 @@ done <"$work/help.txt"
     err_has "--order wants"
     expect 2 "$cloudrender" --order 4 "$work/base.render"
     err_has "--order wants 1, 2 or 3 for method nishita"
-    for opt in "--spp 4" "--seed 3" "--order-images" "--error-image $work/e.exr"; do
+    for opt in "--spp 4" "--order-images" "--error-image $work/e.exr"; do
         # shellcheck disable=SC2086
         expect 2 "$cloudrender" $opt "$work/base.render"
+        err_has "are for method pathtrace"
     done
-    err_has "are for method pathtrace"
+    expect 2 "$cloudrender" --seed 3 "$work/base.render"
+    err_has "--seed is for methods pathtrace and full"
+    expect 2 "$cloudrender" --photons 1000 "$work/base.render"
+    err_has "--photons is for method full"
+    expect 2 "$cloudrender" --method full --spp 4 "$work/base.render"
+    for bad in 0 -1 x 1.5 1e6 1000000000001 ""; do
+        expect 2 "$cloudrender" --method full --photons "$bad" "$work/base.render"
+    done
+    err_has "--photons wants an integer from 1 to 1000000000000"
     expect 2 "$cloudrender" --method pathtrace --spp 0 "$work/base.render"
     expect 2 "$cloudrender" --method pathtrace --seed -1 "$work/base.render"
     expect 2 "$cloudrender" --method pathtrace --error-image "$work/e.tif" "$work/base.render"
@@ -153,7 +164,7 @@ done <"$work/help.txt"
         [ -e "$work/$bad" ] && fail "-o $bad created a file"
     done
     err_has "the output name must end in .exr or .png"
-    for bad in full Nishita2 PathTrace ""; do
+    for bad in Full Nishita2 PathTrace fast ""; do
         expect 2 "$cloudrender" --method "$bad" "$work/base.render"
     done
     err_has "unknown method"
@@ -241,8 +252,25 @@ expect 0 "$cloudrender" --quiet --seed 9 "$work/pathtrace.render" -o "$work/pt3.
 cmp -s "$work/pt.exr" "$work/pt3.exr" && fail "--seed did not change the pathtrace image"
 expect 0 "$cloudrender" --quiet --threads 1 "$work/pathtrace.render" -o "$work/pt4.exr"
 cmp -s "$work/pt.exr" "$work/pt4.exr" || fail "pathtrace with one thread gave a different image"
-variant full '$a method full'
-refuse "$work/full.render" "method 'full' is not available in this version"
+# Method full: every order by default (order 0), or the order asked for; the same image
+# for a seed and any thread count up to float rounding; --seed changes it; order 1 is
+# nishita's order 1 exactly.
+variant full '$a method full\nphotons 50000'
+expect 0 "$cloudrender" --quiet "$work/full.render" -o "$work/full.exr" --stats
+err_has "full, order 0 (all)"
+err_has "light traced: 50000 photons from the sun, 0 from the sky"
+expect 0 "$cloudrender" --quiet "$work/full.render" -o "$work/full2.exr"
+cmp -s "$work/full.exr" "$work/full2.exr" || fail "method full with the same seed gave a different image"
+expect 0 "$cloudrender" --quiet --seed 5 "$work/full.render" -o "$work/full3.exr"
+cmp -s "$work/full.exr" "$work/full3.exr" && fail "--seed did not change the method full image"
+expect 0 "$cloudrender" --quiet --photons 80000 "$work/full.render" -o "$work/full4.exr" --stats
+err_has "light traced: 80000 photons"
+expect 0 "$cloudrender" --quiet --method full --order 1 "$work/base.render" -o "$work/full1.exr"
+expect 0 "$cloudrender" --quiet --order 1 "$work/base.render" -o "$work/nishita1.exr"
+cmp -s "$work/full1.exr" "$work/nishita1.exr" || fail "method full at order 1 differs from nishita's order 1"
+variant fullsky '$a method full\nphotons 50000\nsky preetham turbidity 3'
+expect 0 "$cloudrender" --quiet "$work/fullsky.render" -o "$work/fullsky.exr" --stats
+err_has "from the sky"
 # Orders nishita cannot compute; the command line wins over the file.
 variant order0 '$a order 0'
 refuse "$work/order0.render" "$work/order0.render: error: method nishita computes orders 1 to 3; the file asks for 0"

@@ -130,24 +130,9 @@ static void test_energy(void)
     grid_free(&g);
 }
 
-static VoxelGrid small_cloud(void)
-{
-    VoxelGrid g;
-    const int n = 24;
-    grid_init(&g, n, n / 2, n, NULL);
-    for (int k = 0; k < n; k++)
-        for (int j = 0; j < n / 2; j++)
-            for (int i = 0; i < n; i++) {
-                double x = (i + 0.5 - n / 2.0) / 11.0, y = (j + 0.5 - n / 4.0) / 5.5, z = (k + 0.5 - n / 2.0) / 9.0;
-                double r = sqrt(x * x + y * y + z * z);
-                g.density[grid_index(&g, i, j, k)] = r < 1.0 ? (float)(0.9 - 0.6 * r) : 0.0f;
-            }
-    return g;
-}
-
 static void test_orders_and_threads(void)
 {
-    VoxelGrid g = small_cloud();
+    VoxelGrid g = small_round_cloud();
     RenderParams p = base_params();
     set3(p.observer, 10, 15, -70);
     set3(p.view_direction, -0.1, -0.2, 1);
@@ -191,7 +176,7 @@ static void test_agrees_with_nishita(const char *cumulus)
     if (cumulus) {
         CHECK(grid_load_text(cumulus, &g, &d) == CLOUD_OK);
     } else {
-        g = small_cloud();
+        g = small_round_cloud();
     }
     RenderParams p = base_params();
     double cx = 0.0, cy = cumulus ? 30.0 : 0.0;
@@ -253,7 +238,7 @@ static void test_agrees_with_nishita(const char *cumulus)
  * each colour channel on its own. */
 static void test_uniform_sky_all_round(void)
 {
-    VoxelGrid g = small_cloud();
+    VoxelGrid g = small_round_cloud();
     RenderParams p = base_params();
     set3(p.observer, 10, 15, -70);
     set3(p.view_direction, -0.1, -0.2, 1);

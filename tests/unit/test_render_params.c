@@ -32,6 +32,7 @@ static void check_defaults(const RenderParams *r)
     CHECK(r->order == 3);
     CHECK(r->pattern_size == 11);
     CHECK(r->samples_per_pixel == 64);
+    CHECK(r->photons == RENDER_DEFAULT_PHOTONS);
     CHECK(r->seed == 1);
     CHECK_NEAR(r->exposure_ev, 0, 0);
     CHECK(r->output == NULL);
@@ -154,15 +155,16 @@ static void test_extensions(void)
     render_params_free(&r);
 
     /* Any order, a few at a time; the others keep their defaults and stay unset. */
-    CHECK(parse(HEAD "method full order 1000 pattern size 1 seed 0 samples 1", &r, &d) ==
+    CHECK(parse(HEAD "method full order 1000 pattern size 1 seed 0 samples 1 photons 1000000000000", &r, &d) ==
           CLOUD_OK);
+    CHECK(r.photons == 1000000000000LL);
     CHECK(r.method == RENDER_METHOD_FULL);
     CHECK(r.order == 1000);
     CHECK(r.pattern_size == 1);
     CHECK(r.seed == 0);
     CHECK(r.samples_per_pixel == 1);
     CHECK(r.set == (RENDER_SET_METHOD | RENDER_SET_ORDER | RENDER_SET_PATTERN_SIZE |
-                    RENDER_SET_SEED | RENDER_SET_SAMPLES));
+                    RENDER_SET_SEED | RENDER_SET_SAMPLES | RENDER_SET_PHOTONS));
     CHECK_NEAR(r.voxel_size_m, 10, 0);
     CHECK(r.output == NULL);
     render_params_free(&r);
@@ -360,6 +362,9 @@ static const BadCase bad_cases[] = {
     {HEAD "pattern size 4", 9, 14, VAL, "pattern size must be odd, not 4"},
     {HEAD "pattern size 65", 9, 14, VAL, "pattern size must be between 1 and 63, not 65"},
     {HEAD "samples 0", 9, 9, VAL, "samples must be between 1 and 2147483647, not 0"},
+    {HEAD "photons 0", 9, 9, VAL, "photons must be between 1 and 1000000000000, not 0"},
+    {HEAD "photons 1000000000001", 9, 9, VAL, "photons must be between 1 and 1000000000000, not 1000000000001"},
+    {HEAD "photons 2e6", 9, 9, SYN, "expected an integer for the photons, found '2e6'"},
     {HEAD "seed 4294967296", 9, 6, VAL, "seed must be between 0 and 4294967295, not 4294967296"},
     {HEAD "seed -1", 9, 6, VAL, "seed must be between 0 and 4294967295, not -1"},
 };

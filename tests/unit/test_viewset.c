@@ -17,6 +17,7 @@
 #include <cglm/struct.h>
 
 #include "check.h"
+#include "full.h"
 #include "render_fixture.h"
 #include "render.h"
 #include "viewset.h"
@@ -245,6 +246,51 @@ static void test_view0_is_single_render(void)
     image_free(&back);
     free(manifest);
     free(exr);
+    grid_free(&g);
+    remove_tree(tmp);
+    free(out);
+    free(tmp);
+}
+
+/* Method full bakes a set too, its light traced once for every camera of it; each view's
+ * field is its own (its smoothing too), so picture 0 is still the single render. */
+static void test_full_view_set(void)
+{
+    char *tmp = make_temp_folder();
+    char *out = join(tmp, "blob-full");
+    VoxelGrid g = blob_grid(24);
+    RenderParams p = camera_params(200.0, 15.0, 70.0, 32, 32.0);
+    p.method = RENDER_METHOD_FULL;
+    p.order = 0;
+    p.photons = 200000;
+    Diagnostic d;
+    CloudStatus s = make_set(&g, &p, 3, 0, out, "blob", &d);
+    if (s != CLOUD_OK)
+        fprintf(stderr, "viewset_render (full): %s\n", d.message);
+    CHECK(s == CLOUD_OK);
+    Image single = {0, 0, NULL};
+    CHECK(render_full(&g, &p, NULL, &single, NULL, &d) == CLOUD_OK);
+    Image view0 = read_image(out, "blob_view00.exr"), view1 = read_image(out, "blob_view01.exr");
+    Image below = read_image(out, "blob_below.exr");
+    CHECK(view0.rgba && single.rgba && same_pixels(&view0, &single));
+    CHECK(view1.rgba && !same_pixels(&view0, &view1));
+    CHECK(below.rgba != NULL);
+    /* brighter than nishita's three orders: the light of every order is in it */
+    Image thesis = {0, 0, NULL};
+    p.method = RENDER_METHOD_NISHITA;
+    p.order = 3;
+    CHECK(render_nishita(&g, &p, NULL, &thesis, NULL, &d) == CLOUD_OK);
+    double sum_full = 0.0, sum_thesis = 0.0;
+    for (size_t i = 0; thesis.rgba && view0.rgba && i < 32 * 32; i++) {
+        sum_full += view0.rgba[4 * i];
+        sum_thesis += thesis.rgba[4 * i];
+    }
+    CHECK(sum_full > sum_thesis);
+    image_free(&single);
+    image_free(&view0);
+    image_free(&view1);
+    image_free(&below);
+    image_free(&thesis);
     grid_free(&g);
     remove_tree(tmp);
     free(out);
@@ -978,7 +1024,7 @@ static void test_refused(void)
         {3, {0, 1, 0}, RENDER_METHOD_NISHITA,
          "the light vector <0, 1, 0> is parallel to the ground or points up: a view set needs the "
          "cloud's shadow on the ground"},
-        {3, {1, -2, 1}, RENDER_METHOD_PATHTRACE, "view sets are made with method nishita, not pathtrace"},
+        {3, {1, -2, 1}, RENDER_METHOD_PATHTRACE, "view sets are made with method nishita or full, not pathtrace"},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         set3(p.light_vector, cases[i].light[0], cases[i].light[1], cases[i].light[2]);
@@ -1107,6 +1153,7 @@ int main(void)
     test_manifest_view_order();
     test_describe_offset();
     test_view0_is_single_render();
+    test_full_view_set();
     test_symmetric_cloud();
     test_sphere_shadow();
     test_cameras();

@@ -1,0 +1,187 @@
+/* full.c — method full (see full.h). */
+#include "full.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "camera.h"
+#include "clock.h"
+#include "lighttrace.h"
+#include "phase.h"
+#include "sky.h"
+#include "volume.h"
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+struct FullScene {
+    RenderParams physics;     /* no owned strings */
+    RenderParams *views;
+    int view_count;
+    RenderVolume volume;
+    PhaseTable phase;
+    vec3s light;
+    SkyModel sky;
+    ScatteredLight scattered;
+    int traced;               /* 0 when nothing beyond order 1 of sunlight is wanted */
+    RenderStats prepared;
+};
+
+CloudStatus full_scene_create(const VoxelGrid *grid, const RenderParams *params, const RenderParams *views,
+                              int view_count, const RenderOptions *options, FullScene **out, Diagnostic *d)
+{
+    *out = NULL;
+    if (params->order < 0)
+        return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "the highest order must be 0 (all) or more, not %d", params->order);
+    if (params->photons < 1)
+        return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "method full needs at least one photon, not %lld", params->photons);
+    if (view_count < 1)
+        return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "method full needs a view to trace its light for");
+    for (int i = 0; i < view_count; i++) {
+        Camera camera;
+        CloudStatus status = camera_init(&camera, &views[i], d);
+        if (status != CLOUD_OK)
+            return status;
+    }
+    FullScene *scene = calloc(1, sizeof *scene);
+    RenderParams *copy = calloc((size_t)view_count, sizeof *copy);
+    vec3s *eyes = calloc((size_t)view_count, sizeof *eyes);
+    if (!scene || !copy || !eyes) {
+        free(scene);
+        free(copy);
+        free(eyes);
+        return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
+    }
+    scene->physics = *params;
+    scene->physics.data_file = scene->physics.data_path = scene->physics.output = NULL;
+    for (int i = 0; i < view_count; i++) {
+        copy[i] = views[i];
+        copy[i].data_file = copy[i].data_path = copy[i].output = NULL;
+        for (int a = 0; a < 3; a++)
+            eyes[i].raw[a] = (float)views[i].observer[a];
+    }
+    scene->views = copy;
+    scene->view_count = view_count;
+#ifdef _OPENMP
+    int saved_threads = omp_get_max_threads();
+    if (options && options->threads > 0)
+        omp_set_num_threads(options->threads);
+#endif
+    double t = clock_seconds();
+    volume_init(&scene->volume, grid, params->cloud_position, params->extinction_per_km, params->voxel_size_m);
+    scene->light = direction_to_unit(params->light_vector);
+    phase_table_init(&scene->phase, params->asymmetry, params->mie_weight);
+    sky_model_init(&scene->sky, params, glms_vec3_negate(scene->light));
+    scene->prepared.bytes[STAGE_PHASE] = sizeof scene->phase;
+    scene->prepared.seconds[STAGE_PHASE] = clock_seconds() - t;
+
+    CloudStatus status = CLOUD_OK;
+    int has_sky = params->sky != SKY_NONE;
+    scene->traced = has_sky || params->order != 1;
+    if (scene->traced) {
+        t = clock_seconds();
+        /* the smallest cell whose sums fit each thread's share of memory */
+        size_t per_cell = (size_t)view_count * (has_sky ? 4u : 1u) * sizeof(float);
+        int cell = 1;
+        for (;; cell++) {
+            size_t cells = 1;
+            for (int a = 0; a < 3; a++) {
+                int extent = scene->volume.hi[a] - scene->volume.lo[a];
+                cells *= (size_t)((extent + cell - 1) / cell > 0 ? (extent + cell - 1) / cell : 1);
+            }
+            if (2 * cells * per_cell <= FULL_SUMS_BYTES || cells == 1) /* two halves */
+                break;
+        }
+        LightTraceInput in = {&scene->volume, &scene->phase, scene->light, has_sky ? &scene->sky : NULL,
+                              (float)params->albedo, params->order, eyes, view_count, params->photons,
+                              params->seed, cell};
+        status = light_trace(&in, &scene->scattered, d);
+        size_t cells = (size_t)scene->scattered.cells[0] * (size_t)scene->scattered.cells[1] * (size_t)scene->scattered.cells[2];
+        scene->prepared.bytes[STAGE_SCATTERING] = cells * per_cell + cells * sizeof(unsigned);
+        scene->prepared.seconds[STAGE_SCATTERING] = clock_seconds() - t;
+        scene->prepared.events = scene->scattered.events;
+        scene->prepared.photons_sun = scene->scattered.photons_sun;
+        scene->prepared.photons_sky = scene->scattered.photons_sky;
+        scene->prepared.cell = scene->scattered.cell;
+        scene->prepared.smoothing_passes = scene->scattered.smoothing_passes ? scene->scattered.smoothing_passes[0] : 0;
+    }
+#ifdef _OPENMP
+    omp_set_num_threads(saved_threads);
+#endif
+    free(eyes);
+    if (status != CLOUD_OK) {
+        full_scene_destroy(scene);
+        return status;
+    }
+    *out = scene;
+    return CLOUD_OK;
+}
+
+void full_scene_destroy(FullScene *scene)
+{
+    if (!scene)
+        return;
+    scattered_light_free(&scene->scattered);
+    free(scene->views);
+    free(scene);
+}
+
+CloudStatus full_scene_render(FullScene *scene, int view, const RenderOptions *options, Image *out,
+                              RenderStats *stats, Diagnostic *d)
+{
+    RenderStats local;
+    if (!stats)
+        stats = &local;
+    *stats = scene->prepared;
+    out->rgba = NULL;
+    if (view < 0 || view >= scene->view_count)
+        return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "no view %d in this scene", view);
+    if (scene->traced && scene->scattered.smoothing_passes)
+        stats->smoothing_passes = scene->scattered.smoothing_passes[view];
+    double start = clock_seconds();
+    float *sun = NULL, *sky = NULL;
+    CloudStatus status = CLOUD_OK;
+#ifdef _OPENMP
+    int saved_threads = omp_get_max_threads();
+    if (options && options->threads > 0)
+        omp_set_num_threads(options->threads);
+#endif
+    if (scene->traced)
+        status = scattered_light_voxels(&scene->scattered, &scene->volume, view, &sun, &sky, d);
+#ifdef _OPENMP
+    omp_set_num_threads(saved_threads);
+#endif
+    stats->seconds[STAGE_SCATTERING] += clock_seconds() - start;
+    if (status != CLOUD_OK)
+        return status;
+    double t = clock_seconds();
+    const RenderParams *p = &scene->physics;
+    RaycastInput input = {&scene->volume, &scene->phase, scene->light, (float)p->albedo,
+                          {(float)p->sun_colour[0], (float)p->sun_colour[1], (float)p->sun_colour[2]},
+                          sun, sky};
+    status = raycast_image(&input, &scene->views[view], options, out, d);
+    free(sun);
+    free(sky);
+    stats->bytes[STAGE_RAYCAST] = sizeof(float) * 4 * (size_t)scene->views[view].width * (size_t)scene->views[view].height;
+    stats->seconds[STAGE_RAYCAST] = clock_seconds() - t;
+    stats->total_seconds = clock_seconds() - start + scene->prepared.seconds[STAGE_PHASE] +
+                           scene->prepared.seconds[STAGE_SCATTERING];
+    return status;
+}
+
+CloudStatus render_full(const VoxelGrid *grid, const RenderParams *params, const RenderOptions *options,
+                        Image *out, RenderStats *stats, Diagnostic *d)
+{
+    out->rgba = NULL;
+    if (stats)
+        memset(stats, 0, sizeof *stats);
+    FullScene *scene;
+    CloudStatus status = full_scene_create(grid, params, params, 1, options, &scene, d);
+    if (status != CLOUD_OK)
+        return status;
+    status = full_scene_render(scene, 0, options, out, stats, d);
+    full_scene_destroy(scene);
+    return status;
+}

@@ -1,0 +1,46 @@
+/* full.h — method `full`: every scattering order, sunlight and sky light, in about a second.
+ *
+ * Single scattering of sunlight is exact, in the ray caster shared with method nishita
+ * (render.h): τ_sun traced at each voxel's piece of every pixel's ray. Everything else —
+ * sunlight from its 2nd order on, sky light from its 1st — comes from light traced from
+ * the sun and the sky through the grid (lighttrace.h): the collision estimate of the
+ * phase-weighted radiance ∫p(ω→eye)L(ω)dω per cell, made with the eye's own direction at
+ * every event, which the ray caster integrates along each pixel's ray with its exact
+ * attenuation. Alpha is the exact view-ray transmittance, as in the other methods.
+ *
+ * It converges to the path tracer's answer as `photons` grows (with one voxel per cell,
+ * exactly; with larger cells to their average). The cell is the smallest edge (≥ 1 voxel)
+ * at which the per-thread sums fit FULL_SUMS_BYTES. `order` limits it like the other
+ * methods (0: all orders; 1: nishita's order 1 plus the sky's first order).
+ * A scene traces its light once for all the views given to it (a view set).
+ */
+#ifndef CLOUD_FULL_H
+#define CLOUD_FULL_H
+
+#include "diag.h"
+#include "grid.h"
+#include "image.h"
+#include "render.h"
+#include "render_params.h"
+
+#define FULL_SUMS_BYTES (96u << 20) /* per thread, its two halves of the estimate together */
+
+typedef struct FullScene FullScene;
+
+/* Traces the light for `views` (their observers; everything physical from params:
+ * light, extinction, phase, albedo, sky, order, photons, seed). */
+CloudStatus full_scene_create(const VoxelGrid *grid, const RenderParams *params, const RenderParams *views,
+                              int view_count, const RenderOptions *options, FullScene **out, Diagnostic *d);
+
+/* Renders view number `view` of those the scene was made for. stats (may be NULL) hold
+ * the scene's light tracing in STAGE_SCATTERING. */
+CloudStatus full_scene_render(FullScene *scene, int view, const RenderOptions *options, Image *out,
+                              RenderStats *stats, Diagnostic *d);
+
+void full_scene_destroy(FullScene *scene);
+
+/* One image of params' own view. */
+CloudStatus render_full(const VoxelGrid *grid, const RenderParams *params, const RenderOptions *options,
+                        Image *out, RenderStats *stats, Diagnostic *d);
+
+#endif

@@ -1,0 +1,639 @@
+/* lighttrace.c — light traced from the sun and the sky into per-cell sums (see lighttrace.h). */
+#include "lighttrace.h"
+
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "clock.h"
+#include "random.h"
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#define PI 3.14159265358979323846
+enum {
+    BATCH = 512,            /* photons per random stream */
+    MAX_EVENTS = 1000000    /* a guard; albedo-1 photons end by leaving the grid */
+};
+
+typedef struct Emitter {
+    vec3s centre;           /* of the occupied box */
+    float radius;           /* of its bounding sphere, plus a voxel */
+    vec3s sun_a, sun_b;     /* the plane across L */
+    float sun_lo[2], sun_size[2];
+    int mask_size[2];       /* the plane in unit squares */
+    int *covered;           /* the squares some occupied voxel's shadow touches, row by row; owned */
+    long long covered_count;
+    double sky_power[2];    /* πR²·2π·mean radiance (mean of R, G, B) of the sky above, the ground below */
+    long long sun_photons, sky_photons;
+} Emitter;
+
+/* One thread's sums, and how many voxel pieces it scored. */
+typedef struct Tally {
+    float *sums;
+    long long scored;
+} Tally;
+
+typedef struct Tracer {
+    const LightTraceInput *in;
+    const ScatteredLight *out;
+    Emitter emit;
+    size_t eye_stride;      /* floats per cell: eyes × channels */
+    size_t *cell_of[3];     /* per voxel coordinate on each axis, its part of the cell's index */
+} Tracer;
+
+static void basis_across(vec3s d, vec3s *a, vec3s *b)
+{
+    vec3s helper = fabsf(d.raw[1]) < 0.9f ? (vec3s){{0.0f, 1.0f, 0.0f}} : (vec3s){{1.0f, 0.0f, 0.0f}};
+    *a = glms_vec3_normalize(glms_vec3_cross(d, helper));
+    *b = glms_vec3_cross(d, *a);
+}
+
+/* Mean radiance (mean of R, G, B) of the upper hemisphere, by a midpoint rule in cos θ
+ * and azimuth: fine enough to share photons out, which is all it is used for. */
+static double mean_sky_radiance(const SkyModel *sky)
+{
+    double sum = 0.0;
+    const int nc = 32, nphi = 64;
+    for (int i = 0; i < nc; i++) {
+        double c = (i + 0.5) / nc, s = sqrt(1.0 - c * c);
+        for (int j = 0; j < nphi; j++) {
+            double phi = 2.0 * PI * (j + 0.5) / nphi;
+            double rgb[3];
+            sky_radiance(sky, (vec3s){{(float)(s * cos(phi)), (float)c, (float)(s * sin(phi))}}, rgb);
+            sum += (rgb[0] + rgb[1] + rgb[2]) / 3.0;
+        }
+    }
+    return sum / (nc * nphi);
+}
+
+/* The unit squares of the plane across L that the shadow of some occupied voxel touches
+ * (a voxel's shadow lies within √3/2 of its centre's): sun photons start only there, so
+ * none is spent on rays that miss the cloud, and they are spread evenly over them. */
+static bool sun_mask_build(Emitter *e, const RenderVolume *vol)
+{
+    e->mask_size[0] = (int)ceilf(e->sun_size[0]) + 1;
+    e->mask_size[1] = (int)ceilf(e->sun_size[1]) + 1;
+    size_t squares = (size_t)e->mask_size[0] * (size_t)e->mask_size[1];
+    unsigned char *hit = calloc(squares, 1);
+    if (!hit)
+        return false;
+    const VoxelGrid *grid = vol->grid;
+    const float reach = 0.8661f;
+    for (int k = vol->lo[2]; k < vol->hi[2]; k++)
+        for (int j = vol->lo[1]; j < vol->hi[1]; j++)
+            for (int i = vol->lo[0]; i < vol->hi[0]; i++) {
+                if (grid->density[grid_index(grid, i, j, k)] <= 0.0f)
+                    continue;
+                vec3s c = {{vol->origin.raw[0] + (float)i + 0.5f, vol->origin.raw[1] + (float)j + 0.5f,
+                            vol->origin.raw[2] + (float)k + 0.5f}};
+                vec3s r = glms_vec3_sub(c, e->centre);
+                float pa = glms_vec3_dot(r, e->sun_a) - e->sun_lo[0], pb = glms_vec3_dot(r, e->sun_b) - e->sun_lo[1];
+                int a0 = (int)floorf(pa - reach), a1 = (int)floorf(pa + reach);
+                int b0 = (int)floorf(pb - reach), b1 = (int)floorf(pb + reach);
+                for (int b = b0 < 0 ? 0 : b0; b <= b1 && b < e->mask_size[1]; b++)
+                    for (int a = a0 < 0 ? 0 : a0; a <= a1 && a < e->mask_size[0]; a++)
+                        hit[(size_t)b * (size_t)e->mask_size[0] + (size_t)a] = 1;
+            }
+    size_t count = 0;
+    for (size_t q = 0; q < squares; q++)
+        count += hit[q];
+    e->covered = malloc((count ? count : 1) * sizeof *e->covered);
+    if (!e->covered) {
+        free(hit);
+        return false;
+    }
+    count = 0;
+    for (size_t q = 0; q < squares; q++)
+        if (hit[q])
+            e->covered[count++] = (int)q;
+    e->covered_count = (long long)count;
+    free(hit);
+    return true;
+}
+
+static bool emitter_init(Emitter *e, const LightTraceInput *in)
+{
+    memset(e, 0, sizeof *e);
+    const RenderVolume *vol = in->volume;
+    vec3s lo, hi;
+    for (int a = 0; a < 3; a++) {
+        lo.raw[a] = vol->origin.raw[a] + (float)vol->lo[a];
+        hi.raw[a] = vol->origin.raw[a] + (float)vol->hi[a];
+    }
+    e->centre = glms_vec3_scale(glms_vec3_add(lo, hi), 0.5f);
+    e->radius = 0.5f * glms_vec3_norm(glms_vec3_sub(hi, lo)) + 1.0f;
+    basis_across(in->light, &e->sun_a, &e->sun_b);
+    float amin = FLT_MAX, amax = -FLT_MAX, bmin = FLT_MAX, bmax = -FLT_MAX;
+    for (int corner = 0; corner < 8; corner++) {
+        vec3s p = {{corner & 1 ? hi.raw[0] : lo.raw[0], corner & 2 ? hi.raw[1] : lo.raw[1],
+                    corner & 4 ? hi.raw[2] : lo.raw[2]}};
+        vec3s r = glms_vec3_sub(p, e->centre);
+        float pa = glms_vec3_dot(r, e->sun_a), pb = glms_vec3_dot(r, e->sun_b);
+        amin = fminf(amin, pa);
+        amax = fmaxf(amax, pa);
+        bmin = fminf(bmin, pb);
+        bmax = fmaxf(bmax, pb);
+    }
+    e->sun_lo[0] = amin;
+    e->sun_lo[1] = bmin;
+    e->sun_size[0] = amax - amin;
+    e->sun_size[1] = bmax - bmin;
+    if (!sun_mask_build(e, in->volume))
+        return false;
+    double sun_power = (double)e->covered_count;
+    double sky_total = 0.0;
+    if (in->sky && in->sky->kind != SKY_NONE) {
+        double disc = PI * (double)e->radius * e->radius;
+        e->sky_power[0] = disc * 2.0 * PI * mean_sky_radiance(in->sky);
+        e->sky_power[1] = disc * 2.0 * PI * (in->sky->ground[0] + in->sky->ground[1] + in->sky->ground[2]) / 3.0;
+        sky_total = e->sky_power[0] + e->sky_power[1];
+    }
+    /* Photons shared in proportion to the light each source brings, but neither gets less
+     * than a fifth: the sky's first order is traced too, so it needs its share. */
+    double sky_share = sky_total > 0.0 ? sky_total / (sky_total + sun_power) : 0.0;
+    if (sky_total > 0.0)
+        sky_share = fmin(0.8, fmax(0.2, sky_share));
+    e->sky_photons = (long long)llround(sky_share * (double)in->photons);
+    if (sky_total > 0.0 && e->sky_photons < 1)
+        e->sky_photons = 1;
+    e->sun_photons = in->photons - e->sky_photons;
+    return true;
+}
+
+/* A photon's flight from x along d: where it scatters next is drawn (an exponential free
+ * path in the voxels' optical depth), and where `score` is set, every occupied voxel piece
+ * it crosses up to there scores its length (the track-length estimator: unbiased, and
+ * unlike a collision estimate it scores the thin voxels a photon flies through without an
+ * event). Each piece's share for each eye is weighted by p(d · ω_eye) at its middle, into
+ * the cell's channels [first, first + count). True with the event in *hit; false when
+ * the photon leaves the grid (the whole way out scored). */
+static bool fly(const Tracer *t, Random *rng, Tally *tally, vec3s x, vec3s d, const float *w, int first,
+                int count, int score, vec3s *hit)
+{
+    const LightTraceInput *in = t->in;
+    const RenderVolume *vol = in->volume;
+    const ScatteredLight *out = t->out;
+    const float *density = vol->grid->density;
+    VoxelWalk walk;
+    if (!voxel_walk_begin(&walk, vol, x, d, 0.0f, FLT_MAX))
+        return false;
+    double target = -log(1.0 - random_uniform(rng));
+    double tau = 0.0;
+    size_t index;
+    float t0, t1;
+    for (;;) {
+        int voxel[3] = {walk.cell[0], walk.cell[1], walk.cell[2]}; /* the one the next step yields */
+        if (!voxel_walk_next(&walk, &index, &t0, &t1))
+            return false;
+        float sigma = density[index] * vol->sigma_per_density;
+        if (!(sigma > 0.0f) || !(t1 > t0))
+            continue;
+        double optical = (double)sigma * (double)(t1 - t0);
+        int found = tau + optical >= target;
+        if (found) {
+            float t_hit = t0 + (float)((target - tau) / (double)sigma);
+            t1 = t_hit < t1 ? t_hit : t1;
+        }
+        tau += optical;
+        if (score) {
+            size_t cell = t->cell_of[0][voxel[0]] + t->cell_of[1][voxel[1]] + t->cell_of[2][voxel[2]];
+            float *slot = tally->sums + cell * t->eye_stride;
+            float track = t1 - t0;
+            tally->scored++;
+            vec3s mid = glms_vec3_add(x, glms_vec3_scale(d, 0.5f * (t0 + t1)));
+            for (int e = 0; e < in->eye_count; e++) {
+                vec3s to_eye = glms_vec3_sub(in->eyes[e], mid);
+                float distance = glms_vec3_norm(to_eye);
+                float c = distance > 0.0f ? glms_vec3_dot(d, to_eye) / distance : 1.0f;
+                float share = phase_lookup(in->phase, c) * track;
+                float *channel = slot + (size_t)e * (size_t)out->channels + (size_t)first;
+                for (int k = 0; k < count; k++)
+                    channel[k] += share * w[k];
+            }
+        }
+        if (found) {
+            *hit = glms_vec3_add(x, glms_vec3_scale(d, t1));
+            return true;
+        }
+    }
+}
+
+/* One photon from its first event on (at x, arriving along d). The light leaving event n
+ * is of order n + 1 where it scatters next. */
+static long long walk_photon(const Tracer *t, Random *rng, Tally *tally, vec3s x, vec3s d, float *weight,
+                             int first, int count)
+{
+    const LightTraceInput *in = t->in;
+    long long events = 0;
+    for (int n = 1; n <= MAX_EVENTS; n++) {
+        events++;
+        if (in->max_order != 0 && n + 1 > in->max_order)
+            break;
+        float turn;
+        float cos_theta = phase_sample(in->phase, random_uniform(rng), &turn);
+        d = phase_turn(d, cos_theta, (float)(2.0 * PI * random_uniform(rng)));
+        float scale = turn * in->albedo;
+        if (!(scale > 0.0f))
+            break;
+        for (int k = 0; k < count; k++)
+            weight[k] *= scale;
+        if (!fly(t, rng, tally, x, d, weight, first, count, 1, &x))
+            break;
+    }
+    return events;
+}
+
+static long long trace_batch(const Tracer *t, long long batch, Tally *tally)
+{
+    const LightTraceInput *in = t->in;
+    const Emitter *e = &t->emit;
+    Random rng;
+    random_seed(&rng, in->seed, (uint64_t)batch);
+    long long first = batch * BATCH, end = first + BATCH, total = e->sun_photons + e->sky_photons;
+    if (end > total)
+        end = total;
+    long long events = 0;
+    for (long long i = first; i < end; i++) {
+        vec3s x;
+        if (i < e->sun_photons) {
+            /* stratified over the covered squares, in their order */
+            double position = ((double)i + random_uniform(&rng)) / (double)e->sun_photons * (double)e->covered_count;
+            long long which = (long long)position;
+            which = which >= e->covered_count ? e->covered_count - 1 : which;
+            int square = e->covered[which];
+            float u = e->sun_lo[0] + (float)(square % e->mask_size[0]) + (float)(position - (double)which);
+            float v = e->sun_lo[1] + (float)(square / e->mask_size[0]) + (float)random_uniform(&rng);
+            vec3s start = glms_vec3_add(e->centre, glms_vec3_add(glms_vec3_scale(e->sun_a, u), glms_vec3_scale(e->sun_b, v)));
+            start = glms_vec3_sub(start, glms_vec3_scale(in->light, e->radius));
+            /* Its order-0 flight is the ray caster's exact sunlight: not scored. */
+            float weight = (float)((double)e->covered_count / (double)e->sun_photons);
+            if (fly(t, &rng, tally, start, in->light, &weight, 0, 1, 0, &x))
+                events += walk_photon(t, &rng, tally, x, in->light, &weight, 0, 1);
+        } else {
+            /* A direction the light comes from: a hemisphere by its power, then uniform in it. */
+            double up_share = e->sky_power[0] / (e->sky_power[0] + e->sky_power[1]);
+            int up = random_uniform(&rng) < up_share;
+            double c = random_uniform(&rng), s = sqrt(fmax(0.0, 1.0 - c * c));
+            double phi = 2.0 * PI * random_uniform(&rng);
+            vec3s from = {{(float)(s * cos(phi)), (float)(up ? c : -c), (float)(s * sin(phi))}};
+            double rgb[3];
+            sky_radiance(in->sky, from, rgb);
+            double pdf = (up ? up_share : 1.0 - up_share) / (2.0 * PI);
+            vec3s d = glms_vec3_negate(from);
+            vec3s a, b;
+            basis_across(d, &a, &b);
+            double r = e->radius * sqrt(random_uniform(&rng)), angle = 2.0 * PI * random_uniform(&rng);
+            vec3s start = glms_vec3_add(e->centre, glms_vec3_add(glms_vec3_scale(a, (float)(r * cos(angle))),
+                                                                 glms_vec3_scale(b, (float)(r * sin(angle)))));
+            start = glms_vec3_add(start, glms_vec3_scale(from, e->radius));
+            double scale = PI * (double)e->radius * e->radius / (pdf * (double)e->sky_photons);
+            float weight[3] = {(float)(rgb[0] * scale), (float)(rgb[1] * scale), (float)(rgb[2] * scale)};
+            if (!(pdf > 0.0) || (weight[0] == 0.0f && weight[1] == 0.0f && weight[2] == 0.0f))
+                continue;
+            /* the sky's own light, scored: its order 1 */
+            if (fly(t, &rng, tally, start, d, weight, 1, 3, 1, &x))
+                events += walk_photon(t, &rng, tally, x, d, weight, 1, 3);
+        }
+    }
+    return events;
+}
+
+/* `passes` times, along each axis, the binomial filter (1, 2, 1)/4 over the channels
+ * [first, first + count) of the cells' sums (`stride` floats a cell) and their weights
+ * alike, cells beyond the grid counting as empty: a normalised convolution, so dividing
+ * the two afterwards gives a mean over occupied voxels only. Each pass adds half a cell²
+ * to the kernel's variance. */
+static int smooth_cells(float *sums, size_t stride, size_t first, size_t count, float *weight,
+                        const int cells[3], int passes)
+{
+    if (passes <= 0)
+        return 0;
+    int longest = cells[0] > cells[1] ? cells[0] : cells[1];
+    longest = longest > cells[2] ? longest : cells[2];
+    const size_t w = count + 1; /* per cell of the line: its channels, then its weight */
+    float *line = malloc((size_t)(longest + 2) * w * sizeof *line);
+    if (!line)
+        return -1;
+    const size_t step[3] = {1, (size_t)cells[0], (size_t)cells[0] * (size_t)cells[1]};
+    for (int pass = 0; pass < passes; pass++)
+        for (int a = 0; a < 3; a++) {
+            int b = (a + 1) % 3, c = (a + 2) % 3, n = cells[a];
+            if (n < 2)
+                continue;
+            for (int j = 0; j < cells[b]; j++)
+                for (int k = 0; k < cells[c]; k++) {
+                    size_t base = (size_t)j * step[b] + (size_t)k * step[c];
+                    /* the line, with an empty cell at each end */
+                    memset(line, 0, w * sizeof *line);
+                    memset(line + (size_t)(n + 1) * w, 0, w * sizeof *line);
+                    for (int i = 0; i < n; i++) {
+                        size_t cell = base + (size_t)i * step[a];
+                        memcpy(line + (size_t)(i + 1) * w, sums + cell * stride + first, count * sizeof *line);
+                        line[(size_t)(i + 1) * w + count] = weight[cell];
+                    }
+                    for (int i = 0; i < n; i++) {
+                        size_t cell = base + (size_t)i * step[a];
+                        const float *l = line + (size_t)i * w, *m = l + w, *r = m + w;
+                        for (size_t q = 0; q < count; q++)
+                            sums[cell * stride + first + q] = 0.25f * (l[q] + r[q]) + 0.5f * m[q];
+                        weight[cell] = 0.25f * (l[count] + r[count]) + 0.5f * m[count];
+                    }
+                }
+        }
+    free(line);
+    return 0;
+}
+
+/* How much smoothing one eye's estimate wants (its channels [first, first + count) of
+ * `stride`), by cross-validation of two independent halves A and B (sums per cell): the
+ * half-estimate F_A smoothed l passes is compared with the raw F_B over the occupied
+ * cells. B's noise is independent of A, so E‖S_l F_A − F_B‖² = E‖S_l F_A − F‖² +
+ * E‖F_B − F‖², and the l that minimises the first (measured) minimises the true error of
+ * the smoothed half. The whole estimate has half a half's variance; with a squared bias
+ * growing as v² and a variance falling as v^{−3/2} in the kernel's variance v, its best v
+ * is 2^{−1/3.5} ≈ 0.82 of the half's. Returns the passes for the whole
+ * (0 .. LIGHT_SMOOTH_MAX_PASSES), −1 when out of memory. */
+static int choose_passes(const float *a, const float *b, size_t stride, size_t first, size_t count,
+                         const unsigned *occupied, const int cells[3])
+{
+    size_t n = (size_t)cells[0] * (size_t)cells[1] * (size_t)cells[2];
+    float *smooth = malloc(n * count * sizeof *smooth);
+    float *weight = malloc(n * sizeof *weight);
+    if (!smooth || !weight) {
+        free(smooth);
+        free(weight);
+        return -1;
+    }
+    for (size_t c = 0; c < n; c++) {
+        memcpy(smooth + c * count, a + c * stride + first, count * sizeof *smooth);
+        weight[c] = (float)occupied[c];
+    }
+    int best = 0, rising = 0;
+    double best_error = HUGE_VAL;
+    for (int l = 0; l <= LIGHT_SMOOTH_MAX_PASSES; l++) {
+        if (l > 0 && smooth_cells(smooth, count, 0, count, weight, cells, 1) != 0) {
+            best = -1;
+            break;
+        }
+        double error = 0.0;
+        for (size_t c = 0; c < n; c++) {
+            if (!occupied[c] || !(weight[c] > 0.0f))
+                continue;
+            double occ = (double)occupied[c];
+            for (size_t k = 0; k < count; k++) {
+                double diff = (double)smooth[c * count + k] / weight[c] - (double)b[c * stride + first + k] / occ;
+                error += occ * diff * diff;
+            }
+        }
+        if (error < best_error) {
+            best_error = error;
+            best = l;
+            rising = 0;
+        } else if (++rising >= 2) {
+            break; /* the error has turned upwards */
+        }
+    }
+    free(smooth);
+    free(weight);
+    return best < 0 ? -1 : (int)lround(0.82 * best);
+}
+
+static void free_axes(Tracer *t)
+{
+    for (int a = 0; a < 3; a++) {
+        free(t->cell_of[a]);
+        t->cell_of[a] = NULL;
+    }
+}
+
+void scattered_light_free(ScatteredLight *light)
+{
+    if (!light)
+        return;
+    free(light->value);
+    free(light->occupied);
+    free(light->smoothing_passes);
+    light->value = NULL;
+    light->occupied = NULL;
+    light->smoothing_passes = NULL;
+}
+
+CloudStatus light_trace(const LightTraceInput *in, ScatteredLight *out, Diagnostic *d)
+{
+    memset(out, 0, sizeof *out);
+    if (in->eye_count < 1 || in->photons < 1 || in->cell < 1)
+        return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "light tracing needs an eye, a photon and a cell size");
+    double start = clock_seconds();
+    const RenderVolume *vol = in->volume;
+    out->eye_count = in->eye_count;
+    out->channels = in->sky && in->sky->kind != SKY_NONE ? 4 : 1;
+    out->cell = in->cell;
+    size_t cell_count = 1;
+    for (int a = 0; a < 3; a++) {
+        out->lo[a] = vol->lo[a];
+        out->cells[a] = (vol->hi[a] - vol->lo[a] + in->cell - 1) / in->cell;
+        if (out->cells[a] < 1)
+            out->cells[a] = 1;
+        cell_count *= (size_t)out->cells[a];
+    }
+    Tracer t = {in, out, {{{0}}, 0, {{0}}, {{0}}, {0}, {0}, {0}, NULL, 0, {0}, 0, 0},
+                (size_t)in->eye_count * (size_t)out->channels, {NULL, NULL, NULL}};
+    size_t floats = cell_count * t.eye_stride;
+    out->value = calloc(floats, sizeof *out->value);
+    out->occupied = calloc(cell_count, sizeof *out->occupied);
+    if (!out->value || !out->occupied) {
+        scattered_light_free(out);
+        return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory for the traced light (%zu cells)", cell_count);
+    }
+    if (vol->hi[0] <= vol->lo[0]) {
+        out->seconds = clock_seconds() - start;
+        return CLOUD_OK; /* an empty grid scatters nothing */
+    }
+    size_t axis_stride = 1;
+    for (int a = 0; a < 3; a++) {
+        t.cell_of[a] = calloc((size_t)vol->n[a], sizeof *t.cell_of[a]);
+        if (!t.cell_of[a]) {
+            free_axes(&t);
+            scattered_light_free(out);
+            return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
+        }
+        for (int i = vol->lo[a]; i < vol->hi[a]; i++)
+            t.cell_of[a][i] = axis_stride * (size_t)((i - out->lo[a]) / in->cell);
+        axis_stride *= (size_t)out->cells[a];
+    }
+    const VoxelGrid *grid = vol->grid;
+    for (int k = vol->lo[2]; k < vol->hi[2]; k++)
+        for (int j = vol->lo[1]; j < vol->hi[1]; j++)
+            for (int i = vol->lo[0]; i < vol->hi[0]; i++)
+                if (grid->density[grid_index(grid, i, j, k)] > 0.0f) {
+                    size_t cell = (size_t)((i - out->lo[0]) / in->cell) +
+                                  (size_t)out->cells[0] * ((size_t)((j - out->lo[1]) / in->cell) +
+                                                           (size_t)out->cells[1] * (size_t)((k - out->lo[2]) / in->cell));
+                    out->occupied[cell]++;
+                }
+    if (!emitter_init(&t.emit, in)) {
+        free_axes(&t);
+        scattered_light_free(out);
+        return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory for the sun's entry mask");
+    }
+    out->photons_sun = t.emit.sun_photons;
+    out->photons_sky = t.emit.sky_photons;
+    long long batches = (in->photons + BATCH - 1) / BATCH;
+
+    int threads = 1;
+#ifdef _OPENMP
+    threads = omp_get_max_threads();
+#endif
+    /* Two sums per thread, of the even and of the odd batches: two independent halves of
+     * the estimate, which choose the smoothing (choose_passes). */
+    float **sums = calloc(2 * (size_t)threads, sizeof *sums);
+    if (!sums) {
+        free_axes(&t);
+        scattered_light_free(out);
+        return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
+    }
+    sums[0] = out->value;
+    int failed = 0;
+    long long events = 0, scored = 0;
+#pragma omp parallel num_threads(threads) reduction(+ : events, scored) reduction(| : failed)
+    {
+        int me = 0;
+#ifdef _OPENMP
+        me = omp_get_thread_num();
+#endif
+        for (int half = 0; half < 2; half++)
+            if (me > 0 || half > 0)
+                sums[2 * me + half] = calloc(floats, sizeof(float));
+        Tally mine[2] = {{sums[2 * me], 0}, {sums[2 * me + 1], 0}};
+        if (!mine[0].sums || !mine[1].sums)
+            failed = 1;
+        /* Batch b to thread b mod threads: each thread's sum, and so the result, is the same
+         * from run to run. */
+#pragma omp for schedule(static, 1)
+        for (long long b = 0; b < batches; b++)
+            if (mine[0].sums && mine[1].sums)
+                events += trace_batch(&t, b, &mine[b & 1]);
+        scored += mine[0].scored + mine[1].scored;
+    }
+    float *other_half = sums[1];
+    for (int th = 1; th < threads; th++)
+        for (int half = 0; half < 2; half++) {
+            float *from = sums[2 * th + half], *into = half ? other_half : out->value;
+            if (from && into)
+                for (size_t i = 0; i < floats; i++)
+                    into[i] += from[i];
+            free(from);
+        }
+    free(sums);
+    free(t.emit.covered);
+    free_axes(&t);
+    /* Per eye: its smoothing chosen from the two halves, then applied to their sum, which
+     * is divided by the smoothed occupancy (a mean over occupied voxels). Each eye on its
+     * own, so a view's field does not depend on which other views share the tracing. */
+    const size_t channels = (size_t)out->channels;
+    float *weight = failed ? NULL : malloc(cell_count * sizeof *weight);
+    int *passes = failed ? NULL : calloc((size_t)in->eye_count, sizeof *passes);
+    int ok = weight && passes && other_half;
+    for (int e = 0; ok && e < in->eye_count; e++) {
+        passes[e] = choose_passes(out->value, other_half, t.eye_stride, (size_t)e * channels, channels,
+                                  out->occupied, out->cells);
+        ok = passes[e] >= 0;
+    }
+    if (ok)
+        for (size_t i = 0; i < floats; i++)
+            out->value[i] += other_half[i];
+    for (int e = 0; ok && e < in->eye_count; e++) {
+        for (size_t cell = 0; cell < cell_count; cell++)
+            weight[cell] = (float)out->occupied[cell];
+        ok = smooth_cells(out->value, t.eye_stride, (size_t)e * channels, channels, weight, out->cells, passes[e]) == 0;
+        for (size_t cell = 0; ok && cell < cell_count; cell++) {
+            float *slot = out->value + cell * t.eye_stride + (size_t)e * channels;
+            float inv = out->occupied[cell] && weight[cell] > 0.0f ? 1.0f / weight[cell] : 0.0f;
+            for (size_t k = 0; k < channels; k++)
+                slot[k] *= inv;
+        }
+    }
+    free(other_half);
+    free(weight);
+    if (!ok) {
+        free(passes);
+        scattered_light_free(out);
+        return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory for the traced light");
+    }
+    out->smoothing_passes = passes;
+    out->events = events;
+    out->seconds = clock_seconds() - start;
+    return CLOUD_OK;
+}
+
+CloudStatus scattered_light_voxels(const ScatteredLight *light, const RenderVolume *volume, int eye,
+                                   float **sun_out, float **sky_out, Diagnostic *d)
+{
+    *sun_out = NULL;
+    *sky_out = NULL;
+    const VoxelGrid *grid = volume->grid;
+    size_t voxels = grid_voxel_count(grid);
+    int has_sky = light->channels == 4;
+    float *sun = calloc(voxels, sizeof *sun);
+    float *sky = has_sky ? calloc(3 * voxels, sizeof *sky) : NULL;
+    if (!sun || (has_sky && !sky)) {
+        free(sun);
+        free(sky);
+        return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory for the scattered light");
+    }
+    const int s = light->cell;
+    const size_t stride = (size_t)light->eye_count * (size_t)light->channels;
+#pragma omp parallel for schedule(static)
+    for (int k = volume->lo[2]; k < volume->hi[2]; k++)
+        for (int j = volume->lo[1]; j < volume->hi[1]; j++)
+            for (int i = volume->lo[0]; i < volume->hi[0]; i++) {
+                size_t index = grid_index(grid, i, j, k);
+                if (grid->density[index] <= 0.0f)
+                    continue;
+                int voxel[3] = {i, j, k};
+                int c0[3];
+                float f[3];
+                for (int a = 0; a < 3; a++) {
+                    /* cell coordinates, cell centres at integers */
+                    float q = ((float)(voxel[a] - light->lo[a]) + 0.5f) / (float)s - 0.5f;
+                    if (s == 1)
+                        q = (float)(voxel[a] - light->lo[a]);
+                    c0[a] = (int)floorf(q);
+                    f[a] = q - (float)c0[a];
+                }
+                float sum[4] = {0.0f, 0.0f, 0.0f, 0.0f}, total = 0.0f;
+                for (int corner = 0; corner < 8; corner++) {
+                    int c[3];
+                    float w = 1.0f;
+                    for (int a = 0; a < 3; a++) {
+                        int upper = (corner >> a) & 1;
+                        c[a] = c0[a] + upper;
+                        w *= upper ? f[a] : 1.0f - f[a];
+                        if (c[a] < 0 || c[a] >= light->cells[a])
+                            w = 0.0f;
+                    }
+                    if (w <= 0.0f)
+                        continue;
+                    size_t cell = (size_t)c[0] + (size_t)light->cells[0] * ((size_t)c[1] + (size_t)light->cells[1] * (size_t)c[2]);
+                    if (!light->occupied[cell])
+                        continue;
+                    const float *v = light->value + cell * stride + (size_t)eye * (size_t)light->channels;
+                    for (int ch = 0; ch < light->channels; ch++)
+                        sum[ch] += w * v[ch];
+                    total += w;
+                }
+                if (total <= 0.0f)
+                    continue;
+                sun[index] = sum[0] / total;
+                if (has_sky)
+                    for (int ch = 0; ch < 3; ch++)
+                        sky[3 * index + (size_t)ch] = sum[1 + ch] / total;
+            }
+    *sun_out = sun;
+    *sky_out = sky;
+    return CLOUD_OK;
+}

@@ -1,0 +1,268 @@
+/* test_full — method full against the path tracer (its ground truth) and closed forms:
+ * order 1 is nishita's order 1 bit for bit; a uniform sky all round with no sun gives
+ * S·alpha in every pixel (radiance is conserved); on a small dense cloud side lit, back
+ * lit, seen from below, under a uniform and under Preetham's sky, the relative RMSE over
+ * the covered pixels against pathtrace (all orders) stays within 5 %, alpha within 1e−3,
+ * brightness within 3 %; the error falls as photons grow (it converges); the image is
+ * the same for a seed, and for any thread count to float rounding. These are the figures
+ * of bench/validate_full.sh on small grids, so that they cannot regress unseen. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "check.h"
+#include "full.h"
+#include "pathtrace.h"
+#include "render.h"
+#include "render_fixture.h"
+
+enum { SIZE = 24 };
+
+static RenderParams base_params(void)
+{
+    RenderParams p;
+    render_params_init(&p);
+    p.method = RENDER_METHOD_FULL;
+    p.order = 0;
+    p.picture_plane_distance = 1.0;
+    p.pixel_distance = 0.012;
+    p.width = p.height = SIZE;
+    p.voxel_size_m = 30.0; /* σ ≈ 0.5 per voxel in the middle: many orders */
+    set3(p.observer, 10, 15, -70);
+    set3(p.view_direction, -0.1, -0.2, 1);
+    set3(p.light_vector, 1, -1.5, 0.5);
+    return p;
+}
+
+static Image full(const VoxelGrid *g, const RenderParams *p, int threads)
+{
+    Image image = {0, 0, NULL};
+    Diagnostic d;
+    RenderOptions o = {threads, NULL, NULL};
+    CloudStatus s = render_full(g, p, &o, &image, NULL, &d);
+    if (s != CLOUD_OK)
+        fprintf(stderr, "full failed: %s\n", d.message);
+    CHECK(s == CLOUD_OK);
+    return image;
+}
+
+/* Relative RMSE over R, G, B of the reference's covered pixels, divided by their mean;
+ * the largest alpha difference; mean(test) / mean(reference). */
+typedef struct Agreement {
+    double relative_rmse, alpha, brightness;
+} Agreement;
+
+static Agreement compare(const Image *test, const Image *ref)
+{
+    double se = 0.0, sum_ref = 0.0, sum_test = 0.0, alpha = 0.0;
+    long n = 0;
+    for (int i = 0; i < ref->width * ref->height; i++) {
+        const float *r = ref->rgba + 4 * i, *t = test->rgba + 4 * i;
+        alpha = fmax(alpha, fabs((double)r[3] - t[3]));
+        if (r[3] <= 0.0f)
+            continue;
+        for (int c = 0; c < 3; c++) {
+            se += pow((double)t[c] - r[c], 2);
+            sum_ref += r[c];
+            sum_test += t[c];
+            n++;
+        }
+    }
+    Agreement a = {n ? sqrt(se / (double)n) / (sum_ref / (double)n) : 0.0, alpha, sum_ref > 0 ? sum_test / sum_ref : 0.0};
+    return a;
+}
+
+static void test_order_one_is_nishita(void)
+{
+    VoxelGrid g = small_round_cloud();
+    RenderParams p = base_params();
+    p.order = 1;
+    Image fast = full(&g, &p, 0);
+    Image thesis = {0, 0, NULL};
+    Diagnostic d;
+    p.method = RENDER_METHOD_NISHITA;
+    CHECK(render_nishita(&g, &p, NULL, &thesis, NULL, &d) == CLOUD_OK);
+    CHECK(fast.rgba && thesis.rgba && memcmp(fast.rgba, thesis.rgba, sizeof(float) * 4 * SIZE * SIZE) == 0);
+    image_free(&fast);
+    image_free(&thesis);
+    grid_free(&g);
+}
+
+/* A uniform sky of radiance S all round, no sun, albedo 1: the radiance is S everywhere,
+ * so every pixel is S·alpha whatever the cloud, in each channel. */
+static void test_uniform_sky_all_round(void)
+{
+    VoxelGrid g = small_round_cloud();
+    RenderParams p = base_params();
+    set3(p.sun_colour, 0, 0, 0);
+    p.sky = SKY_UNIFORM;
+    set3(p.sky_radiance, 0.2, 0.3, 0.5);
+    set3(p.ground_radiance, 0.2, 0.3, 0.5);
+    Image image = full(&g, &p, 0);
+    double worst = 0.0, sum = 0.0, want = 0.0;
+    int covered = 0;
+    for (int i = 0; i < SIZE * SIZE; i++) {
+        float a = image.rgba[4 * i + 3];
+        if (a <= 0.0f)
+            continue;
+        covered++;
+        for (int c = 0; c < 3; c++) {
+            worst = fmax(worst, fabs(image.rgba[4 * i + c] - p.sky_radiance[c] * a) / p.sky_radiance[c]);
+            sum += image.rgba[4 * i + c];
+            want += p.sky_radiance[c] * a;
+        }
+    }
+    fprintf(stderr, "full, uniform sky all round: mean L / (S alpha) = %.4f, worst |L - S alpha| / S = %.4f over %d pixels\n",
+            sum / want, worst, covered);
+    CHECK(covered > 100);
+    CHECK_NEAR(sum / want, 1.0, 0.01);
+    CHECK(worst < 0.06);
+    image_free(&image);
+    grid_free(&g);
+}
+
+static PathTraceResult reference(const VoxelGrid *g, RenderParams p, int spp)
+{
+    p.method = RENDER_METHOD_PATHTRACE;
+    p.samples_per_pixel = spp;
+    PathTraceResult r;
+    Diagnostic d;
+    CloudStatus s = render_pathtrace(g, &p, NULL, &r, NULL, &d);
+    if (s != CLOUD_OK)
+        fprintf(stderr, "pathtrace failed: %s\n", d.message);
+    CHECK(s == CLOUD_OK);
+    return r;
+}
+
+typedef struct Case {
+    const char *name;
+    double observer[3], view[3], light[3];
+    SkyKind sky;
+} Case;
+
+static void test_agrees_with_pathtrace(void)
+{
+    static const Case cases[] = {
+        {"side lit", {10, 15, -70}, {-0.1, -0.2, 1}, {1, -1.5, 0.5}, SKY_NONE},
+        {"back lit (the sun behind the cloud)", {10, 15, -70}, {-0.1, -0.2, 1}, {-0.2, -0.4, -1}, SKY_NONE},
+        {"seen from below", {5, -70, 3}, {0, 1, 0}, {0.4, -1, 0.3}, SKY_NONE},
+        {"uniform sky", {10, 15, -70}, {-0.1, -0.2, 1}, {1, -1.5, 0.5}, SKY_UNIFORM},
+        {"Preetham sky", {10, 15, -70}, {-0.1, -0.2, 1}, {0.5, -0.6, 0.8}, SKY_PREETHAM},
+    };
+    VoxelGrid g = small_round_cloud();
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        const Case *c = &cases[i];
+        RenderParams p = base_params();
+        memcpy(p.observer, c->observer, sizeof p.observer);
+        memcpy(p.view_direction, c->view, sizeof p.view_direction);
+        memcpy(p.light_vector, c->light, sizeof p.light_vector);
+        p.sky = c->sky;
+        if (c->sky == SKY_UNIFORM) {
+            set3(p.sky_radiance, 0.03, 0.05, 0.09);
+            set3(p.ground_radiance, 0.02, 0.02, 0.02);
+        }
+        PathTraceResult truth = reference(&g, p, 8192);
+        Image fast = full(&g, &p, 0);
+        Agreement a = compare(&fast, &truth.image);
+        fprintf(stderr, "full vs pathtrace, %s: relative RMSE %.2f %% (reference noise %.2f %%), alpha %.2g, "
+                        "brightness %.3f\n",
+                c->name, 100 * a.relative_rmse, 100 * truth.relative_standard_error, a.alpha, a.brightness);
+        CHECK(truth.relative_standard_error < 0.025); /* sharp enough to mean something */
+        CHECK(a.relative_rmse <= 0.05);
+        CHECK(a.alpha <= 1e-3);
+        CHECK_NEAR(a.brightness, 1.0, 0.03);
+        image_free(&fast);
+        pathtrace_result_free(&truth);
+    }
+    grid_free(&g);
+}
+
+/* More photons, less error: from 25 000 to 1 600 000 (64×) the noise falls 8× (less where
+ * the smoothing the estimate chooses shrinks with it). The error beyond the reference's
+ * own noise, √(RMSE² − noise²), must fall at least 2.5×, and end within 5 %. */
+static void test_converges(void)
+{
+    VoxelGrid g = small_round_cloud();
+    RenderParams p = base_params();
+    PathTraceResult truth = reference(&g, p, 8192);
+    double error[2];
+    const long long photons[2] = {25000, 1600000};
+    for (int k = 0; k < 2; k++) {
+        p.photons = photons[k];
+        Image fast = full(&g, &p, 0);
+        double e = compare(&fast, &truth.image).relative_rmse, noise = truth.relative_standard_error;
+        error[k] = sqrt(fmax(0.0, e * e - noise * noise));
+        image_free(&fast);
+    }
+    fprintf(stderr, "full, relative RMSE beyond the reference's noise (%.2f %%) at %lld photons %.2f %%, at %lld %.2f %%\n",
+            100 * truth.relative_standard_error, photons[0], 100 * error[0], photons[1], 100 * error[1]);
+    CHECK(error[1] * 2.5 < error[0]);
+    CHECK(error[1] <= 0.05);
+    pathtrace_result_free(&truth);
+    grid_free(&g);
+}
+
+static void test_seed_and_threads(void)
+{
+    VoxelGrid g = small_round_cloud();
+    RenderParams p = base_params();
+    p.photons = 200000;
+    Image a = full(&g, &p, 1), b = full(&g, &p, 2), c = full(&g, &p, 1);
+    p.seed = 2;
+    Image other = full(&g, &p, 1);
+    const size_t bytes = sizeof(float) * 4 * SIZE * SIZE;
+    CHECK(memcmp(a.rgba, c.rgba, bytes) == 0);     /* the same run, the same image */
+    CHECK(memcmp(a.rgba, other.rgba, bytes) != 0); /* the seed matters */
+    double worst = 0.0, peak = 0.0;
+    for (int i = 0; i < 4 * SIZE * SIZE; i++) {
+        worst = fmax(worst, fabs((double)a.rgba[i] - b.rgba[i]));
+        peak = fmax(peak, fabs((double)a.rgba[i]));
+    }
+    fprintf(stderr, "full, 1 thread vs 2: largest difference %.3g of a peak %.3g\n", worst, peak);
+    CHECK(worst <= 1e-5 * peak);
+    image_free(&a);
+    image_free(&b);
+    image_free(&c);
+    image_free(&other);
+    grid_free(&g);
+}
+
+static void test_bad_input(void)
+{
+    VoxelGrid g = small_round_cloud();
+    RenderParams p = base_params();
+    Image image = {0, 0, NULL};
+    Diagnostic d;
+    p.photons = 0;
+    CHECK(render_full(&g, &p, NULL, &image, NULL, &d) == CLOUD_ERR_VALUE);
+    CHECK(image.rgba == NULL);
+    p = base_params();
+    p.order = -1;
+    CHECK(render_full(&g, &p, NULL, &image, NULL, &d) == CLOUD_ERR_VALUE);
+    p = base_params();
+    set3(p.view_direction, 0, 0, 0); /* a camera that cannot be: refused before any tracing */
+    CHECK(render_full(&g, &p, NULL, &image, NULL, &d) != CLOUD_OK);
+    /* an empty grid: nothing scatters, nothing is covered */
+    VoxelGrid empty = filled_grid(8, 8, 8, 0.0f);
+    p = base_params();
+    image = full(&empty, &p, 0);
+    double sum = 0.0;
+    for (int i = 0; image.rgba && i < 4 * SIZE * SIZE; i++)
+        sum += fabs(image.rgba[i]);
+    CHECK(sum == 0.0);
+    image_free(&image);
+    grid_free(&empty);
+    grid_free(&g);
+}
+
+int main(void)
+{
+    test_order_one_is_nishita();
+    test_uniform_sky_all_round();
+    test_seed_and_threads();
+    test_bad_input();
+    test_agrees_with_pathtrace();
+    test_converges();
+    CHECK_DONE();
+}
