@@ -35,6 +35,7 @@ typedef struct Emitter {
 typedef struct Tally {
     float *sums;
     long long scored;
+    float *eye_along, *eye_distance2; /* per eye, for the flight under way: (eye − x)·d, |eye − x|² */
 } Tally;
 
 typedef struct Tracer {
@@ -183,6 +184,12 @@ static bool fly(const Tracer *t, Random *rng, Tally *tally, vec3s x, vec3s d, co
         return false;
     double target = -log(1.0 - random_uniform(rng));
     double tau = 0.0;
+    if (score)
+        for (int e = 0; e < in->eye_count; e++) {
+            vec3s to_eye = glms_vec3_sub(in->eyes[e], x);
+            tally->eye_along[e] = glms_vec3_dot(to_eye, d);
+            tally->eye_distance2[e] = glms_vec3_dot(to_eye, to_eye);
+        }
     size_t index;
     float t0, t1;
     for (;;) {
@@ -202,13 +209,13 @@ static bool fly(const Tracer *t, Random *rng, Tally *tally, vec3s x, vec3s d, co
         if (score) {
             size_t cell = t->cell_of[0][voxel[0]] + t->cell_of[1][voxel[1]] + t->cell_of[2][voxel[2]];
             float *slot = tally->sums + cell * t->eye_stride;
-            float track = t1 - t0;
+            float track = t1 - t0, mid = 0.5f * (t0 + t1);
             tally->scored++;
-            vec3s mid = glms_vec3_add(x, glms_vec3_scale(d, 0.5f * (t0 + t1)));
             for (int e = 0; e < in->eye_count; e++) {
-                vec3s to_eye = glms_vec3_sub(in->eyes[e], mid);
-                float distance = glms_vec3_norm(to_eye);
-                float c = distance > 0.0f ? glms_vec3_dot(d, to_eye) / distance : 1.0f;
+                /* towards the eye from x + mid·d: cos = (a − mid)/|eye − x − mid·d| */
+                float along = tally->eye_along[e] - mid;
+                float distance2 = tally->eye_distance2[e] - mid * (2.0f * tally->eye_along[e] - mid);
+                float c = distance2 > 0.0f ? along / sqrtf(distance2) : 1.0f;
                 float share = phase_lookup(in->phase, c) * track;
                 float *channel = slot + (size_t)e * (size_t)out->channels + (size_t)first;
                 for (int k = 0; k < count; k++)
@@ -488,9 +495,12 @@ CloudStatus light_trace(const LightTraceInput *in, ScatteredLight *out, Diagnost
 #ifdef _OPENMP
     threads = omp_get_max_threads();
 #endif
-    /* Two sums per thread, of the even and of the odd batches: two independent halves of
-     * the estimate, which choose the smoothing (choose_passes). */
-    float **sums = calloc(2 * (size_t)threads, sizeof *sums);
+    /* Sums in lanes, an even number of them, each thread owning every threads-th: batch b
+     * goes to lane b mod lanes, and the even lanes and the odd ones are two independent
+     * halves of the estimate, which choose the smoothing (choose_passes). Which batch
+     * lands where depends on the thread count only, so a run is repeatable. */
+    const int lanes = threads % 2 == 0 ? threads : 2 * threads;
+    float **sums = calloc((size_t)lanes, sizeof *sums);
     if (!sums) {
         free_axes(&t);
         scattered_light_free(out);
@@ -505,29 +515,30 @@ CloudStatus light_trace(const LightTraceInput *in, ScatteredLight *out, Diagnost
 #ifdef _OPENMP
         me = omp_get_thread_num();
 #endif
-        for (int half = 0; half < 2; half++)
-            if (me > 0 || half > 0)
-                sums[2 * me + half] = calloc(floats, sizeof(float));
-        Tally mine[2] = {{sums[2 * me], 0}, {sums[2 * me + 1], 0}};
-        if (!mine[0].sums || !mine[1].sums)
-            failed = 1;
-        /* Batch b to thread b mod threads: each thread's sum, and so the result, is the same
-         * from run to run. */
-#pragma omp for schedule(static, 1)
-        for (long long b = 0; b < batches; b++)
-            if (mine[0].sums && mine[1].sums)
-                events += trace_batch(&t, b, &mine[b & 1]);
-        scored += mine[0].scored + mine[1].scored;
+        for (int lane = me; lane < lanes; lane += threads) {
+            if (lane > 0)
+                sums[lane] = calloc(floats, sizeof(float));
+            float *eye_scratch = malloc(2 * (size_t)in->eye_count * sizeof *eye_scratch);
+            Tally mine = {sums[lane], 0, eye_scratch, eye_scratch ? eye_scratch + in->eye_count : NULL};
+            if (!mine.sums || !eye_scratch) {
+                free(eye_scratch);
+                failed = 1;
+                break;
+            }
+            for (long long b = lane; b < batches; b += lanes)
+                events += trace_batch(&t, b, &mine);
+            scored += mine.scored;
+            free(eye_scratch);
+        }
     }
     float *other_half = sums[1];
-    for (int th = 1; th < threads; th++)
-        for (int half = 0; half < 2; half++) {
-            float *from = sums[2 * th + half], *into = half ? other_half : out->value;
-            if (from && into)
-                for (size_t i = 0; i < floats; i++)
-                    into[i] += from[i];
-            free(from);
-        }
+    for (int lane = 2; lane < lanes; lane++) {
+        float *into = lane & 1 ? other_half : out->value;
+        if (sums[lane] && into)
+            for (size_t i = 0; i < floats; i++)
+                into[i] += sums[lane][i];
+        free(sums[lane]);
+    }
     free(sums);
     free(t.emit.covered);
     free_axes(&t);
