@@ -19,6 +19,7 @@
 #include "cloud_desc.h"
 #include "generator.h"
 #include "pathtrace.h"
+#include "full.h"
 #include "render.h"
 #include "viewset.h"
 
@@ -82,11 +83,19 @@ static RenderParams make_params(int n, int pixels, int pattern_size)
     return p;
 }
 
-/* pathtrace_spp 0: method nishita; otherwise pathtrace with that many paths per pixel
- * and pathtrace_order as its highest order (0 = all). */
-static Result run(const char *cloud_path, int n, int pixels, int pattern_size, int repeat,
-                  int pathtrace_spp, int pathtrace_order, long *peak_kb)
+/* method nishita (pattern_size), pathtrace (pathtrace_spp paths per pixel, highest order
+ * pathtrace_order, 0 = all) or full (all orders, `photons`). */
+typedef struct Run {
+    RenderMethod method;
+    int pattern_size;
+    int pathtrace_spp, pathtrace_order;
+    long long photons;
+} Run;
+
+static Result run(const char *cloud_path, int n, int pixels, Run how, int repeat, long *peak_kb)
 {
+    const int pattern_size = how.pattern_size, pathtrace_spp = how.pathtrace_spp,
+              pathtrace_order = how.pathtrace_order;
     int fds[2];
     fflush(stdout);
     if (pipe(fds) != 0)
@@ -103,7 +112,14 @@ static Result run(const char *cloud_path, int n, int pixels, int pattern_size, i
             Image img;
             Diagnostic d;
             RenderStats stats;
-            if (pathtrace_spp > 0) {
+            if (how.method == RENDER_METHOD_FULL) {
+                p.method = RENDER_METHOD_FULL;
+                p.order = 0;
+                p.photons = how.photons;
+                if (render_full(&grid, &p, NULL, &img, &stats, &d) != CLOUD_OK)
+                    fail(&d);
+                image_free(&img);
+            } else if (how.method == RENDER_METHOD_PATHTRACE) {
                 PathTraceResult traced;
                 p.samples_per_pixel = pathtrace_spp;
                 p.order = pathtrace_order;
@@ -162,7 +178,8 @@ int main(int argc, char **argv)
     threads = omp_get_max_threads();
 #endif
     long peak;
-    Result r = run(cloud_path, 100, 256, 11, repeat, 0, 0, &peak);
+    const Run nishita = {RENDER_METHOD_NISHITA, 11, 0, 0, 0};
+    Result r = run(cloud_path, 100, 256, nishita, repeat, &peak);
     printf("method nishita, order 3, pattern 11³: 100³ voxels (ten ellipsoids), 256×256 pixels, "
            "%d thread%s, best of %d\n", threads, threads == 1 ? "" : "s", repeat);
     static const char *thesis_time[STAGE_COUNT] = {"-", "32 s", "44 s", "328 s", "334 s"};
@@ -189,7 +206,9 @@ int main(int argc, char **argv)
     for (size_t c = 0; c < count; c++) {
         if (quick && cases[c].n > 100)
             continue;
-        Result x = run(cloud_path, cases[c].n, cases[c].pixels, cases[c].pattern, repeat, 0, 0, &peak);
+        Run how = nishita;
+        how.pattern_size = cases[c].pattern;
+        Result x = run(cloud_path, cases[c].n, cases[c].pixels, how, repeat, &peak);
         printf("| %d³ | %d² | %d³ | %.3f | %.3f | %.3f | %.3f | %.3f | %.1f |\n", cases[c].n,
                cases[c].pixels, cases[c].pattern, x.stats.seconds[STAGE_PATTERN],
                x.stats.seconds[STAGE_SUNLIGHT], x.stats.seconds[STAGE_SCATTERING],
@@ -203,15 +222,49 @@ int main(int argc, char **argv)
     printf("|---|---|---|---|---|---|\n");
     int pt_orders[2] = {3, 0};
     for (int i = 0; i < 2; i++) {
-        Result x = run(cloud_path, 100, 256, 11, 1, 16, pt_orders[i], &peak);
+        const Run traced = {RENDER_METHOD_PATHTRACE, 11, 16, pt_orders[i], 0};
+        Result x = run(cloud_path, 100, 256, traced, 1, &peak);
         double factor = pow(x.relative_standard_error / 0.01, 2.0);
         printf("| %s | %.2f s | %.3g | %.2f %% | %.0f | %.0f s |\n", pt_orders[i] == 0 ? "all" : "1-3",
                x.stats.total_seconds, x.paths_per_second, 100.0 * x.relative_standard_error, 16.0 * factor,
                x.stats.total_seconds * factor);
     }
 
-    /* A view set: 8 views, below and the shadow, written to a scratch folder. */
-    {
+    /* Method full: the issue-7 figure, then how it grows with grid, image and photons. */
+    const Run full = {RENDER_METHOD_FULL, 11, 0, 0, RENDER_DEFAULT_PHOTONS};
+    Result f = run(cloud_path, 100, 256, full, repeat, &peak);
+    printf("\nmethod full, all orders, %lld photons: 100³ voxels, 256×256 pixels, %d thread%s, best of %d\n",
+           (long long)RENDER_DEFAULT_PHOTONS, threads, threads == 1 ? "" : "s", repeat);
+    printf("| step | time | memory |\n|---|---|---|\n");
+    static const RenderStage full_stages[3] = {STAGE_PHASE, STAGE_SCATTERING, STAGE_RAYCAST};
+    static const char *full_names[3] = {"phase function table", "light tracing", "image (ray casting)"};
+    for (int s = 0; s < 3; s++)
+        printf("| %s | %.3f s | %.2f MB |\n", full_names[s], f.stats.seconds[full_stages[s]],
+               (double)f.stats.bytes[full_stages[s]] / (1024.0 * 1024.0));
+    printf("| renderer total | %.3f s | %.1f MB peak |\n", f.stats.total_seconds, (double)peak / 1024.0);
+    printf("light traced: %lld photons, %lld scattering events, smoothing %d passes\n",
+           f.stats.photons_sun + f.stats.photons_sky, f.stats.events, f.stats.smoothing_passes);
+    printf("target: <= 2.0 s (%s)\n\n", f.stats.total_seconds <= 2.0 ? "met" : "MISSED");
+    printf("| grid | image | photons | light tracing s | ray casting s | total s | events | peak MB |\n");
+    printf("|---|---|---|---|---|---|---|---|\n");
+    struct { int n, pixels; long long photons; } full_cases[] = {
+        {50, 256, 2000000}, {100, 256, 2000000}, {200, 256, 2000000},
+        {100, 128, 2000000}, {100, 512, 2000000},
+        {100, 256, 500000}, {100, 256, 1000000}, {100, 256, 4000000},
+    };
+    for (size_t c = 0; c < sizeof full_cases / sizeof full_cases[0]; c++) {
+        if (quick && full_cases[c].n > 100)
+            continue;
+        Run how = full;
+        how.photons = full_cases[c].photons;
+        Result x = run(cloud_path, full_cases[c].n, full_cases[c].pixels, how, repeat, &peak);
+        printf("| %d³ | %d² | %lld | %.3f | %.3f | %.3f | %lld | %.1f |\n", full_cases[c].n, full_cases[c].pixels,
+               full_cases[c].photons, x.stats.seconds[STAGE_SCATTERING], x.stats.seconds[STAGE_RAYCAST],
+               x.stats.total_seconds, x.stats.events, (double)peak / 1024.0);
+    }
+
+    /* View sets: 8 views, below and the shadow, written to a scratch folder; nishita, then full. */
+    for (int with_full = 0; with_full < 2; with_full++) {
         VoxelGrid grid;
         make_grid(cloud_path, 100, &grid);
         RenderParams p = make_params(100, 256, 11);
@@ -227,12 +280,22 @@ int main(int argc, char **argv)
         ViewSetOptions options = {8, 0, 0.0, out_dir, "bench"};
         ViewSetStats vs;
         Diagnostic d;
+        if (with_full) {
+            p.method = RENDER_METHOD_FULL;
+            p.order = 0;
+        }
         if (viewset_render(&grid, &p, &options, NULL, &vs, &d) != CLOUD_OK)
             fail(&d);
-        printf("\nview set, 100³ voxels, 8 views + below at 256×256 + shadow: %.2f s (target <= 3 s: %s)\n"
-               "  sunlight once %.3f s, %d pictures %.2f s, shadow %.3f s, written to %s\n",
-               vs.seconds_total, vs.seconds_total <= 3.0 ? "met" : "MISSED", vs.seconds_sunlight,
-               vs.pictures - 1, vs.seconds_views, vs.seconds_shadow, out_dir);
+        if (!with_full)
+            printf("\nview set (nishita), 100³ voxels, 8 views + below at 256×256 + shadow: %.2f s (target <= 3 s: %s)\n"
+                   "  sunlight once %.3f s, %d pictures %.2f s, shadow %.3f s, written to %s\n",
+                   vs.seconds_total, vs.seconds_total <= 3.0 ? "met" : "MISSED", vs.seconds_sunlight,
+                   vs.pictures - 1, vs.seconds_views, vs.seconds_shadow, out_dir);
+        else
+            printf("\nview set (full, %lld photons), 100³ voxels, 8 views + below at 256×256 + shadow: %.2f s\n"
+                   "  light traced once for the 9 cameras %.3f s, %d pictures %.2f s, shadow %.3f s, written to %s\n",
+                   p.photons, vs.seconds_total, vs.seconds_sunlight, vs.pictures - 1, vs.seconds_views,
+                   vs.seconds_shadow, out_dir);
         grid_free(&grid);
     }
     return 0;
