@@ -26,6 +26,8 @@ typedef struct Emitter {
     float sun_lo[2], sun_size[2];
     int mask_size[2];       /* the plane in unit squares */
     int *covered;           /* the squares some occupied voxel's shadow touches, row by row; owned */
+    float *covered_depth;   /* for each, how far along L from the plane no voxel of the cloud
+                               lies: photons start their walk there; owned */
     long long covered_count;
     double sky_power[2];    /* πR²·2π·mean radiance (mean of R, G, B) of the sky above, the ground below */
     long long sun_photons, sky_photons;
@@ -74,14 +76,20 @@ static double mean_sky_radiance(const SkyModel *sky)
 /* The unit squares of the plane across L that the shadow of some occupied voxel touches
  * (a voxel's shadow lies within √3/2 of its centre's): sun photons start only there, so
  * none is spent on rays that miss the cloud, and they are spread evenly over them. */
-static bool sun_mask_build(Emitter *e, const RenderVolume *vol)
+static bool sun_mask_build(Emitter *e, const RenderVolume *vol, vec3s light)
 {
     e->mask_size[0] = (int)ceilf(e->sun_size[0]) + 1;
     e->mask_size[1] = (int)ceilf(e->sun_size[1]) + 1;
     size_t squares = (size_t)e->mask_size[0] * (size_t)e->mask_size[1];
     unsigned char *hit = calloc(squares, 1);
-    if (!hit)
+    float *depth = malloc(squares * sizeof *depth);
+    if (!hit || !depth) {
+        free(hit);
+        free(depth);
         return false;
+    }
+    for (size_t q = 0; q < squares; q++)
+        depth[q] = FLT_MAX;
     const VoxelGrid *grid = vol->grid;
     const float reach = 0.8661f;
     for (int k = vol->lo[2]; k < vol->hi[2]; k++)
@@ -93,26 +101,36 @@ static bool sun_mask_build(Emitter *e, const RenderVolume *vol)
                             vol->origin.raw[2] + (float)k + 0.5f}};
                 vec3s r = glms_vec3_sub(c, e->centre);
                 float pa = glms_vec3_dot(r, e->sun_a) - e->sun_lo[0], pb = glms_vec3_dot(r, e->sun_b) - e->sun_lo[1];
+                /* the voxel's nearest point to the plane, along L from the start plane */
+                float near = glms_vec3_dot(r, light) + e->radius - reach - 0.01f;
                 int a0 = (int)floorf(pa - reach), a1 = (int)floorf(pa + reach);
                 int b0 = (int)floorf(pb - reach), b1 = (int)floorf(pb + reach);
                 for (int b = b0 < 0 ? 0 : b0; b <= b1 && b < e->mask_size[1]; b++)
-                    for (int a = a0 < 0 ? 0 : a0; a <= a1 && a < e->mask_size[0]; a++)
-                        hit[(size_t)b * (size_t)e->mask_size[0] + (size_t)a] = 1;
+                    for (int a = a0 < 0 ? 0 : a0; a <= a1 && a < e->mask_size[0]; a++) {
+                        size_t q = (size_t)b * (size_t)e->mask_size[0] + (size_t)a;
+                        hit[q] = 1;
+                        depth[q] = near < depth[q] ? near : depth[q];
+                    }
             }
     size_t count = 0;
     for (size_t q = 0; q < squares; q++)
         count += hit[q];
     e->covered = malloc((count ? count : 1) * sizeof *e->covered);
-    if (!e->covered) {
+    e->covered_depth = malloc((count ? count : 1) * sizeof *e->covered_depth);
+    if (!e->covered || !e->covered_depth) {
         free(hit);
+        free(depth);
         return false;
     }
     count = 0;
     for (size_t q = 0; q < squares; q++)
-        if (hit[q])
+        if (hit[q]) {
+            e->covered_depth[count] = depth[q] > 0.0f ? depth[q] : 0.0f;
             e->covered[count++] = (int)q;
+        }
     e->covered_count = (long long)count;
     free(hit);
+    free(depth);
     return true;
 }
 
@@ -143,7 +161,7 @@ static bool emitter_init(Emitter *e, const LightTraceInput *in)
     e->sun_lo[1] = bmin;
     e->sun_size[0] = amax - amin;
     e->sun_size[1] = bmax - bmin;
-    if (!sun_mask_build(e, in->volume))
+    if (!sun_mask_build(e, in->volume, in->light))
         return false;
     double sun_power = (double)e->covered_count;
     double sky_total = 0.0;
@@ -171,16 +189,19 @@ static bool emitter_init(Emitter *e, const LightTraceInput *in)
  * unlike a collision estimate it scores the thin voxels a photon flies through without an
  * event). Each piece's share for each eye is weighted by p(d · ω_eye) at its middle, into
  * the cell's channels [first, first + count). True with the event in *hit; false when
- * the photon leaves the grid (the whole way out scored). */
-static bool fly(const Tracer *t, Random *rng, Tally *tally, vec3s x, vec3s d, const float *w, int first,
-                int count, int score, vec3s *hit)
+ * the photon leaves the grid (the whole way out scored). from_event: x is an event inside
+ * the cloud (no box to enter). */
+static bool fly(const Tracer *t, Random *rng, Tally *tally, bool from_event, vec3s x, vec3s d, const float *w,
+                int first, int count, int score, vec3s *hit)
 {
     const LightTraceInput *in = t->in;
     const RenderVolume *vol = in->volume;
     const ScatteredLight *out = t->out;
     const float *density = vol->grid->density;
     VoxelWalk walk;
-    if (!voxel_walk_begin(&walk, vol, x, d, 0.0f, FLT_MAX))
+    if (from_event) /* x is in a voxel of the cloud */
+        voxel_walk_begin_inside(&walk, vol, x, d);
+    else if (!voxel_walk_begin(&walk, vol, x, d, 0.0f, FLT_MAX))
         return false;
     double target = -log(1.0 - random_uniform(rng));
     double tau = 0.0;
@@ -196,6 +217,8 @@ static bool fly(const Tracer *t, Random *rng, Tally *tally, vec3s x, vec3s d, co
         int voxel[3] = {walk.cell[0], walk.cell[1], walk.cell[2]}; /* the one the next step yields */
         if (!voxel_walk_next(&walk, &index, &t0, &t1))
             return false;
+        /* the walk is memory-bound: ask for the next voxel's density while this one is done */
+        __builtin_prefetch(density + walk.index);
         float sigma = density[index] * vol->sigma_per_density;
         if (!(sigma > 0.0f) || !(t1 > t0))
             continue;
@@ -248,7 +271,7 @@ static long long walk_photon(const Tracer *t, Random *rng, Tally *tally, vec3s x
             break;
         for (int k = 0; k < count; k++)
             weight[k] *= scale;
-        if (!fly(t, rng, tally, x, d, weight, first, count, 1, &x))
+        if (!fly(t, rng, tally, true, x, d, weight, first, count, 1, &x))
             break;
     }
     return events;
@@ -275,10 +298,12 @@ static long long trace_batch(const Tracer *t, long long batch, Tally *tally)
             float u = e->sun_lo[0] + (float)(square % e->mask_size[0]) + (float)(position - (double)which);
             float v = e->sun_lo[1] + (float)(square / e->mask_size[0]) + (float)random_uniform(&rng);
             vec3s start = glms_vec3_add(e->centre, glms_vec3_add(glms_vec3_scale(e->sun_a, u), glms_vec3_scale(e->sun_b, v)));
-            start = glms_vec3_sub(start, glms_vec3_scale(in->light, e->radius));
+            /* from the plane at distance radius before the centre, on to where the square's
+             * cloud begins: only empty voxels lie before that */
+            start = glms_vec3_add(start, glms_vec3_scale(in->light, e->covered_depth[which] - e->radius));
             /* Its order-0 flight is the ray caster's exact sunlight: not scored. */
             float weight = (float)((double)e->covered_count / (double)e->sun_photons);
-            if (fly(t, &rng, tally, start, in->light, &weight, 0, 1, 0, &x))
+            if (fly(t, &rng, tally, false, start, in->light, &weight, 0, 1, 0, &x))
                 events += walk_photon(t, &rng, tally, x, in->light, &weight, 0, 1);
         } else {
             /* A direction the light comes from: a hemisphere by its power, then uniform in it. */
@@ -302,7 +327,7 @@ static long long trace_batch(const Tracer *t, long long batch, Tally *tally)
             if (!(pdf > 0.0) || (weight[0] == 0.0f && weight[1] == 0.0f && weight[2] == 0.0f))
                 continue;
             /* the sky's own light, scored: its order 1 */
-            if (fly(t, &rng, tally, start, d, weight, 1, 3, 1, &x))
+            if (fly(t, &rng, tally, false, start, d, weight, 1, 3, 1, &x))
                 events += walk_photon(t, &rng, tally, x, d, weight, 1, 3);
         }
     }
@@ -447,8 +472,11 @@ CloudStatus light_trace(const LightTraceInput *in, ScatteredLight *out, Diagnost
             out->cells[a] = 1;
         cell_count *= (size_t)out->cells[a];
     }
-    Tracer t = {in, out, {{{0}}, 0, {{0}}, {{0}}, {0}, {0}, {0}, NULL, 0, {0}, 0, 0},
-                (size_t)in->eye_count * (size_t)out->channels, {NULL, NULL, NULL}};
+    Tracer t;
+    memset(&t, 0, sizeof t);
+    t.in = in;
+    t.out = out;
+    t.eye_stride = (size_t)in->eye_count * (size_t)out->channels;
     size_t floats = cell_count * t.eye_stride;
     out->value = calloc(floats, sizeof *out->value);
     out->occupied = calloc(cell_count, sizeof *out->occupied);
@@ -483,6 +511,8 @@ CloudStatus light_trace(const LightTraceInput *in, ScatteredLight *out, Diagnost
                     out->occupied[cell]++;
                 }
     if (!emitter_init(&t.emit, in)) {
+        free(t.emit.covered);
+        free(t.emit.covered_depth);
         free_axes(&t);
         scattered_light_free(out);
         return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory for the sun's entry mask");
@@ -502,6 +532,8 @@ CloudStatus light_trace(const LightTraceInput *in, ScatteredLight *out, Diagnost
     const int lanes = threads % 2 == 0 ? threads : 2 * threads;
     float **sums = calloc((size_t)lanes, sizeof *sums);
     if (!sums) {
+        free(t.emit.covered);
+        free(t.emit.covered_depth);
         free_axes(&t);
         scattered_light_free(out);
         return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
@@ -541,6 +573,7 @@ CloudStatus light_trace(const LightTraceInput *in, ScatteredLight *out, Diagnost
     }
     free(sums);
     free(t.emit.covered);
+    free(t.emit.covered_depth);
     free_axes(&t);
     /* Per eye: its smoothing chosen from the two halves, then applied to their sum, which
      * is divided by the smoothed occupancy (a mean over occupied voxels). Each eye on its

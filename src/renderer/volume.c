@@ -71,6 +71,9 @@ bool volume_intersect(const RenderVolume *volume, vec3s origin, vec3s dir, float
     return true;
 }
 
+/* The walk over [t0, t1] of the ray, which lies in the occupied box. */
+static void walk_setup(VoxelWalk *w, const RenderVolume *volume, vec3s origin, vec3s dir, float t0, float t1);
+
 bool voxel_walk_begin(VoxelWalk *w, const RenderVolume *volume, vec3s origin, vec3s dir,
                       float t_min, float t_max)
 {
@@ -81,6 +84,17 @@ bool voxel_walk_begin(VoxelWalk *w, const RenderVolume *volume, vec3s origin, ve
     float t1 = t_exit < t_max ? t_exit : t_max;
     if (!(t0 < t1))
         return false;
+    walk_setup(w, volume, origin, dir, t0, t1);
+    return true;
+}
+
+void voxel_walk_begin_inside(VoxelWalk *w, const RenderVolume *volume, vec3s origin, vec3s dir)
+{
+    walk_setup(w, volume, origin, dir, 0.0f, FLT_MAX);
+}
+
+static void walk_setup(VoxelWalk *w, const RenderVolume *volume, vec3s origin, vec3s dir, float t0, float t1)
+{
     /* The cell is chosen a hair further along the ray, so a start exactly on a voxel
      * boundary picks the voxel the ray goes into. */
     float t_pick = t0 + 1e-4f * (t1 - t0 < 1.0f ? t1 - t0 : 1.0f);
@@ -117,7 +131,6 @@ bool voxel_walk_begin(VoxelWalk *w, const RenderVolume *volume, vec3s origin, ve
     w->index_step[2] = (ptrdiff_t)w->stride[1] * w->step[2];
     w->t = t0;
     w->t_end = t1;
-    return true;
 }
 
 double volume_optical_depth(const RenderVolume *volume, vec3s origin, vec3s dir, float t_min,

@@ -54,6 +54,10 @@ typedef struct VoxelWalk {
 bool voxel_walk_begin(VoxelWalk *walk, const RenderVolume *volume, vec3s origin, vec3s dir,
                       float t_min, float t_max);
 
+/* The same for an origin inside the occupied box (a point of the cloud), from t = 0 until
+ * the ray leaves the box: no box intersection needed. */
+void voxel_walk_begin_inside(VoxelWalk *walk, const RenderVolume *volume, vec3s origin, vec3s dir);
+
 /* The next voxel crossed: its index into the grid and the interval [*t0, *t1]. False
  * when the walk is over. */
 static inline bool voxel_walk_next(VoxelWalk *w, size_t *index, float *t0, float *t1)
