@@ -15,7 +15,8 @@
 # and cloudcompare gives the relative RMSE over the reference's covered pixels (RMSE over
 # R, G, B divided by their mean) and the largest alpha difference. Beside it stands the
 # reference's own relative standard error: the noise floor, the RMSE an exact method would
-# show against it. "brightness" is mean(full) / mean(pathtrace) over the covered pixels.
+# show against it; "beyond the noise" is √(RMSE² − noise²), full's own error as far as a
+# noisy reference can tell it. "brightness" is mean(full) / mean(pathtrace) over the covered pixels.
 # Times are wall clock on this machine, all threads.
 #
 # Usage: bench/validate_full.sh [--size W] [--spp N] [--photons P] [--out DIR] [CASE...]
@@ -89,8 +90,8 @@ field() { # cloudcompare output, field name → first number after it
 
 table=$out/validation.md
 {
-    echo "| case | full time | pathtrace noise | relative RMSE full | max alpha diff | brightness full | relative RMSE nishita | brightness nishita |"
-    echo "|---|---|---|---|---|---|---|---|"
+    echo "| case | full time | pathtrace noise | relative RMSE full | beyond the noise | max alpha diff | brightness full | relative RMSE nishita | brightness nishita |"
+    echo "|---|---|---|---|---|---|---|---|---|"
 } >"$table"
 worst=0
 for name in "${names[@]}"; do
@@ -139,8 +140,9 @@ for name in "${names[@]}"; do
         nmean=$(awk '/relative RMSE RGB/ { sub(/.*mean /, ""); sub(/\)/, ""); print; exit }' <<<"$nback")
         nbright=$(awk -v a="$nmean" -v b="$ref_mean" 'BEGIN { printf "%.3f", a / b }')
     fi
-    printf '| %s | %s s | %s | %s | %s | %s | %s | %s |\n' "$name" "$t_full" "$noise" \
-        "$(awk -v r="$rel" 'BEGIN { printf "%.2f %%", 100 * r }')" "$alpha" \
+    beyond=$(awk -v r="$rel" -v n="${noise% %}" 'BEGIN { e = (100 * r) ^ 2 - n ^ 2; printf "%.2f %%", e > 0 ? sqrt(e) : 0 }')
+    printf '| %s | %s s | %s | %s | %s | %s | %s | %s | %s |\n' "$name" "$t_full" "$noise" \
+        "$(awk -v r="$rel" 'BEGIN { printf "%.2f %%", 100 * r }')" "$beyond" "$alpha" \
         "$(awk -v a="$full_mean" -v b="$ref_mean" 'BEGIN { printf "%.3f", a / b }')" "$nrel" "$nbright" | tee -a "$table"
     worst=$(awk -v a="$worst" -v b="$rel" 'BEGIN { print (b > a ? b : a) }')
 done

@@ -88,6 +88,11 @@ check_set "$work/cwd/base-views" base 3 0
 grep -q '^light vector <1, -2, 1>$' "$work/cwd/base-views/base.views" || fail "the manifest's light vector is not the file's"
 err_has "view set: 5 pictures and base.views in base-views/"
 [ -s "$work/out" ] && fail "--views wrote to stdout: $(head -c 200 "$work/out")"
+# Method full bakes the same set (its light traced once for all the cameras).
+expect 0 "$cloudrender" "$work/base.render" --views 3 --above --method full --photons 20000 --out-dir "$work/fullset"
+check_set "$work/fullset" base 3 1
+cmp -s "$work/fullset/base_view00.exr" "$work/cwd/base-views/base_view00.exr" &&
+    fail "method full's view 0 is the same as nishita's"
 view_azimuths=$(sed -nE 's/^view "[^"]*" azimuth ([0-9.e+-]+) .*/\1/p' "$work/cwd/base-views/base.views" |
     awk '{ printf "%.6f ", $1 }')
 [ "$view_azimuths" = "180.000000 300.000000 60.000000 " ] || fail "azimuths of 3 views: $view_azimuths"
@@ -156,7 +161,7 @@ leftovers=$(find "$work" -name '*.tmp-*' -o -name '*.old-*')
     done
     err_has "--ground wants a height"
     expect 2 "$cloudrender" base.render --views 3 --method pathtrace
-    err_has "view sets (--views) are made with method nishita"
+    err_has "view sets (--views) are made with method nishita or full"
     [ "$(listing .)" = "base.render tiny.txt " ] || fail "usage errors left files: $(listing .)"
     exit "$failures"
 )
