@@ -2,8 +2,9 @@
  * order 1 is nishita's order 1 bit for bit; a uniform sky all round with no sun gives
  * S·alpha in every pixel (radiance is conserved); on a small dense cloud side lit, back
  * lit, seen from below, under a uniform and under Preetham's sky, the relative RMSE over
- * the covered pixels against pathtrace (all orders) stays within 5 %, alpha within 1e−3,
- * brightness within 3 %; the error falls as photons grow (it converges); the image is
+ * the covered pixels against pathtrace (all orders) stays within 5 % (at 4 000 000
+ * photons: the grid is small and dense, about two voxels per mean free path, the hardest
+ * of the validation cases), alpha within 1e−3, brightness within 3 %; the error falls as photons grow (it converges); the image is
  * the same for a seed, and for any thread count to float rounding. These are the figures
  * of bench/validate_full.sh on small grids, so that they cannot regress unseen. */
 #include <math.h>
@@ -163,6 +164,7 @@ static void test_agrees_with_pathtrace(void)
             set3(p.ground_radiance, 0.02, 0.02, 0.02);
         }
         PathTraceResult truth = reference(&g, p, 8192);
+        p.photons = 4000000;
         Image fast = full(&g, &p, 0);
         Agreement a = compare(&fast, &truth.image);
         fprintf(stderr, "full vs pathtrace, %s: relative RMSE %.2f %% (reference noise %.2f %%), alpha %.2g, "
