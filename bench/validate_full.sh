@@ -140,7 +140,7 @@ for name in "${names[@]}"; do
         nmean=$(awk '/relative RMSE RGB/ { sub(/.*mean /, ""); sub(/\)/, ""); print; exit }' <<<"$nback")
         nbright=$(awk -v a="$nmean" -v b="$ref_mean" 'BEGIN { printf "%.3f", a / b }')
     fi
-    beyond=$(awk -v r="$rel" -v n="${noise% %}" 'BEGIN { e = (100 * r) ^ 2 - n ^ 2; printf "%.2f %%", e > 0 ? sqrt(e) : 0 }')
+    beyond=$(awk -v r="$rel" -v n="${noise% %}" 'BEGIN { e = (100 * r) ^ 2 - n ^ 2; printf "%.2f %%", (e > 0 ? sqrt(e) : 0) }')
     printf '| %s | %s s | %s | %s | %s | %s | %s | %s | %s |\n' "$name" "$t_full" "$noise" \
         "$(awk -v r="$rel" 'BEGIN { printf "%.2f %%", 100 * r }')" "$beyond" "$alpha" \
         "$(awk -v a="$full_mean" -v b="$ref_mean" 'BEGIN { printf "%.3f", a / b }')" "$nrel" "$nbright" | tee -a "$table"
