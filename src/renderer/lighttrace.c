@@ -385,10 +385,14 @@ static int smooth_cells(float *sums, size_t stride, size_t first, size_t count, 
  * half-estimate F_A smoothed l passes is compared with the raw F_B over the occupied
  * cells. B's noise is independent of A, so E‖S_l F_A − F_B‖² = E‖S_l F_A − F‖² +
  * E‖F_B − F‖², and the l that minimises the first (measured) minimises the true error of
- * the smoothed half. The whole estimate has half a half's variance; with a squared bias
- * growing as v² and a variance falling as v^{−3/2} in the kernel's variance v, its best v
- * is 2^{−1/3.5} ≈ 0.82 of the half's. Returns the passes for the whole
- * (0 .. LIGHT_SMOOTH_MAX_PASSES), −1 when out of memory. */
+ * the smoothed half. The whole estimate has half a half's variance, so it wants less:
+ * with a squared bias growing as v² and a variance falling as v^{−3/2} in the kernel's
+ * variance v, 2^{−1/3.5} ≈ 0.82 of the half's v; but the picture sees mostly the cloud's
+ * surface, where smoothing's bias is largest, and over the validation cases 0.6 did better
+ * (summed relative RMSE 28.6 % against 29.4 % at 0.82, no case worse by more than 0.1):
+ * SMOOTHING_OF_THE_WHOLE. Returns the passes for the whole (0 .. LIGHT_SMOOTH_MAX_PASSES),
+ * −1 when out of memory. */
+#define SMOOTHING_OF_THE_WHOLE 0.6
 static int choose_passes(const float *a, const float *b, size_t stride, size_t first, size_t count,
                          const unsigned *occupied, const int cells[3])
 {
@@ -431,7 +435,7 @@ static int choose_passes(const float *a, const float *b, size_t stride, size_t f
     }
     free(smooth);
     free(weight);
-    return best < 0 ? -1 : (int)lround(0.82 * best);
+    return best < 0 ? -1 : (int)lround(SMOOTHING_OF_THE_WHOLE * best);
 }
 
 static void free_axes(Tracer *t)
