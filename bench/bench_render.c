@@ -248,9 +248,9 @@ int main(int argc, char **argv)
     printf("| grid | image | photons | light tracing s | ray casting s | total s | events | peak MB |\n");
     printf("|---|---|---|---|---|---|---|---|\n");
     struct { int n, pixels; long long photons; } full_cases[] = {
-        {50, 256, 2000000}, {100, 256, 2000000}, {200, 256, 2000000},
-        {100, 128, 2000000}, {100, 512, 2000000},
-        {100, 256, 500000}, {100, 256, 1000000}, {100, 256, 4000000},
+        {50, 256, RENDER_DEFAULT_PHOTONS}, {100, 256, RENDER_DEFAULT_PHOTONS}, {200, 256, RENDER_DEFAULT_PHOTONS},
+        {100, 128, RENDER_DEFAULT_PHOTONS}, {100, 512, RENDER_DEFAULT_PHOTONS},
+        {100, 256, 400000}, {100, 256, 800000}, {100, 256, 3200000},
     };
     for (size_t c = 0; c < sizeof full_cases / sizeof full_cases[0]; c++) {
         if (quick && full_cases[c].n > 100)

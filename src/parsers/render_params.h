@@ -89,7 +89,7 @@ enum {
     RENDER_MAX_RESOLUTION = 16384,   /* per side */
     RENDER_MAX_PATTERN_SIZE = 63
 };
-#define RENDER_DEFAULT_PHOTONS 2000000LL
+#define RENDER_DEFAULT_PHOTONS 1600000LL
 #define RENDER_MAX_PHOTONS 1000000000000LL
 
 /* Defaults for everything (the thesis items zero, no file names). */

@@ -52,7 +52,7 @@ static void print_usage(FILE *stream)
           "      --seed=N            pathtrace and full: random seed, 0 to 4294967295\n"
           "                          (default 1)\n"
           "      --photons=N         full: photons traced from sun and sky (default\n"
-          "                          2000000; the error falls as 1/sqrt(N))\n"
+          "                          1600000; the error falls as 1/sqrt(N))\n"
           "      --order-images      pathtrace: also write each order's share of the light,\n"
           "                          OUTPUT.order1.exr, .order2.exr, .order3.exr and\n"
           "                          .order4plus.exr beside the first output\n"

@@ -203,8 +203,8 @@ static bool fly(const Tracer *t, Random *rng, Tally *tally, bool from_event, vec
         voxel_walk_begin_inside(&walk, vol, x, d);
     else if (!voxel_walk_begin(&walk, vol, x, d, 0.0f, FLT_MAX))
         return false;
-    double target = -log(1.0 - random_uniform(rng));
-    double tau = 0.0;
+    float target = -logf((float)(1.0 - random_uniform(rng))); /* 1 − u ≥ 2^−32: finite */
+    float tau = 0.0f;
     if (score)
         for (int e = 0; e < in->eye_count; e++) {
             vec3s to_eye = glms_vec3_sub(in->eyes[e], x);
@@ -222,10 +222,10 @@ static bool fly(const Tracer *t, Random *rng, Tally *tally, bool from_event, vec
         float sigma = density[index] * vol->sigma_per_density;
         if (!(sigma > 0.0f) || !(t1 > t0))
             continue;
-        double optical = (double)sigma * (double)(t1 - t0);
+        float optical = sigma * (t1 - t0);
         int found = tau + optical >= target;
         if (found) {
-            float t_hit = t0 + (float)((target - tau) / (double)sigma);
+            float t_hit = t0 + (target - tau) / sigma;
             t1 = t_hit < t1 ? t_hit : t1;
         }
         tau += optical;
@@ -344,39 +344,36 @@ static int smooth_cells(float *sums, size_t stride, size_t first, size_t count, 
 {
     if (passes <= 0)
         return 0;
-    int longest = cells[0] > cells[1] ? cells[0] : cells[1];
-    longest = longest > cells[2] ? longest : cells[2];
-    const size_t w = count + 1; /* per cell of the line: its channels, then its weight */
-    float *line = malloc((size_t)(longest + 2) * w * sizeof *line);
-    if (!line)
-        return -1;
+    if (count > 4)
+        return -1; /* one eye's channels: 1 or 4 */
     const size_t step[3] = {1, (size_t)cells[0], (size_t)cells[0] * (size_t)cells[1]};
     for (int pass = 0; pass < passes; pass++)
         for (int a = 0; a < 3; a++) {
-            int b = (a + 1) % 3, c = (a + 2) % 3, n = cells[a];
+            const int b = (a + 1) % 3, c = (a + 2) % 3, n = cells[a];
             if (n < 2)
                 continue;
+            /* each line on its own, in place: the filter needs only the previous cell's old
+             * value, kept aside */
+#pragma omp parallel for schedule(static)
             for (int j = 0; j < cells[b]; j++)
                 for (int k = 0; k < cells[c]; k++) {
-                    size_t base = (size_t)j * step[b] + (size_t)k * step[c];
-                    /* the line, with an empty cell at each end */
-                    memset(line, 0, w * sizeof *line);
-                    memset(line + (size_t)(n + 1) * w, 0, w * sizeof *line);
+                    const size_t base = (size_t)j * step[b] + (size_t)k * step[c];
+                    float previous[5] = {0.0f, 0.0f, 0.0f, 0.0f, 0.0f};
                     for (int i = 0; i < n; i++) {
-                        size_t cell = base + (size_t)i * step[a];
-                        memcpy(line + (size_t)(i + 1) * w, sums + cell * stride + first, count * sizeof *line);
-                        line[(size_t)(i + 1) * w + count] = weight[cell];
-                    }
-                    for (int i = 0; i < n; i++) {
-                        size_t cell = base + (size_t)i * step[a];
-                        const float *l = line + (size_t)i * w, *m = l + w, *r = m + w;
-                        for (size_t q = 0; q < count; q++)
-                            sums[cell * stride + first + q] = 0.25f * (l[q] + r[q]) + 0.5f * m[q];
-                        weight[cell] = 0.25f * (l[count] + r[count]) + 0.5f * m[count];
+                        size_t cell = base + (size_t)i * step[a], next = cell + step[a];
+                        float *v = sums + cell * stride + first;
+                        const float *after = sums + next * stride + first;
+                        for (size_t q = 0; q < count; q++) {
+                            float here = v[q], later = i + 1 < n ? after[q] : 0.0f;
+                            v[q] = 0.25f * (previous[q] + later) + 0.5f * here;
+                            previous[q] = here;
+                        }
+                        float here = weight[cell], later = i + 1 < n ? weight[next] : 0.0f;
+                        weight[cell] = 0.25f * (previous[4] + later) + 0.5f * here;
+                        previous[4] = here;
                     }
                 }
         }
-    free(line);
     return 0;
 }
 
@@ -399,9 +396,11 @@ static int choose_passes(const float *a, const float *b, size_t stride, size_t f
     size_t n = (size_t)cells[0] * (size_t)cells[1] * (size_t)cells[2];
     float *smooth = malloc(n * count * sizeof *smooth);
     float *weight = malloc(n * sizeof *weight);
-    if (!smooth || !weight) {
+    double *slab_error = malloc((size_t)cells[2] * sizeof *slab_error);
+    if (!smooth || !weight || !slab_error) {
         free(smooth);
         free(weight);
+        free(slab_error);
         return -1;
     }
     for (size_t c = 0; c < n; c++) {
@@ -415,16 +414,26 @@ static int choose_passes(const float *a, const float *b, size_t stride, size_t f
             best = -1;
             break;
         }
-        double error = 0.0;
-        for (size_t c = 0; c < n; c++) {
-            if (!occupied[c] || !(weight[c] > 0.0f))
-                continue;
-            double occ = (double)occupied[c];
-            for (size_t k = 0; k < count; k++) {
-                double diff = (double)smooth[c * count + k] / weight[c] - (double)b[c * stride + first + k] / occ;
-                error += occ * diff * diff;
+        /* summed per slab of cells in parallel, then the slabs in order: the same sum for
+         * any thread count */
+        const size_t slab = (size_t)cells[0] * (size_t)cells[1];
+#pragma omp parallel for schedule(static)
+        for (int z = 0; z < cells[2]; z++) {
+            double part = 0.0;
+            for (size_t c = (size_t)z * slab; c < (size_t)(z + 1) * slab; c++) {
+                if (!occupied[c] || !(weight[c] > 0.0f))
+                    continue;
+                double occ = (double)occupied[c];
+                for (size_t k = 0; k < count; k++) {
+                    double diff = (double)smooth[c * count + k] / weight[c] - (double)b[c * stride + first + k] / occ;
+                    part += occ * diff * diff;
+                }
             }
+            slab_error[z] = part;
         }
+        double error = 0.0;
+        for (int z = 0; z < cells[2]; z++)
+            error += slab_error[z];
         if (error < best_error) {
             best_error = error;
             best = l;
@@ -435,6 +444,7 @@ static int choose_passes(const float *a, const float *b, size_t stride, size_t f
     }
     free(smooth);
     free(weight);
+    free(slab_error);
     return best < 0 ? -1 : (int)lround(SMOOTHING_OF_THE_WHOLE * best);
 }
 
