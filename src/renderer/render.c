@@ -223,7 +223,7 @@ CloudStatus nishita_scene_create(const VoxelGrid *grid, const RenderParams *para
     if (params->sky != SKY_NONE)
         return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0,
                         "method nishita leaves sky light out, as the thesis did: render a sky with "
-                        "method pathtrace");
+                        "method full or pathtrace");
     double light_length = sqrt(params->light_vector[0] * params->light_vector[0] +
                                params->light_vector[1] * params->light_vector[1] +
                                params->light_vector[2] * params->light_vector[2]);
