@@ -12,9 +12,6 @@
 #include "sky.h"
 #include "volume.h"
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 struct FullScene {
     RenderParams physics;     /* no owned strings */
@@ -64,11 +61,7 @@ CloudStatus full_scene_create(const VoxelGrid *grid, const RenderParams *params,
     }
     scene->views = copy;
     scene->view_count = view_count;
-#ifdef _OPENMP
-    int saved_threads = omp_get_max_threads();
-    if (options && options->threads > 0)
-        omp_set_num_threads(options->threads);
-#endif
+    int saved_threads = render_threads_begin(options);
     double t = clock_seconds();
     volume_init(&scene->volume, grid, params->cloud_position, params->extinction_per_km, params->voxel_size_m);
     scene->light = direction_to_unit(params->light_vector);
@@ -107,9 +100,7 @@ CloudStatus full_scene_create(const VoxelGrid *grid, const RenderParams *params,
         scene->prepared.cell = scene->scattered.cell;
         scene->prepared.smoothing_passes = scene->scattered.smoothing_passes ? scene->scattered.smoothing_passes[0] : 0;
     }
-#ifdef _OPENMP
-    omp_set_num_threads(saved_threads);
-#endif
+    render_threads_end(saved_threads);
     free(eyes);
     if (status != CLOUD_OK) {
         full_scene_destroy(scene);
@@ -143,16 +134,10 @@ CloudStatus full_scene_render(FullScene *scene, int view, const RenderOptions *o
     double start = clock_seconds();
     float *sun = NULL, *sky = NULL;
     CloudStatus status = CLOUD_OK;
-#ifdef _OPENMP
-    int saved_threads = omp_get_max_threads();
-    if (options && options->threads > 0)
-        omp_set_num_threads(options->threads);
-#endif
+    int saved_threads = render_threads_begin(options);
     if (scene->traced)
         status = scattered_light_voxels(&scene->scattered, &scene->volume, view, &sun, &sky, d);
-#ifdef _OPENMP
-    omp_set_num_threads(saved_threads);
-#endif
+    render_threads_end(saved_threads);
     stats->seconds[STAGE_SCATTERING] += clock_seconds() - start;
     if (status != CLOUD_OK)
         return status;

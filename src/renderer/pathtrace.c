@@ -15,9 +15,6 @@
 #include "sunlight.h"
 #include "volume.h"
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 #define PI 3.14159265358979323846
 enum { MAX_EVENTS = 1000000 }; /* a guard; albedo-1 paths end by leaving the grid */
@@ -168,11 +165,7 @@ CloudStatus render_pathtrace(const VoxelGrid *grid, const RenderParams *params,
         pathtrace_result_free(out);
         return status;
     }
-#ifdef _OPENMP
-    int saved_threads = omp_get_max_threads();
-    if (options && options->threads > 0)
-        omp_set_num_threads(options->threads);
-#endif
+    int saved_threads = render_threads_begin(options);
     RenderVolume volume;
     volume_init(&volume, grid, params->cloud_position, params->extinction_per_km, params->voxel_size_m);
     PhaseTable phase;
@@ -233,9 +226,7 @@ CloudStatus render_pathtrace(const VoxelGrid *grid, const RenderParams *params,
             options->progress(options->progress_user, (double)++rows_done / height);
         }
     }
-#ifdef _OPENMP
-    omp_set_num_threads(saved_threads);
-#endif
+    render_threads_end(saved_threads);
     double elapsed = clock_seconds() - start;
     out->paths = (long long)spp * width * height;
     out->samples_per_second = elapsed > 0.0 ? (double)out->paths / elapsed : 0.0;

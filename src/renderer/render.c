@@ -24,6 +24,28 @@
 #define BEND 0.005f
 #define TRANSMITTANCE_CUTOFF 1e-5f
 
+int render_threads_begin(const RenderOptions *options)
+{
+#ifdef _OPENMP
+    int saved = omp_get_max_threads();
+    if (options && options->threads > 0)
+        omp_set_num_threads(options->threads);
+    return saved;
+#else
+    (void)options;
+    return 1;
+#endif
+}
+
+void render_threads_end(int saved)
+{
+#ifdef _OPENMP
+    omp_set_num_threads(saved);
+#else
+    (void)saved;
+#endif
+}
+
 const char *render_stage_name(RenderStage stage)
 {
     switch (stage) {
@@ -165,15 +187,9 @@ CloudStatus raycast_image(const RaycastInput *in, const RenderParams *view, cons
         status = image_create(out, view->width, view->height, d);
     if (status != CLOUD_OK)
         return status;
-#ifdef _OPENMP
-    int saved_threads = omp_get_max_threads();
-    if (options && options->threads > 0)
-        omp_set_num_threads(options->threads);
-#endif
+    int saved_threads = render_threads_begin(options);
     raycast_with_camera(in, &camera, options, out);
-#ifdef _OPENMP
-    omp_set_num_threads(saved_threads);
-#endif
+    render_threads_end(saved_threads);
     return CLOUD_OK;
 }
 
@@ -283,11 +299,7 @@ CloudStatus nishita_scene_render(NishitaScene *scene, const RenderParams *view,
     status = image_create(out, view->width, view->height, d);
     if (status != CLOUD_OK)
         return status;
-#ifdef _OPENMP
-    int saved_threads = omp_get_max_threads();
-    if (options && options->threads > 0)
-        omp_set_num_threads(options->threads);
-#endif
+    int saved_threads = render_threads_begin(options);
     ReferencePattern pattern;
     memset(&pattern, 0, sizeof pattern);
     float *jms = NULL;
@@ -325,9 +337,7 @@ done:
     pattern_free(&pattern);
     if (status != CLOUD_OK)
         image_free(out);
-#ifdef _OPENMP
-    omp_set_num_threads(saved_threads);
-#endif
+    render_threads_end(saved_threads);
     return status;
 }
 
@@ -343,15 +353,9 @@ CloudStatus render_nishita(const VoxelGrid *grid, const RenderParams *params,
     CloudStatus status = camera_init(&camera, params, d); /* refuse a bad camera before any work */
     if (status != CLOUD_OK)
         return status;
-#ifdef _OPENMP
-    int saved_threads = omp_get_max_threads();
-    if (options && options->threads > 0)
-        omp_set_num_threads(options->threads);
-#endif
+    int saved_threads = render_threads_begin(options);
     status = nishita_scene_create(grid, params, &scene, d);
-#ifdef _OPENMP
-    omp_set_num_threads(saved_threads);
-#endif
+    render_threads_end(saved_threads);
     if (status != CLOUD_OK)
         return status;
     status = nishita_scene_render(scene, params, options, out, stats, d);

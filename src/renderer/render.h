@@ -53,6 +53,11 @@ typedef struct RenderOptions {
     void *progress_user;
 } RenderOptions;
 
+/* Sets the OpenMP thread count that options ask for (0: leave it) and returns the one
+ * before, for render_threads_end to put back. */
+int render_threads_begin(const RenderOptions *options);
+void render_threads_end(int saved);
+
 /* The stage names of the thesis' table (SPEC §9). */
 const char *render_stage_name(RenderStage stage);
 
