@@ -43,10 +43,11 @@ demo() {
     cp examples/*.cloud examples/*.render examples/valley.scene "$demo"/
     cd "$demo"
     for cloud in cumulus towering wispy noisy_cumulus; do
-        echo "==> cloudgen $cloud.cloud, cloudrender $cloud.render --views 8"
+        echo "==> cloudgen $cloud.cloud, cloudrender $cloud.render --method full --views 8"
         "$bin/generator/cloudgen" "$cloud.cloud" -o "$cloud.txt" --summary
-        "$bin/renderer/cloudrender" "$cloud.render" --quiet       # one picture: $cloud.png, .exr
-        "$bin/renderer/cloudrender" "$cloud.render" --views 8     # the view set: $cloud-views/
+        # every order (method full), not the thesis' three
+        "$bin/renderer/cloudrender" "$cloud.render" --method full --order 0 --quiet   # $cloud.png, .exr
+        "$bin/renderer/cloudrender" "$cloud.render" --method full --order 0 --views 8 # $cloud-views/
     done
     if [ -n "${DISPLAY:-}" ] && "$bin/scene/cloudscene" valley.scene; then
         echo "==> the fly-through ran in a window; its files are in $demo/"
