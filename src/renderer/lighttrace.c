@@ -6,7 +6,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "clock.h"
 #include "random.h"
 
 #ifdef _OPENMP
@@ -33,10 +32,9 @@ typedef struct Emitter {
     long long sun_photons, sky_photons;
 } Emitter;
 
-/* One thread's sums, and how many voxel pieces it scored. */
+/* One lane's sums, and its scratch for the flight under way. */
 typedef struct Tally {
     float *sums;
-    long long scored;
     float *eye_along, *eye_distance2; /* per eye, for the flight under way: (eye − x)·d, |eye − x|² */
 } Tally;
 
@@ -233,7 +231,6 @@ static bool fly(const Tracer *t, Random *rng, Tally *tally, bool from_event, vec
             size_t cell = t->cell_of[0][voxel[0]] + t->cell_of[1][voxel[1]] + t->cell_of[2][voxel[2]];
             float *slot = tally->sums + cell * t->eye_stride;
             float track = t1 - t0, mid = 0.5f * (t0 + t1);
-            tally->scored++;
             for (int e = 0; e < in->eye_count; e++) {
                 /* towards the eye from x + mid·d: cos = (a − mid)/|eye − x − mid·d| */
                 float along = tally->eye_along[e] - mid;
@@ -473,7 +470,6 @@ CloudStatus light_trace(const LightTraceInput *in, ScatteredLight *out, Diagnost
     memset(out, 0, sizeof *out);
     if (in->eye_count < 1 || in->photons < 1 || in->cell < 1)
         return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "light tracing needs an eye, a photon and a cell size");
-    double start = clock_seconds();
     const RenderVolume *vol = in->volume;
     out->eye_count = in->eye_count;
     out->channels = in->sky && in->sky->kind != SKY_NONE ? 4 : 1;
@@ -499,7 +495,6 @@ CloudStatus light_trace(const LightTraceInput *in, ScatteredLight *out, Diagnost
         return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory for the traced light (%zu cells)", cell_count);
     }
     if (vol->hi[0] <= vol->lo[0]) {
-        out->seconds = clock_seconds() - start;
         return CLOUD_OK; /* an empty grid scatters nothing */
     }
     size_t axis_stride = 1;
@@ -554,8 +549,8 @@ CloudStatus light_trace(const LightTraceInput *in, ScatteredLight *out, Diagnost
     }
     sums[0] = out->value;
     int failed = 0;
-    long long events = 0, scored = 0;
-#pragma omp parallel num_threads(threads) reduction(+ : events, scored) reduction(| : failed)
+    long long events = 0;
+#pragma omp parallel num_threads(threads) reduction(+ : events) reduction(| : failed)
     {
         int me = 0;
 #ifdef _OPENMP
@@ -565,7 +560,7 @@ CloudStatus light_trace(const LightTraceInput *in, ScatteredLight *out, Diagnost
             if (lane > 0)
                 sums[lane] = calloc(floats, sizeof(float));
             float *eye_scratch = malloc(2 * (size_t)in->eye_count * sizeof *eye_scratch);
-            Tally mine = {sums[lane], 0, eye_scratch, eye_scratch ? eye_scratch + in->eye_count : NULL};
+            Tally mine = {sums[lane], eye_scratch, eye_scratch ? eye_scratch + in->eye_count : NULL};
             if (!mine.sums || !eye_scratch) {
                 free(eye_scratch);
                 failed = 1;
@@ -573,7 +568,6 @@ CloudStatus light_trace(const LightTraceInput *in, ScatteredLight *out, Diagnost
             }
             for (long long b = lane; b < batches; b += lanes)
                 events += trace_batch(&t, b, &mine);
-            scored += mine.scored;
             free(eye_scratch);
         }
     }
@@ -624,7 +618,6 @@ CloudStatus light_trace(const LightTraceInput *in, ScatteredLight *out, Diagnost
     }
     out->smoothing_passes = passes;
     out->events = events;
-    out->seconds = clock_seconds() - start;
     return CLOUD_OK;
 }
 

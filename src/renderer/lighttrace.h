@@ -66,7 +66,6 @@ typedef struct ScatteredLight {
     unsigned *occupied;         /* per cell, its voxels with density > 0; owned */
     long long photons_sun, photons_sky, events;
     int *smoothing_passes;      /* per eye, the binomial passes its cross-validation chose; owned */
-    double seconds;
 } ScatteredLight;
 
 CloudStatus light_trace(const LightTraceInput *in, ScatteredLight *out, Diagnostic *d);
