@@ -84,7 +84,7 @@ CloudStatus full_scene_create(const VoxelGrid *grid, const RenderParams *params,
                 int extent = scene->volume.hi[a] - scene->volume.lo[a];
                 cells *= (size_t)((extent + cell - 1) / cell > 0 ? (extent + cell - 1) / cell : 1);
             }
-            if (2 * cells * per_cell <= FULL_SUMS_BYTES || cells == 1) /* two halves */
+            if (2 * cells * per_cell <= FULL_SUMS_BYTES || cells == 1) /* two lanes */
                 break;
         }
         LightTraceInput in = {&scene->volume, &scene->phase, scene->light, has_sky ? &scene->sky : NULL,

@@ -3,14 +3,15 @@
  * Single scattering of sunlight is exact, in the ray caster shared with method nishita
  * (render.h): τ_sun traced at each voxel's piece of every pixel's ray. Everything else —
  * sunlight from its 2nd order on, sky light from its 1st — comes from light traced from
- * the sun and the sky through the grid (lighttrace.h): the collision estimate of the
- * phase-weighted radiance ∫p(ω→eye)L(ω)dω per cell, made with the eye's own direction at
- * every event, which the ray caster integrates along each pixel's ray with its exact
- * attenuation. Alpha is the exact view-ray transmittance, as in the other methods.
+ * the sun and the sky through the grid (lighttrace.h): the track-length estimate of the
+ * phase-weighted radiance ∫p(ω→eye)L(ω)dω per voxel, made with the eye's own direction in
+ * every voxel and smoothed as far as cross-validation says it helps, which the ray caster
+ * integrates along each pixel's ray with its exact attenuation. Alpha is the exact
+ * view-ray transmittance, as in the other methods.
  *
  * It converges to the path tracer's answer as `photons` grows (with one voxel per cell,
- * exactly; with larger cells to their average). The cell is the smallest edge (≥ 1 voxel)
- * at which the per-thread sums fit FULL_SUMS_BYTES. `order` limits it like the other
+ * to the voxels' means; with larger cells to theirs). The cell is the smallest edge
+ * (≥ 1 voxel) at which two lanes of sums fit FULL_SUMS_BYTES. `order` limits it like the other
  * methods (0: all orders; 1: nishita's order 1 plus the sky's first order).
  * A scene traces its light once for all the views given to it (a view set).
  */
@@ -23,7 +24,7 @@
 #include "render.h"
 #include "render_params.h"
 
-#define FULL_SUMS_BYTES (96u << 20) /* per thread, its two halves of the estimate together */
+#define FULL_SUMS_BYTES (96u << 20) /* for two lanes of sums (the two halves of the estimate) */
 
 typedef struct FullScene FullScene;
 

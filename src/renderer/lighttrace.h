@@ -1,29 +1,32 @@
 /* lighttrace.h — the light of orders ≥ 2 for method full, traced from the sun and the sky.
  *
- * Light is traced the way it travels: photons enter the cloud from the sun (along L,
- * through the occupied box's shadow on a plane across L) and, when there is a sky, from
- * the sky dome (from every direction, through a disc across it as wide as the box's
- * bounding sphere), each with its first event forced inside the cloud. From there each
- * photon walks exactly as the path tracer's paths do (regular tracking through the
- * voxels, the tabulated phase function, albedo as a weight, no Russian roulette) until it
- * leaves the grid. At every event n the light arriving along d is what an n-th
- * scattering there sends towards the eye, so the collision estimator
+ * Light is traced the way it travels. Sun photons start in the unit squares of a plane
+ * across L that some occupied voxel's shadow touches (stratified over them, none wasted
+ * on rays that miss the cloud), each at the depth where its square's cloud begins; sky
+ * photons, when there is a sky, come from a hemisphere chosen by its power, a uniform
+ * direction in it, through a disc as wide as the occupied box's bounding sphere. Each
+ * walks exactly as the path tracer's paths do (regular tracking through the voxels, the
+ * tabulated phase function, albedo as a weight, no Russian roulette) until it leaves the
+ * grid. The light on a flight after the photon's n-th event is what an (n+1)-th
+ * scattering anywhere along it sends towards the eye, so the track-length estimator
  *
- *     F_cell(eye) = 1/V_cell · Σ_events  w · p(d · ω_eye(x)) / σ(x),
- *     ω_eye(x) = (eye − x)/|eye − x|,
+ *     F_voxel(eye) = Σ_flights through the voxel  w · ℓ · p(d · ω_eye),
+ *     ω_eye = (eye − x)/|eye − x| at the middle x of the flight's piece ℓ in the voxel,
  *
- * estimates, per cell of the grid, the mean over its occupied voxels of the phase-weighted
+ * estimates per voxel (per cell, its mean over occupied voxels) the phase-weighted
  * radiance ∫p L dω that the ray caster integrates (render.h, RaycastInput). Each eye gets
- * its own sum from the same photons (a view set traces its light once), and ω_eye is
- * taken at the event itself, so a perspective view's spread of directions is exact. Sun
- * photons count from their 2nd event (single scattering of sunlight is exact in the ray
- * caster), sky photons from their 1st. The estimate is unbiased per cell and converges as
- * the photon count grows; what stays is the cell's averaging (one voxel per cell: none
- * beyond the grid's own).
+ * its own sums from the same photons (a view set traces its light once), and ω_eye is
+ * taken in the voxel itself, so a perspective view's spread of directions is exact. Sun
+ * photons score from their first event on (their way in is the ray caster's exact single
+ * scattering), sky photons from their way in (the sky's single scattering). The estimate
+ * is unbiased per cell and converges as the photon count grows.
  *
- * Photons are traced in fixed batches, each seeded from (seed, batch), so which photons
- * exist does not depend on the thread count; their sums are added per thread in floats,
- * so two thread counts agree to float rounding (about 1e−7), not bit for bit.
+ * Photons are traced in batches, each from the PCG32 stream (seed, batch), into an even
+ * number of lanes (batch b into lane b mod lanes): the even and the odd lanes are two
+ * independent halves of the estimate, and for each eye the smoothing that makes one half
+ * closest to the other is applied to the whole (lighttrace.c, choose_passes). Lanes follow
+ * the thread count, so a run repeats exactly and two thread counts agree to float
+ * rounding.
  */
 #ifndef CLOUD_LIGHTTRACE_H
 #define CLOUD_LIGHTTRACE_H
@@ -37,9 +40,9 @@
 #include "volume.h"
 
 /* The sums are smoothed (lighttrace.c, smooth_cells: binomial passes, each adding half a
- * cell² of variance) as much as cross-validation between two independent halves of the
- * photons says lowers the error (choose_passes): much where photons are few and the light
- * varies slowly, none where they are many or it varies fast. At most this many passes. */
+ * cell² of variance) as much as cross-validation between the two halves says lowers the
+ * error (choose_passes): much where photons are few and the light varies slowly, little
+ * where they are many or it varies fast. At most this many passes. */
 #define LIGHT_SMOOTH_MAX_PASSES 16
 
 typedef struct LightTraceInput {
