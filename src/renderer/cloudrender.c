@@ -237,7 +237,8 @@ static int make_view_set(const char *params_path, const RenderParams *params, in
                 fprintf(stderr, "view set: %d pictures and %s.views in %s/\n", set_stats.pictures, name, folder);
             if (stats)
                 fprintf(stderr, "%-24s %8.3f s\n%-24s %8.3f s\n%-24s %8.3f s\n%-24s %8.3f s\n",
-                        "sunlight (once)", set_stats.seconds_sunlight, "views", set_stats.seconds_views,
+                        params->method == RENDER_METHOD_FULL ? "light tracing (once)" : "sunlight (once)",
+                        set_stats.seconds_sunlight, "views", set_stats.seconds_views,
                         "shadow", set_stats.seconds_shadow, "view set total", set_stats.seconds_total);
         }
     }

@@ -8,7 +8,8 @@
  * the sunlight's transmittance through the cloud along L, on the ground plane y = ground,
  * half a voxel per pixel so its edges are as soft as the cloud's. Every picture but the
  * shadow has the file's picture plane, pixel distance and resolution. The sunlight pass
- * is done once for the set. Files (PNG, which the viewer loads, and EXR):
+ * is done once for the set (method full: its light is traced once for all the set's
+ * cameras). Files (PNG, which the viewer loads, and EXR):
  *     NAME_view00.png …, NAME_below.png, NAME_above.png, NAME_shadow.png, NAME.views
  * The set is written into a temporary folder beside `out_dir` and renamed into place only
  * when complete; an existing `out_dir` is replaced only if it holds a view set.
@@ -36,7 +37,8 @@ typedef struct ViewSetOptions {
 } ViewSetOptions;
 
 typedef struct ViewSetStats {
-    double seconds_sunlight, seconds_views, seconds_shadow, seconds_total;
+    double seconds_sunlight;   /* the view-independent pass: sunlight (nishita), light tracing (full) */
+    double seconds_views, seconds_shadow, seconds_total;
     int pictures;
 } ViewSetStats;
 
