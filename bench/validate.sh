@@ -44,12 +44,13 @@ spp=1024
 out=$root/build/validate
 seed=1
 
-die() { echo "validate.sh: error: $*" >&2; exit 1; }
 usage() {
     echo "Usage: bench/validate.sh [--size W] [--spp N] [--out DIR] [NAME...]" >&2
     exit 2
 }
-positive_int() { [[ $2 =~ ^[0-9]+$ ]] && [ "$((10#$2))" -ge 1 ] || { echo "validate.sh: $1 wants a positive integer, got '$2'" >&2; usage; }; }
+me=validate.sh
+# shellcheck source=lib.sh
+. "$root/bench/lib.sh"   # die, positive_int, find_binaries
 
 names=()
 while [ $# -gt 0 ]; do
@@ -67,13 +68,7 @@ while [ $# -gt 0 ]; do
     esac
 done
 
-bin=$root/build/release/src
-cloudgen=${CLOUDGEN:-$bin/generator/cloudgen}
-cloudrender=${CLOUDRENDER:-$bin/renderer/cloudrender}
-cloudcompare=${CLOUDCOMPARE:-$bin/tools/cloudcompare}
-for b in "$cloudgen" "$cloudrender" "$cloudcompare"; do
-    [ -x "$b" ] || die "no executable $b (build it: cmake --preset release && cmake --build --preset release)"
-done
+find_binaries
 
 if [ ${#names[@]} -eq 0 ]; then
     for render in "$root"/examples/*.render; do

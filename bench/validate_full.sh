@@ -37,12 +37,13 @@ spp=16384
 photons=""
 out=$root/build/validate-full
 
-die() { echo "validate_full.sh: error: $*" >&2; exit 1; }
 usage() {
     echo "Usage: bench/validate_full.sh [--size W] [--spp N] [--photons P] [--out DIR] [CASE...]" >&2
     exit 2
 }
-positive_int() { [[ $2 =~ ^[0-9]+$ ]] && [ "$((10#$2))" -ge 1 ] || { echo "validate_full.sh: $1 wants a positive integer, got '$2'" >&2; usage; }; }
+me=validate_full.sh
+# shellcheck source=lib.sh
+. "$root/bench/lib.sh"   # die, positive_int, find_binaries
 
 names=()
 while [ $# -gt 0 ]; do
@@ -58,13 +59,7 @@ while [ $# -gt 0 ]; do
     esac
 done
 
-bin=$root/build/release/src
-cloudgen=${CLOUDGEN:-$bin/generator/cloudgen}
-cloudrender=${CLOUDRENDER:-$bin/renderer/cloudrender}
-cloudcompare=${CLOUDCOMPARE:-$bin/tools/cloudcompare}
-for b in "$cloudgen" "$cloudrender" "$cloudcompare"; do
-    [ -x "$b" ] || die "no executable $b (build it: cmake --preset release && cmake --build --preset release)"
-done
+find_binaries
 # shellcheck source=../tests/golden/shrink_render.sh
 . "$root/tests/golden/shrink_render.sh"
 
