@@ -48,29 +48,22 @@ static Image full(const VoxelGrid *g, const RenderParams *p, int threads)
     return image;
 }
 
-/* Relative RMSE over R, G, B of the reference's covered pixels, divided by their mean;
- * the largest alpha difference; mean(test) / mean(reference). */
+/* image_compare's relative RMSE (over R, G, B of the reference's covered pixels, divided
+ * by their mean) and largest alpha difference, the figures of cloudcompare and
+ * bench/validate_full.sh; and mean(test) / mean(reference) over the covered pixels (both
+ * cover the same ones: alpha is the same exact transmittance). */
 typedef struct Agreement {
     double relative_rmse, alpha, brightness;
 } Agreement;
 
 static Agreement compare(const Image *test, const Image *ref)
 {
-    double se = 0.0, sum_ref = 0.0, sum_test = 0.0, alpha = 0.0;
-    long n = 0;
-    for (int i = 0; i < ref->width * ref->height; i++) {
-        const float *r = ref->rgba + 4 * i, *t = test->rgba + 4 * i;
-        alpha = fmax(alpha, fabs((double)r[3] - t[3]));
-        if (r[3] <= 0.0f)
-            continue;
-        for (int c = 0; c < 3; c++) {
-            se += pow((double)t[c] - r[c], 2);
-            sum_ref += r[c];
-            sum_test += t[c];
-            n++;
-        }
-    }
-    Agreement a = {n ? sqrt(se / (double)n) / (sum_ref / (double)n) : 0.0, alpha, sum_ref > 0 ? sum_test / sum_ref : 0.0};
+    ImageDifference forward, backward;
+    Diagnostic d;
+    CHECK(image_compare(test, ref, &forward, &d) == CLOUD_OK);
+    CHECK(image_compare(ref, test, &backward, &d) == CLOUD_OK);
+    Agreement a = {forward.relative_rmse_rgb, forward.max_abs_alpha,
+                   forward.mean_rgb_reference > 0.0 ? backward.mean_rgb_reference / forward.mean_rgb_reference : 0.0};
     return a;
 }
 
