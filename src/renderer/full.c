@@ -18,6 +18,7 @@ struct FullScene {
     RenderParams *views;
     int view_count;
     RenderVolume volume;
+    SunTracer sun_tracer;
     PhaseTable phase;
     vec3s light;
     SkyModel sky;
@@ -70,10 +71,10 @@ CloudStatus full_scene_create(const VoxelGrid *grid, const RenderParams *params,
     scene->prepared.bytes[STAGE_PHASE] = sizeof scene->phase;
     scene->prepared.seconds[STAGE_PHASE] = clock_seconds() - t;
 
-    CloudStatus status = CLOUD_OK;
+    CloudStatus status = sun_tracer_init(&scene->sun_tracer, &scene->volume, scene->light, d);
     int has_sky = params->sky != SKY_NONE;
     scene->traced = has_sky || params->order != 1;
-    if (scene->traced) {
+    if (status == CLOUD_OK && scene->traced) {
         t = clock_seconds();
         /* the smallest cell whose sums fit each thread's share of memory */
         size_t per_cell = (size_t)view_count * (has_sky ? 4u : 1u) * sizeof(float);
@@ -115,6 +116,7 @@ void full_scene_destroy(FullScene *scene)
     if (!scene)
         return;
     scattered_light_free(&scene->scattered);
+    sun_tracer_free(&scene->sun_tracer);
     free(scene->views);
     free(scene);
 }
@@ -143,9 +145,10 @@ CloudStatus full_scene_render(FullScene *scene, int view, const RenderOptions *o
         return status;
     double t = clock_seconds();
     const RenderParams *p = &scene->physics;
-    RaycastInput input = {&scene->volume, &scene->phase, scene->light, (float)p->albedo,
-                          {(float)p->sun_colour[0], (float)p->sun_colour[1], (float)p->sun_colour[2]},
-                          sun, sky};
+    RaycastInput input = {.volume = &scene->volume, .sun = &scene->sun_tracer, .phase = &scene->phase,
+                          .light = scene->light, .albedo = (float)p->albedo,
+                          .sun_colour = {(float)p->sun_colour[0], (float)p->sun_colour[1], (float)p->sun_colour[2]},
+                          .multiple = sun, .multiple_rgb = sky};
     status = raycast_image(&input, &scene->views[view], options, out, d);
     free(sun);
     free(sky);

@@ -21,6 +21,7 @@ enum { MAX_EVENTS = 1000000 }; /* a guard; albedo-1 paths end by leaving the gri
 
 typedef struct TraceContext {
     const RenderVolume *volume;
+    const SunTracer *sun;
     const PhaseTable *phase;
     vec3s light, to_sun;
     float albedo;
@@ -97,7 +98,7 @@ static void trace_path(const TraceContext *cx, Random *rng, vec3s o, vec3s dir, 
         throughput *= cx->albedo;
         /* Next event: the sun, travelling L, scattered towards where the path came from. */
         float p = phase_lookup(cx->phase, -glms_vec3_dot(cx->light, dir));
-        float sun = expf(-sun_optical_depth(cx->volume, x, cx->to_sun));
+        float sun = expf(-sun_tracer_depth(cx->sun, x));
         add_colour(orders[k <= 3 ? k - 1 : 3], cx->sun_colour, (double)(mis_path * throughput * p * sun));
         if (throughput == 0.0f)
             break;
@@ -114,7 +115,7 @@ static void trace_path(const TraceContext *cx, Random *rng, vec3s o, vec3s dir, 
                 float q_sun = pdf_sun(cx, w), q_path = pdf_path(cx, dir, w);
                 float contribution = throughput * cx->albedo * phase_between(cx, dir, w) / (q_sun + q_path) *
                                      phase_lookup(cx->phase, -glms_vec3_dot(cx->light, w)) *
-                                     expf(-sun_optical_depth(cx->volume, x2, cx->to_sun));
+                                     expf(-sun_tracer_depth(cx->sun, x2));
                 add_colour(orders[next_order <= 3 ? next_order - 1 : 3], cx->sun_colour, (double)contribution);
             }
         }
@@ -165,13 +166,19 @@ CloudStatus render_pathtrace(const VoxelGrid *grid, const RenderParams *params,
         pathtrace_result_free(out);
         return status;
     }
-    int saved_threads = render_threads_begin(options);
     RenderVolume volume;
     volume_init(&volume, grid, params->cloud_position, params->extinction_per_km, params->voxel_size_m);
+    vec3s light = direction_to_unit(params->light_vector);
+    SunTracer sun;
+    status = sun_tracer_init(&sun, &volume, light, d);
+    if (status != CLOUD_OK) {
+        pathtrace_result_free(out);
+        return status;
+    }
+    int saved_threads = render_threads_begin(options);
     PhaseTable phase;
     phase_table_init(&phase, params->asymmetry, params->mie_weight);
-    vec3s light = direction_to_unit(params->light_vector);
-    TraceContext cx = {&volume, &phase, light, glms_vec3_negate(light), (float)params->albedo, params->order,
+    TraceContext cx = {&volume, &sun, &phase, light, glms_vec3_negate(light), (float)params->albedo, params->order,
                        {params->sun_colour[0], params->sun_colour[1], params->sun_colour[2]},
                        params->sky != SKY_NONE, {SKY_NONE, {0}, {0}, {0}, 0.0, {0}, {{0}}, 0.0}};
     sky_model_init(&cx.sky_model, params, glms_vec3_negate(light));
@@ -227,6 +234,7 @@ CloudStatus render_pathtrace(const VoxelGrid *grid, const RenderParams *params,
         }
     }
     render_threads_end(saved_threads);
+    sun_tracer_free(&sun);
     double elapsed = clock_seconds() - start;
     out->paths = (long long)spp * width * height;
     out->samples_per_second = elapsed > 0.0 ? (double)out->paths / elapsed : 0.0;

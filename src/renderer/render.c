@@ -62,13 +62,12 @@ const char *render_stage_name(RenderStage stage)
 typedef struct CastContext {
     const RaycastInput *in;
     const Camera *camera;
-    vec3s to_sun;
     int sun_continuous; /* no zero component in to_sun: τ_sun is continuous across faces */
 } CastContext;
 
 static float sun_at(const CastContext *cx, vec3s o, vec3s dir, float t)
 {
-    return sun_optical_depth(cx->in->volume, glms_vec3_add(o, glms_vec3_scale(dir, t)), cx->to_sun);
+    return sun_tracer_depth(cx->in->sun, glms_vec3_add(o, glms_vec3_scale(dir, t)));
 }
 
 /* ∫₀^len σ e^{−σs} e^{−(τa + (τb−τa)s/len)} ds: single scattering of sunlight over a piece
@@ -162,7 +161,7 @@ static void raycast_with_camera(const RaycastInput *in, const Camera *camera, co
     vec3s to_sun = glms_vec3_negate(in->light);
     int sun_continuous = fabsf(to_sun.raw[0]) > 1e-6f && fabsf(to_sun.raw[1]) > 1e-6f &&
                          fabsf(to_sun.raw[2]) > 1e-6f;
-    CastContext cx = {in, camera, to_sun, sun_continuous};
+    CastContext cx = {in, camera, sun_continuous};
     const int width = camera->width, height = camera->height;
     int rows_done = 0;
 #pragma omp parallel for schedule(dynamic, 1)
@@ -210,6 +209,7 @@ struct NishitaScene {
     RenderParams physics;      /* the parameters the scene was made for (no owned strings) */
     RenderVolume volume;
     PhaseTable phase;
+    SunTracer sun_tracer;
     SunField sun;              /* order ≥ 2 only */
     vec3s light;
     double pattern_density;
@@ -260,14 +260,16 @@ CloudStatus nishita_scene_create(const VoxelGrid *grid, const RenderParams *para
     scene->pattern_density = mean_occupied_density(grid);
     scene->prepared.pattern_density = scene->pattern_density;
     t = clock_seconds();
-    if (params->order >= 2) { /* single scattering traces the sun from its own samples */
-        status = sun_field_compute(&scene->sun, &scene->volume, scene->light, d);
-        if (status != CLOUD_OK) {
-            nishita_scene_destroy(scene);
-            return status;
-        }
-        scene->prepared.bytes[STAGE_SUNLIGHT] = sizeof(float) * grid_voxel_count(grid);
+    status = sun_tracer_init(&scene->sun_tracer, &scene->volume, scene->light, d);
+    /* the field at voxel centres is for the scattering pass; single scattering traces the
+     * sun from its own samples */
+    if (status == CLOUD_OK && params->order >= 2)
+        status = sun_field_compute(&scene->sun, &scene->sun_tracer, d);
+    if (status != CLOUD_OK) {
+        nishita_scene_destroy(scene);
+        return status;
     }
+    scene->prepared.bytes[STAGE_SUNLIGHT] = (params->order >= 2 ? sizeof(float) + 1 : 1) * grid_voxel_count(grid);
     scene->prepared.seconds[STAGE_SUNLIGHT] = clock_seconds() - t;
     *out = scene;
     return CLOUD_OK;
@@ -278,6 +280,7 @@ void nishita_scene_destroy(NishitaScene *scene)
     if (!scene)
         return;
     sun_field_free(&scene->sun);
+    sun_tracer_free(&scene->sun_tracer);
     free(scene);
 }
 
@@ -323,9 +326,11 @@ CloudStatus nishita_scene_render(NishitaScene *scene, const RenderParams *view,
     stats->seconds[STAGE_SCATTERING] = clock_seconds() - t;
     t = clock_seconds();
 
-    RaycastInput input = {&scene->volume, &scene->phase, scene->light, (float)params->albedo,
-                          {(float)params->sun_colour[0], (float)params->sun_colour[1], (float)params->sun_colour[2]},
-                          jms, NULL};
+    RaycastInput input = {.volume = &scene->volume, .sun = &scene->sun_tracer, .phase = &scene->phase,
+                          .light = scene->light, .albedo = (float)params->albedo,
+                          .sun_colour = {(float)params->sun_colour[0], (float)params->sun_colour[1],
+                                         (float)params->sun_colour[2]},
+                          .multiple = jms};
     raycast_with_camera(&input, &camera, options, out);
     stats->bytes[STAGE_RAYCAST] = sizeof(float) * 4 * (size_t)view->width * (size_t)view->height;
     stats->seconds[STAGE_RAYCAST] = clock_seconds() - t;

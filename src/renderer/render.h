@@ -23,6 +23,7 @@
 #include "image.h"
 #include "phase.h"
 #include "render_params.h"
+#include "sunlight.h"
 #include "volume.h"
 
 typedef enum RenderStage {
@@ -85,6 +86,7 @@ CloudStatus nishita_scene_render(NishitaScene *scene, const RenderParams *view,
  * added as it is. Either may be NULL. Single scattering of sunlight is exact as above. */
 typedef struct RaycastInput {
     const RenderVolume *volume;
+    const SunTracer *sun;       /* for the same volume and light */
     const PhaseTable *phase;
     vec3s light;                /* unit: the direction sunlight travels */
     float albedo;

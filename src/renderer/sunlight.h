@@ -13,20 +13,43 @@
 #define CLOUD_SUNLIGHT_H
 
 #include "diag.h"
+#include <stddef.h>
+
 #include "volume.h"
 
 #define SUN_TAU_MAX 16.0f
+
+/* Traces τ_sun for one light direction, exactly, faster than sun_optical_depth: the walk
+ * toward the sun stops at the first voxel in full sun, one that is empty with every voxel
+ * a sun ray from it could cross empty too (so nothing further can add to τ). Which voxels
+ * those are is worked out once per light direction. */
+typedef struct SunTracer {
+    const RenderVolume *volume;   /* not owned */
+    vec3s to_sun;                 /* −L, normalised */
+    unsigned char *full_sun;      /* owned; one per voxel: 1 = in full sun, as above */
+    float inverse[3];             /* 1 / to_sun per axis (0 where to_sun's component is) */
+    int step[3];                  /* sign of to_sun per axis */
+    ptrdiff_t index_step[3];      /* grid index change of one step along each axis */
+} SunTracer;
+
+/* light_dir: the direction sunlight travels (normalised). */
+CloudStatus sun_tracer_init(SunTracer *tracer, const RenderVolume *volume, vec3s light_dir,
+                            Diagnostic *d);
+void sun_tracer_free(SunTracer *tracer);
+
+/* τ_sun at a world point, inside the grid or not: the same as sun_optical_depth up to float
+ * rounding. */
+float sun_tracer_depth(const SunTracer *tracer, vec3s point);
 
 typedef struct SunField {
     float *tau;   /* owned; one optical depth per voxel (0 where the density is 0) */
 } SunField;
 
-/* light_dir: the direction sunlight travels (normalised). */
-CloudStatus sun_field_compute(SunField *field, const RenderVolume *volume, vec3s light_dir,
-                              Diagnostic *d);
+CloudStatus sun_field_compute(SunField *field, const SunTracer *tracer, Diagnostic *d);
 void sun_field_free(SunField *field);
 
-/* τ_sun at a world point (exact; stops at SUN_TAU_MAX). to_sun = −L, normalised. */
+/* τ_sun at a world point (exact; stops at SUN_TAU_MAX). to_sun = −L, normalised. The plain
+ * walk, the definition SunTracer is tested against. */
 float sun_optical_depth(const RenderVolume *volume, vec3s point, vec3s to_sun);
 
 #endif

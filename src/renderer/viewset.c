@@ -147,7 +147,12 @@ CloudStatus shadow_render(const RenderVolume *volume, vec3s light, double ground
     x_range[1] = lo[0] + width * spacing;
     z_range[0] = lo[1];
     z_range[1] = lo[1] + height * spacing;
-    vec3s to_sun = glms_vec3_negate(l);
+    SunTracer sun;
+    status = sun_tracer_init(&sun, volume, l, d);
+    if (status != CLOUD_OK) {
+        image_free(out);
+        return status;
+    }
 #pragma omp parallel for schedule(dynamic, 4)
     for (int v = 0; v < height; v++)
         for (int u = 0; u < width; u++) {
@@ -155,11 +160,12 @@ CloudStatus shadow_render(const RenderVolume *volume, vec3s light, double ground
              * with +z up and +x to the right */
             vec3s g = {{(float)(x_range[0] + (u + 0.5) * spacing), (float)ground,
                         (float)(z_range[1] - (v + 0.5) * spacing)}};
-            float transmittance = expf(-sun_optical_depth(volume, g, to_sun));
+            float transmittance = expf(-sun_tracer_depth(&sun, g));
             float *px = image_pixel(out, u, v);
             px[0] = px[1] = px[2] = transmittance;
             px[3] = 1.0f - transmittance;
         }
+    sun_tracer_free(&sun);
     return CLOUD_OK;
 }
 

@@ -157,8 +157,10 @@ static void test_scattering_pass_orientation(void)
     RenderVolume vol;
     double position[3] = {0, 0, 0};
     volume_init(&vol, &g, position, 16.33, 10.0);
+    SunTracer tracer;
+    CHECK(sun_tracer_init(&tracer, &vol, l, NULL) == CLOUD_OK);
     SunField sun;
-    CHECK(sun_field_compute(&sun, &vol, l, NULL) == CLOUD_OK);
+    CHECK(sun_field_compute(&sun, &tracer, NULL) == CLOUD_OK);
     float *jms = NULL;
     CHECK(scatter_compute(&vol, &sun, &p, 1.0, 3, &jms, NULL) == CLOUD_OK);
     size_t ic = grid_index(&g, c[0], c[1], c[2]);
@@ -178,6 +180,7 @@ static void test_scattering_pass_orientation(void)
     CHECK(elsewhere == 0);
     free(jms);
     sun_field_free(&sun);
+    sun_tracer_free(&tracer);
     pattern_free(&p);
     grid_free(&g);
 }

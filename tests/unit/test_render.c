@@ -1,7 +1,8 @@
 /* test_render — method nishita against closed forms (shared/reference/README.md):
  * empty grid, Beer–Lambert alpha of a homogeneous slab, thin-slab single scattering
  * (reflected and transmitted), a homogeneous sphere's single scattering by 1-D quadrature,
- * mirror symmetry, orders that only add light, thread-count independence. */
+ * mirror symmetry, orders that only add light, thread-count independence; the fast sun
+ * tracer against the plain walk and Beer–Lambert. */
 #include <stdlib.h>
 #include <string.h>
 
@@ -10,7 +11,9 @@
 #include "check.h"
 #include "render_fixture.h"
 #include "phase.h"
+#include "random.h"
 #include "render.h"
+#include "sunlight.h"
 #include "volume.h"
 
 #define PI 3.14159265358979323846
@@ -378,6 +381,80 @@ static void test_bad_parameters(void)
     grid_free(&g);
 }
 
+/* SunTracer stops at voxels in full sun and walks with its own loop: on sparse random
+ * grids, for directions with and without zero components, from points inside, outside and
+ * on voxel boundaries, it must give the plain walk's τ; in a homogeneous block, σ times the
+ * distance to the block's face. */
+static void test_sun_tracer(void)
+{
+    Random rng;
+    random_seed(&rng, 7, 0);
+    const float directions[][3] = {{1, -2, 1}, {0, -1, 0}, {0.3f, -1, 0}, {-1, -0.2f, 0.7f},
+                                   {0.2f, 1, -0.1f}, {1, 0, 0}, {-0.6f, -0.6f, -0.6f}};
+    int compared = 0, mismatches = 0;
+    for (int g_i = 0; g_i < 4; g_i++) {
+        VoxelGrid g;
+        CHECK(grid_init(&g, 9 + g_i, 7, 11 - g_i, NULL) == CLOUD_OK);
+        size_t n = grid_voxel_count(&g);
+        /* clumps and holes: a fifth of the voxels occupied, some of them very dense */
+        for (size_t i = 0; i < n; i++)
+            if (random_uniform(&rng) < 0.2)
+                g.density[i] = (float)(random_uniform(&rng) * (g_i == 3 ? 40.0 : 1.0));
+        RenderVolume vol;
+        double position[3] = {0.5 * g_i, 3.0, -1.0};
+        volume_init(&vol, &g, position, 16.33, 10.0 + 20.0 * g_i);
+        for (size_t dir_i = 0; dir_i < sizeof directions / sizeof directions[0]; dir_i++) {
+            vec3s light = glms_vec3_normalize((vec3s){{directions[dir_i][0], directions[dir_i][1],
+                                                       directions[dir_i][2]}});
+            SunTracer tracer;
+            CHECK(sun_tracer_init(&tracer, &vol, light, NULL) == CLOUD_OK);
+            for (int k = 0; k < 400; k++) {
+                vec3s x;
+                for (int a = 0; a < 3; a++) {
+                    double u = -0.3 + 1.6 * random_uniform(&rng);
+                    if (k % 4 == 0) /* on a voxel boundary */
+                        u = floor(u * vol.n[a]) / vol.n[a];
+                    x.raw[a] = vol.origin.raw[a] + (float)(u * vol.n[a]);
+                }
+                float fast = sun_tracer_depth(&tracer, x);
+                float plain = sun_optical_depth(&vol, x, glms_vec3_negate(light));
+                compared++;
+                /* beyond SUN_TAU_MAX both stop early, at different voxels */
+                int agree = (fast > SUN_TAU_MAX && plain > SUN_TAU_MAX) ||
+                            fabsf(fast - plain) <= 1e-5f * (1.0f + plain);
+                if (!agree && mismatches++ < 5)
+                    fprintf(stderr, "sun tracer: grid %d dir %zu point %d: %.8g against %.8g\n", g_i,
+                            dir_i, k, (double)fast, (double)plain);
+            }
+            sun_tracer_free(&tracer);
+        }
+        grid_free(&g);
+    }
+    CHECK(compared == 4 * 7 * 400);
+    CHECK(mismatches == 0);
+
+    /* Beer–Lambert in a homogeneous 10³ block of ρ = 0.5, sun straight down. */
+    VoxelGrid block;
+    CHECK(grid_init(&block, 10, 10, 10, NULL) == CLOUD_OK);
+    for (size_t i = 0; i < grid_voxel_count(&block); i++)
+        block.density[i] = 0.5f;
+    RenderVolume vol;
+    double origin_at_zero[3] = {5.0, 5.0, 5.0};
+    volume_init(&vol, &block, origin_at_zero, 16.33, 10.0);
+    SunTracer tracer;
+    CHECK(sun_tracer_init(&tracer, &vol, (vec3s){{0.0f, -1.0f, 0.0f}}, NULL) == CLOUD_OK);
+    for (int k = 0; k < 20; k++) {
+        float y = 0.25f + 0.45f * (float)k;
+        CHECK_NEAR(sun_tracer_depth(&tracer, (vec3s){{3.3f, y, 6.1f}}) / (0.5 * vol.sigma_per_density),
+                   10.0 - y, 1e-4);
+    }
+    CHECK_NEAR(sun_tracer_depth(&tracer, (vec3s){{3.3f, -4.0f, 6.1f}}) / (0.5 * vol.sigma_per_density), 10.0, 1e-4);
+    CHECK(sun_tracer_depth(&tracer, (vec3s){{3.3f, 12.0f, 6.1f}}) == 0.0f); /* above it */
+    CHECK(sun_tracer_depth(&tracer, (vec3s){{-0.5f, 5.0f, 6.1f}}) == 0.0f); /* beside it */
+    sun_tracer_free(&tracer);
+    grid_free(&block);
+}
+
 int main(void)
 {
     test_empty_grid();
@@ -388,5 +465,6 @@ int main(void)
     test_observer_inside();
     test_bad_parameters();
     test_sun_colour_and_sky();
+    test_sun_tracer();
     CHECK_DONE();
 }
