@@ -141,23 +141,132 @@ static float average_lookup(const float *table, float mu)
     return table[i] + f * (table[i + 1] - table[i]);
 }
 
-CloudStatus pattern_compute(ReferencePattern *p, const PhaseTable *phase, vec3s light, vec3s eye,
-                            double sigma_p, double albedo, int size, int order, Diagnostic *d)
+void pattern_basis_free(PatternBasis *b)
 {
-    memset(p, 0, sizeof *p);
+    if (!b)
+        return;
+    free(b->average);
+    free(b->light_kernel);
+    free(b->unit);
+    free(b->out);
+    free(b->out_average);
+    free(b->self_dir);
+    free(b->self_transmitted);
+    free(b->self_light_average);
+    memset(b, 0, sizeof *b);
+}
+
+size_t pattern_basis_bytes(const PatternBasis *b)
+{
+    if (b->order < 3)
+        return 0;
+    size_t side = 2 * (size_t)b->size - 1, cells = (size_t)b->size * (size_t)b->size * (size_t)b->size;
+    return AVERAGE_TABLE * sizeof(float) + side * side * side * (sizeof(double) + sizeof(vec3s)) +
+           cells * (sizeof(vec3s) + sizeof(float)) + DIRECTIONS_SELF * (sizeof(vec3s) + 2 * sizeof(float));
+}
+
+CloudStatus pattern_basis_init(PatternBasis *b, const PhaseTable *phase, vec3s light, double sigma_p,
+                               int size, int order, Diagnostic *d)
+{
+    memset(b, 0, sizeof *b);
     if (size < 1 || size % 2 == 0)
         return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "pattern size must be odd, not %d", size);
+    b->phase = phase;
+    b->light = light;
+    b->sigma_p = sigma_p;
+    b->size = size;
+    b->half = (size - 1) / 2;
+    b->order = order;
+    if (order < 3)
+        return CLOUD_OK;
+
+    /* Leg 2 of W₃ goes voxel to voxel: from y to z along u(z − y), then from z towards c,
+     * direction out(z) = −z/|z|. None of it but leg 1's light depends on the eye, so it is
+     * tabulated here once. */
+    const int h = b->half, m = size - 1, side = 2 * m + 1;
+    const size_t cells = (size_t)size * (size_t)size * (size_t)size;
+    const size_t offsets = (size_t)side * (size_t)side * (size_t)side;
+    double *g = kernel_table(sigma_p, m, d);
+    b->average = malloc(AVERAGE_TABLE * sizeof *b->average);
+    b->light_kernel = malloc(offsets * sizeof *b->light_kernel);
+    b->unit = malloc(offsets * sizeof *b->unit);
+    b->out = malloc(cells * sizeof *b->out);
+    b->out_average = malloc(cells * sizeof *b->out_average);
+    b->self_dir = malloc(DIRECTIONS_SELF * sizeof *b->self_dir);
+    b->self_transmitted = malloc(DIRECTIONS_SELF * sizeof *b->self_transmitted);
+    b->self_light_average = malloc(DIRECTIONS_SELF * sizeof *b->self_light_average);
+    if (!g || !b->average || !b->light_kernel || !b->unit || !b->out || !b->out_average ||
+        !b->self_dir || !b->self_transmitted || !b->self_light_average) {
+        free(g);
+        pattern_basis_free(b);
+        return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory for the reference pattern");
+    }
+    average_table(phase, light, b->average);
+    for (size_t v = 0; v < offsets; v++) {
+        int vx = (int)(v % (size_t)side) - m, vy = (int)((v / (size_t)side) % (size_t)side) - m,
+            vz = (int)(v / ((size_t)side * (size_t)side)) - m;
+        if ((vx | vy | vz) == 0) {
+            b->g_self = g[v];
+            b->light_kernel[v] = 0.0;
+            b->unit[v] = (vec3s){{0.0f, 0.0f, 0.0f}};
+            continue;
+        }
+        float vlen = sqrtf((float)(vx * vx + vy * vy + vz * vz));
+        vec3s u = {{(float)vx / vlen, (float)vy / vlen, (float)vz / vlen}};
+        b->unit[v] = u;
+        b->light_kernel[v] = g[v] * phase_lookup(phase, glms_vec3_dot(light, u));
+    }
+    free(g);
+    for (size_t zi = 0; zi < cells; zi++) {
+        int zx = (int)(zi % (size_t)size) - h, zy = (int)((zi / (size_t)size) % (size_t)size) - h,
+            zz = (int)(zi / ((size_t)size * (size_t)size)) - h;
+        if ((zx | zy | zz) == 0) {
+            b->out[zi] = (vec3s){{0.0f, 0.0f, 0.0f}};
+            b->out_average[zi] = 0.0f;
+            continue;
+        }
+        float zlen = sqrtf((float)(zx * zx + zy * zy + zz * zz));
+        b->out[zi] = (vec3s){{(float)-zx / zlen, (float)-zy / zlen, (float)-zz / zlen}};
+        b->out_average[zi] = average_lookup(b->average, glms_vec3_dot(light, b->out[zi]));
+    }
+    /* Self voxel of leg 1: its directions kept one by one. */
+    RenderVolume one = centred_box(1);
+    const vec3s centre = {{0.0f, 0.0f, 0.0f}};
+    for (int i = 0; i < DIRECTIONS_SELF; i++) {
+        vec3s omega = pattern_sphere_direction(i, DIRECTIONS_SELF);
+        VoxelWalk walk;
+        float r_exit = 0.0f;
+        if (voxel_walk_begin(&walk, &one, centre, glms_vec3_negate(omega), 0.0f, FLT_MAX))
+            r_exit = walk.t_end;
+        b->self_dir[i] = omega;
+        b->self_transmitted[i] = (float)(4.0 * PI / DIRECTIONS_SELF * transmitted_length(sigma_p, 0.0, r_exit));
+        b->self_light_average[i] = average_lookup(b->average, glms_vec3_dot(light, omega));
+    }
+    return CLOUD_OK;
+}
+
+CloudStatus pattern_compute_for_eye(ReferencePattern *p, const PatternBasis *b, vec3s eye,
+                                    double albedo, Diagnostic *d)
+{
+    memset(p, 0, sizeof *p);
+    const PhaseTable *phase = b->phase;
+    const vec3s light = b->light;
+    const double sigma_p = b->sigma_p;
+    const int size = b->size, order = b->order;
     p->size = size;
-    p->half = (size - 1) / 2;
+    p->half = b->half;
     p->sigma_p = sigma_p;
     p->albedo = albedo;
-    const int h = p->half;
     const size_t cells = (size_t)size * (size_t)size * (size_t)size;
     p->w2 = calloc(cells, sizeof *p->w2);
     p->w3 = calloc(cells, sizeof *p->w3);
     double *partial = calloc((size_t)CHUNKS * 2 * cells, sizeof *partial);
-    if (!p->w2 || !p->w3 || !partial) {
+    double *a1 = calloc(cells, sizeof *a1);
+    float *self_weight = malloc(DIRECTIONS_SELF * sizeof *self_weight);
+    if (!p->w2 || !p->w3 || !partial || !a1 || !self_weight) {
         free(partial);
+        free(a1);
+        free(self_weight);
         pattern_free(p);
         return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory for the reference pattern");
     }
@@ -173,7 +282,7 @@ CloudStatus pattern_compute(ReferencePattern *p, const PhaseTable *phase, vec3s 
     const vec3s centre = {{0.0f, 0.0f, 0.0f}};
 #pragma omp parallel for schedule(static, 1)
     for (int chunk = 0; chunk < CHUNKS; chunk++) {
-        double *w2 = partial + (size_t)chunk * 2 * cells, *a1 = w2 + cells;
+        double *w2 = partial + (size_t)chunk * 2 * cells, *a1_part = w2 + cells;
         for (int i = chunk; i < directions; i += CHUNKS) {
             vec3s omega = pattern_sphere_direction(i, directions);
             double p_eye = phase_lookup(phase, glms_vec3_dot(omega, eye));
@@ -186,15 +295,9 @@ CloudStatus pattern_compute(ReferencePattern *p, const PhaseTable *phase, vec3s 
             while (voxel_walk_next(&walk, &index, &t0, &t1)) {
                 double seg = transmitted_length(sigma_p, t0, t1);
                 w2[index] += p_sun * p_eye * seg;
-                a1[index] += p_eye * seg;
+                a1_part[index] += p_eye * seg;
             }
         }
-    }
-    double *a1 = calloc(cells, sizeof *a1);
-    if (!a1) {
-        free(partial);
-        pattern_free(p);
-        return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory for the reference pattern");
     }
     for (size_t c = 0; c < cells; c++) {
         double w2 = 0.0, a = 0.0;
@@ -206,89 +309,66 @@ CloudStatus pattern_compute(ReferencePattern *p, const PhaseTable *phase, vec3s 
         a1[c] = a * weight;
     }
     free(partial);
-
     if (order < 3) {
         free(a1);
+        free(self_weight);
         return CLOUD_OK;
     }
 
-    /* Leg 2 of W₃, voxel to voxel. */
-    const int m = size - 1;
-    const int side = 2 * m + 1;
-    double *g = kernel_table(sigma_p, m, d);
-    float average[AVERAGE_TABLE];
-    /* Self voxel of leg 1: its directions kept one by one. */
-    float *self_weight = malloc(DIRECTIONS_SELF * sizeof *self_weight);
-    vec3s *self_dir = malloc(DIRECTIONS_SELF * sizeof *self_dir);
-    if (!g || !self_weight || !self_dir) {
-        free(g);
-        free(self_weight);
-        free(self_dir);
-        free(a1);
-        pattern_free(p);
-        return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory for the reference pattern");
-    }
-    average_table(phase, light, average);
-    RenderVolume one = centred_box(1);
-    for (int i = 0; i < DIRECTIONS_SELF; i++) {
-        vec3s omega = pattern_sphere_direction(i, DIRECTIONS_SELF);
-        VoxelWalk walk;
-        float r_exit = 0.0f;
-        if (voxel_walk_begin(&walk, &one, centre, glms_vec3_negate(omega), 0.0f, FLT_MAX))
-            r_exit = walk.t_end;
-        self_dir[i] = omega;
-        self_weight[i] = (float)(4.0 * PI / DIRECTIONS_SELF *
-                                 phase_lookup(phase, glms_vec3_dot(omega, eye)) *
-                                 transmitted_length(sigma_p, 0.0, r_exit));
-    }
     double self_average = 0.0;
-    for (int i = 0; i < DIRECTIONS_SELF; i++)
-        self_average += (double)self_weight[i] * average_lookup(average, glms_vec3_dot(light, self_dir[i]));
-
-#define G_AT(x, y, z) g[(size_t)((x) + m) + (size_t)side * ((size_t)((y) + m) + (size_t)side * (size_t)((z) + m))]
-    const double g_self = G_AT(0, 0, 0);
+    for (int i = 0; i < DIRECTIONS_SELF; i++) {
+        self_weight[i] = b->self_transmitted[i] * phase_lookup(phase, glms_vec3_dot(b->self_dir[i], eye));
+        self_average += (double)self_weight[i] * b->self_light_average[i];
+    }
+    const int h = b->half, m = size - 1, side = 2 * m + 1;
+    /* offset z − y as an index into the basis' tables, split into z's and y's parts */
+#define OFFSET(x, y, z) ((size_t)((x) + m) + (size_t)side * ((size_t)((y) + m) + (size_t)side * (size_t)((z) + m)))
     const int total = (int)cells;
 #pragma omp parallel for schedule(dynamic, 8)
     for (int yi = 0; yi < total; yi++) {
         int yx = yi % size - h, yy = (yi / size) % size - h, yz = yi / (size * size) - h;
         double sum = 0.0;
-        /* Intermediate voxels z ≠ c: leg-1 light leaves z towards c, direction −Δz/|Δz|. */
+        /* Intermediate voxels z ≠ c: leg-1 light leaves z towards c, direction out(z). */
         for (int zi = 0; zi < total; zi++) {
             double a = a1[zi];
-            int zx = zi % size - h, zy = (zi / size) % size - h, zz = zi / (size * size) - h;
-            if ((zx | zy | zz) == 0 || a == 0.0)
+            if (a == 0.0 || zi == total / 2) /* the centre, z = c, is below */
                 continue;
-            float zlen = sqrtf((float)(zx * zx + zy * zy + zz * zz));
-            vec3s out = {{(float)-zx / zlen, (float)-zy / zlen, (float)-zz / zlen}};
-            if (zx == yx && zy == yy && zz == yz) {
-                sum += a * g_self * average_lookup(average, glms_vec3_dot(light, out));
+            if (zi == yi) {
+                sum += a * b->g_self * b->out_average[zi];
                 continue;
             }
-            int vx = zx - yx, vy = zy - yy, vz = zz - yz;
-            float vlen = sqrtf((float)(vx * vx + vy * vy + vz * vz));
-            vec3s u = {{(float)vx / vlen, (float)vy / vlen, (float)vz / vlen}};
-            sum += a * G_AT(vx, vy, vz) * phase_lookup(phase, glms_vec3_dot(light, u)) *
-                   phase_lookup(phase, glms_vec3_dot(u, out));
+            int zx = zi % size - h, zy = (zi / size) % size - h, zz = zi / (size * size) - h;
+            size_t v = OFFSET(zx - yx, zy - yy, zz - yz);
+            sum += a * b->light_kernel[v] * phase_lookup(phase, glms_vec3_dot(b->unit[v], b->out[zi]));
         }
         /* Intermediate voxel z = c. */
-        if ((yx | yy | yz) == 0) {
-            sum += g_self * self_average;
+        if (yi == total / 2) {
+            sum += b->g_self * self_average;
         } else {
-            float ylen = sqrtf((float)(yx * yx + yy * yy + yz * yz));
-            vec3s u = {{(float)-yx / ylen, (float)-yy / ylen, (float)-yz / ylen}};
+            vec3s u = b->out[yi];
             double directional = 0.0;
             for (int i = 0; i < DIRECTIONS_SELF; i++)
-                directional += (double)self_weight[i] * phase_lookup(phase, glms_vec3_dot(u, self_dir[i]));
-            sum += G_AT(-yx, -yy, -yz) * phase_lookup(phase, glms_vec3_dot(light, u)) * directional;
+                directional += (double)self_weight[i] * phase_lookup(phase, glms_vec3_dot(u, b->self_dir[i]));
+            sum += b->light_kernel[OFFSET(-yx, -yy, -yz)] * directional;
         }
         p->w3[yi] = (float)(albedo * sigma_p * sum);
     }
-#undef G_AT
-    free(g);
+#undef OFFSET
     free(self_weight);
-    free(self_dir);
     free(a1);
     return CLOUD_OK;
+}
+
+CloudStatus pattern_compute(ReferencePattern *p, const PhaseTable *phase, vec3s light, vec3s eye,
+                            double sigma_p, double albedo, int size, int order, Diagnostic *d)
+{
+    memset(p, 0, sizeof *p);
+    PatternBasis basis;
+    CloudStatus status = pattern_basis_init(&basis, phase, light, sigma_p, size, order, d);
+    if (status == CLOUD_OK)
+        status = pattern_compute_for_eye(p, &basis, eye, albedo, d);
+    pattern_basis_free(&basis);
+    return status;
 }
 
 void pattern_free(ReferencePattern *p)

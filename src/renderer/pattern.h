@@ -44,6 +44,34 @@ typedef struct ReferencePattern {
 CloudStatus pattern_compute(ReferencePattern *pattern, const PhaseTable *phase, vec3s light_dir,
                             vec3s eye_dir, double sigma_p, double albedo, int size, int order,
                             Diagnostic *d);
+
+/* What the pattern needs that no eye changes — W₃'s second leg (the kernel G times the
+ * phase towards the sun, the directions between voxels), the averaged phase products, the
+ * self voxel's directions — worked out once for a light, so a view set's pictures share it.
+ * pattern_compute is pattern_basis_init, pattern_compute_for_eye and pattern_basis_free. */
+typedef struct PatternBasis {
+    const PhaseTable *phase;   /* not owned */
+    vec3s light;
+    double sigma_p;
+    int size, half, order;
+    /* order ≥ 3 only, owned: */
+    float *average;            /* ⟨p p⟩ over μ = L·ω₁ */
+    double g_self;             /* G(0) */
+    double *light_kernel;      /* per offset v ∈ [−(N−1), N−1]³: G(v)·p(L·v/|v|) */
+    vec3s *unit;               /* per offset: v/|v| */
+    vec3s *out;                /* per pattern cell z: −z/|z| (0 at the centre) */
+    float *out_average;        /* per pattern cell: ⟨p p⟩ at μ = L·out(z) */
+    vec3s *self_dir;           /* the self voxel's leg-1 directions */
+    float *self_transmitted;   /* their solid angle times ∫T dr to the voxel's face */
+    float *self_light_average; /* ⟨p p⟩ at μ = L·direction */
+} PatternBasis;
+
+CloudStatus pattern_basis_init(PatternBasis *basis, const PhaseTable *phase, vec3s light_dir,
+                               double sigma_p, int size, int order, Diagnostic *d);
+void pattern_basis_free(PatternBasis *basis);
+size_t pattern_basis_bytes(const PatternBasis *basis);
+CloudStatus pattern_compute_for_eye(ReferencePattern *pattern, const PatternBasis *basis,
+                                    vec3s eye_dir, double albedo, Diagnostic *d);
 void pattern_free(ReferencePattern *pattern);
 
 static inline size_t pattern_index(const ReferencePattern *p, int dx, int dy, int dz)

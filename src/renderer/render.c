@@ -211,6 +211,7 @@ struct NishitaScene {
     PhaseTable phase;
     SunTracer sun_tracer;
     SunField sun;              /* order ≥ 2 only */
+    PatternBasis pattern;      /* order ≥ 2 only */
     vec3s light;
     double pattern_density;
     RenderStats prepared;      /* the view-independent stages' figures */
@@ -271,6 +272,17 @@ CloudStatus nishita_scene_create(const VoxelGrid *grid, const RenderParams *para
     }
     scene->prepared.bytes[STAGE_SUNLIGHT] = (params->order >= 2 ? sizeof(float) + 1 : 1) * grid_voxel_count(grid);
     scene->prepared.seconds[STAGE_SUNLIGHT] = clock_seconds() - t;
+    t = clock_seconds();
+    if (params->order >= 2) {
+        status = pattern_basis_init(&scene->pattern, &scene->phase, scene->light,
+                                    scene->pattern_density * scene->volume.sigma_per_density,
+                                    params->pattern_size, params->order, d);
+        if (status != CLOUD_OK) {
+            nishita_scene_destroy(scene);
+            return status;
+        }
+    }
+    scene->prepared.seconds[STAGE_PATTERN] = clock_seconds() - t;
     *out = scene;
     return CLOUD_OK;
 }
@@ -281,6 +293,7 @@ void nishita_scene_destroy(NishitaScene *scene)
         return;
     sun_field_free(&scene->sun);
     sun_tracer_free(&scene->sun_tracer);
+    pattern_basis_free(&scene->pattern);
     free(scene);
 }
 
@@ -308,14 +321,13 @@ CloudStatus nishita_scene_render(NishitaScene *scene, const RenderParams *view,
     float *jms = NULL;
     vec3s eye = glms_vec3_negate(camera.forward);
     if (params->order >= 2) {
-        status = pattern_compute(&pattern, &scene->phase, scene->light, eye,
-                                 scene->pattern_density * scene->volume.sigma_per_density,
-                                 params->albedo, params->pattern_size, params->order, d);
+        status = pattern_compute_for_eye(&pattern, &scene->pattern, eye, params->albedo, d);
         if (status != CLOUD_OK)
             goto done;
-        stats->bytes[STAGE_PATTERN] = 2 * sizeof(float) * pattern_cell_count(&pattern);
+        stats->bytes[STAGE_PATTERN] = 2 * sizeof(float) * pattern_cell_count(&pattern) +
+                                      pattern_basis_bytes(&scene->pattern);
     }
-    stats->seconds[STAGE_PATTERN] = clock_seconds() - t;
+    stats->seconds[STAGE_PATTERN] = scene->prepared.seconds[STAGE_PATTERN] + clock_seconds() - t;
     t = clock_seconds();
     if (params->order >= 2) {
         status = scatter_compute(&scene->volume, &scene->sun, &pattern, params->albedo, params->order, &jms, d);
@@ -337,7 +349,7 @@ CloudStatus nishita_scene_render(NishitaScene *scene, const RenderParams *view,
 
 done:
     stats->total_seconds = clock_seconds() - start + scene->prepared.seconds[STAGE_PHASE] +
-                           scene->prepared.seconds[STAGE_SUNLIGHT];
+                           scene->prepared.seconds[STAGE_SUNLIGHT] + scene->prepared.seconds[STAGE_PATTERN];
     free(jms);
     pattern_free(&pattern);
     if (status != CLOUD_OK)

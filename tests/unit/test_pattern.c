@@ -185,9 +185,39 @@ static void test_scattering_pass_orientation(void)
     grid_free(&g);
 }
 
+/* One basis serves every eye: the patterns made from it are those pattern_compute makes
+ * for each eye on its own, bit for bit, and they differ between eyes. */
+static void test_basis_shared_by_eyes(void)
+{
+    PhaseTable ph;
+    phase_table_init(&ph, 0.75, 0.95);
+    vec3s l = unit(0.4f, -1.0f, 0.3f);
+    vec3s eyes[3] = {unit(0.1f, 0.2f, -1.0f), unit(-1.0f, 0.0f, 0.2f), unit(0.0f, -1.0f, 0.0f)};
+    PatternBasis basis;
+    CHECK(pattern_basis_init(&basis, &ph, l, 0.09, 7, 3, NULL) == CLOUD_OK);
+    float first_w3 = 0.0f;
+    for (int e = 0; e < 3; e++) {
+        ReferencePattern shared, alone;
+        CHECK(pattern_compute_for_eye(&shared, &basis, eyes[e], 0.9, NULL) == CLOUD_OK);
+        CHECK(pattern_compute(&alone, &ph, l, eyes[e], 0.09, 0.9, 7, 3, NULL) == CLOUD_OK);
+        size_t n = pattern_cell_count(&alone);
+        CHECK(memcmp(shared.w2, alone.w2, n * sizeof(float)) == 0);
+        CHECK(memcmp(shared.w3, alone.w3, n * sizeof(float)) == 0);
+        float w3 = shared.w3[pattern_index(&shared, 1, 2, -1)];
+        if (e == 0)
+            first_w3 = w3;
+        else
+            CHECK(fabsf(w3 - first_w3) > 1e-3f * first_w3);
+        pattern_free(&shared);
+        pattern_free(&alone);
+    }
+    pattern_basis_free(&basis);
+}
+
 int main(void)
 {
     test_definition();
+    test_basis_shared_by_eyes();
     test_symmetry_and_threads();
     test_scattering_pass_orientation();
     CHECK_DONE();
