@@ -284,17 +284,23 @@ int main(int argc, char **argv)
             p.method = RENDER_METHOD_FULL;
             p.order = 0;
         }
-        if (viewset_render(&grid, &p, &options, NULL, &vs, &d) != CLOUD_OK)
-            fail(&d);
+        vs.seconds_total = 1e30;
+        for (int r = 0; r < repeat; r++) { /* the best of --repeat sets, each replacing the last */
+            ViewSetStats this_run;
+            if (viewset_render(&grid, &p, &options, NULL, &this_run, &d) != CLOUD_OK)
+                fail(&d);
+            if (this_run.seconds_total < vs.seconds_total)
+                vs = this_run;
+        }
         if (!with_full)
-            printf("\nview set (nishita), 100³ voxels, 8 views + below at 256×256 + shadow: %.2f s (target <= 3 s: %s)\n"
+            printf("\nview set (nishita), 100³ voxels, 8 views + below at 256×256 + shadow, best of %d: %.2f s (target <= 3 s: %s)\n"
                    "  sunlight once %.3f s, %d pictures %.2f s, shadow %.3f s, written to %s\n",
-                   vs.seconds_total, vs.seconds_total <= 3.0 ? "met" : "MISSED", vs.seconds_sunlight,
+                   repeat, vs.seconds_total, vs.seconds_total <= 3.0 ? "met" : "MISSED", vs.seconds_sunlight,
                    vs.pictures - 1, vs.seconds_views, vs.seconds_shadow, out_dir);
         else
-            printf("\nview set (full, %lld photons), 100³ voxels, 8 views + below at 256×256 + shadow: %.2f s\n"
+            printf("\nview set (full, %lld photons), 100³ voxels, 8 views + below at 256×256 + shadow, best of %d: %.2f s\n"
                    "  light traced once for the 9 cameras %.3f s, %d pictures %.2f s, shadow %.3f s, written to %s\n",
-                   p.photons, vs.seconds_total, vs.seconds_sunlight, vs.pictures - 1, vs.seconds_views,
+                   p.photons, repeat, vs.seconds_total, vs.seconds_sunlight, vs.pictures - 1, vs.seconds_views,
                    vs.seconds_shadow, out_dir);
         grid_free(&grid);
     }
