@@ -2,7 +2,6 @@
 #include "sunlight.h"
 
 #include <float.h>
-#include <math.h>
 #include <stdlib.h>
 
 float sun_optical_depth(const RenderVolume *volume, vec3s point, vec3s to_sun)
@@ -36,7 +35,6 @@ CloudStatus sun_tracer_init(SunTracer *tracer, const RenderVolume *volume, vec3s
     for (int a = 0; a < 3; a++) {
         float c = tracer->to_sun.raw[a];
         tracer->step[a] = c > 0.0f ? 1 : (c < 0.0f ? -1 : 0);
-        tracer->inverse[a] = c != 0.0f ? 1.0f / c : 0.0f;
         tracer->index_step[a] = stride[a] * tracer->step[a];
     }
     /* A voxel is in full sun when it is empty and so are the neighbours a sun ray leaving
@@ -76,60 +74,21 @@ void sun_tracer_free(SunTracer *tracer)
 float sun_tracer_depth(const SunTracer *tracer, vec3s point)
 {
     const RenderVolume *volume = tracer->volume;
-    /* the part of the sun ray inside the occupied box: t in [t0, t1] */
-    float t0 = 0.0f, t1 = FLT_MAX;
-    float local[3];
-    for (int a = 0; a < 3; a++) {
-        local[a] = point.raw[a] - volume->origin.raw[a];
-        float lo = (float)volume->lo[a], hi = (float)volume->hi[a];
-        if (tracer->step[a] == 0) {
-            if (local[a] < lo || local[a] > hi)
-                return 0.0f;
-            continue;
-        }
-        float near = ((tracer->step[a] > 0 ? lo : hi) - local[a]) * tracer->inverse[a];
-        float far = ((tracer->step[a] > 0 ? hi : lo) - local[a]) * tracer->inverse[a];
-        t0 = near > t0 ? near : t0;
-        t1 = far < t1 ? far : t1;
-    }
-    if (!(t0 < t1))
+    VoxelWalk walk;
+    if (!voxel_walk_begin(&walk, volume, point, tracer->to_sun, 0.0f, FLT_MAX))
         return 0.0f;
-    /* As voxel_walk_begin: the first cell is picked a hair along the ray, so a start on a
-     * voxel boundary takes the voxel the ray goes into. */
-    float t_pick = t0 + 1e-4f * (t1 - t0 < 1.0f ? t1 - t0 : 1.0f);
-    float t_next[3];
-    int left[3];
-    size_t index = 0;
-    const size_t stride[3] = {1, (size_t)volume->n[0], (size_t)volume->n[0] * (size_t)volume->n[1]};
-    for (int a = 0; a < 3; a++) {
-        const int lo = volume->lo[a], hi = volume->hi[a];
-        int cell = (int)floorf(local[a] + tracer->to_sun.raw[a] * t_pick);
-        cell = cell < lo ? lo : (cell >= hi ? hi - 1 : cell);
-        index += stride[a] * (size_t)cell;
-        float local0 = local[a] + tracer->to_sun.raw[a] * t0;
-        if (tracer->step[a] > 0) {
-            t_next[a] = t0 + ((float)(cell + 1) - local0) * tracer->inverse[a];
-            left[a] = hi - 1 - cell;
-        } else if (tracer->step[a] < 0) {
-            t_next[a] = t0 + ((float)cell - local0) * tracer->inverse[a];
-            left[a] = cell - lo;
-        } else {
-            t_next[a] = FLT_MAX;
-            left[a] = 1 << 30;
-        }
-        if (t_next[a] < t0)
-            t_next[a] = t0; /* rounding at a boundary: leave this voxel at once */
-    }
-    /* The walk with its state in scalars, so it stays in registers: this loop is most of
+    const float t1 = walk.t_end;
+    size_t index = walk.index;
+    /* The walk's state taken into scalars, so it stays in registers: this loop is most of
      * the ray caster's time. */
-    const float dx = fabsf(tracer->inverse[0]), dy = fabsf(tracer->inverse[1]), dz = fabsf(tracer->inverse[2]);
-    const ptrdiff_t sx = tracer->index_step[0], sy = tracer->index_step[1], sz = tracer->index_step[2];
-    float tx = t_next[0], ty = t_next[1], tz = t_next[2];
-    int lx = left[0], ly = left[1], lz = left[2];
+    const float dx = walk.t_delta[0], dy = walk.t_delta[1], dz = walk.t_delta[2];
+    const ptrdiff_t sx = walk.index_step[0], sy = walk.index_step[1], sz = walk.index_step[2];
+    float tx = walk.t_next[0], ty = walk.t_next[1], tz = walk.t_next[2];
+    int lx = walk.left[0], ly = walk.left[1], lz = walk.left[2];
     const float *density = volume->grid->density;
     const unsigned char *full_sun = tracer->full_sun;
     const float limit = SUN_TAU_MAX / volume->sigma_per_density;
-    float depth = 0.0f, t = t0;
+    float depth = 0.0f, t = walk.t;
     for (;;) {
         float t_leave;
         ptrdiff_t move;

@@ -27,9 +27,8 @@ typedef struct SunTracer {
     const RenderVolume *volume;   /* not owned */
     vec3s to_sun;                 /* −L, normalised */
     unsigned char *full_sun;      /* owned; one per voxel: 1 = in full sun, as above */
-    float inverse[3];             /* 1 / to_sun per axis (0 where to_sun's component is) */
     int step[3];                  /* sign of to_sun per axis */
-    ptrdiff_t index_step[3];      /* grid index change of one step along each axis */
+    ptrdiff_t index_step[3];      /* grid index change of one step toward the sun per axis */
 } SunTracer;
 
 /* light_dir: the direction sunlight travels (normalised). */

@@ -2,24 +2,12 @@
 # cli.cloudcompare — the image comparison as the golden tests and users meet it: exit
 # codes (0 within bounds, 1 a bound exceeded or bad input, 2 usage), the table on stdout,
 # the exceeded bound named on stderr, --diff writing a picture and nothing on failure.
-# Usage: cloudcompare.sh CLOUDCOMPARE MAKE_TEST_IMAGE WORKDIR [EXRMAKETILED]
+# Usage: cloudcompare.sh CLOUDCOMPARE MAKE_TEST_IMAGE [EXRMAKETILED]
 set -u
 tool=$1
 make_image=$2
-work=$(mktemp -d "$3/cloudcompare-XXXXXX")
-tiler=${4:-}
-trap 'rm -rf "$work"' EXIT
-failures=0
-fail() { echo "FAIL: $*" >&2; failures=$((failures + 1)); }
-
-# expect CODE CMD... : runs CMD, keeps stdout/stderr in $work/out, $work/err
-expect() {
-    local want=$1; shift
-    "$@" >"$work/out" 2>"$work/err"
-    local got=$?
-    [ "$got" -eq "$want" ] || fail "exit $got, wanted $want: $*  ($(head -c 300 "$work/err"))"
-}
-err_has() { grep -qF -- "$1" "$work/err" || fail "stderr lacks '$1': $(head -c 300 "$work/err")"; }
+tiler=${3:-}
+. "$(dirname "$0")/lib.sh"   # work, fail, expect, err_has, finish
 out_has() { grep -qF -- "$1" "$work/out" || fail "stdout lacks '$1': $(head -c 400 "$work/out")"; }
 
 "$make_image" "$work/a.exr" 32 24 gradient || fail "make a.exr"
@@ -123,8 +111,4 @@ if [ -n "$tiler" ] && [ -x "$tiler" ]; then
     fi
 fi
 
-if [ "$failures" -ne 0 ]; then
-    echo "$failures failure(s)" >&2
-    exit 1
-fi
-echo "cli.cloudcompare: all checks passed"
+finish cli.cloudcompare

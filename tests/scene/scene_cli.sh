@@ -25,17 +25,7 @@ cloudscene=$1
 png_diff=$2
 world=$3
 export GALLIUM_DRIVER=${GALLIUM_DRIVER:-llvmpipe}
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-failures=0
-fail() { echo "FAIL: $*" >&2; failures=$((failures + 1)); }
-expect() {
-    local want=$1; shift
-    "$@" >"$work/out" 2>"$work/err"
-    local got=$?
-    [ "$got" -eq "$want" ] || fail "exit $got, wanted $want: $*  ($(head -c 300 "$work/err"))"
-}
-err_has() { grep -qF -- "$1" "$work/err" || fail "stderr lacks '$1': $(head -c 300 "$work/err")"; }
+. "$(dirname "$0")/../cli/lib.sh"   # work, fail, expect, err_has, finish
 size=(--size 320x180)
 
 # --- continuity round the blob ---------------------------------------------------------
@@ -153,8 +143,4 @@ for limit in 16 34; do
         fail "tiles of at most $limit texels differ from the whole picture: $(cat "$work/out")"
 done
 
-if [ "$failures" -ne 0 ]; then
-    echo "$failures failure(s)" >&2
-    exit 1
-fi
-echo "cli.scene: all checks passed"
+finish cli.scene

@@ -15,5 +15,5 @@ cloud_target_defaults(make_test_image)
 find_program(EXRMAKETILED exrmaketiled)
 add_test(NAME cli.cloudcompare
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cloudcompare.sh $<TARGET_FILE:cloudcompare>
-            $<TARGET_FILE:make_test_image> ${CMAKE_CURRENT_BINARY_DIR} "${EXRMAKETILED}")
+            $<TARGET_FILE:make_test_image> "${EXRMAKETILED}")
 set_tests_properties(cli.cloudcompare PROPERTIES LABELS "cli" TIMEOUT 60)
