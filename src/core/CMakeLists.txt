@@ -5,6 +5,8 @@ add_library(cloudcore STATIC
     diag.c
     text_file.c
     atomic_file.c
+    cleanup.c
+    input_file.c
     grid.c
     image.c)
 target_include_directories(cloudcore PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

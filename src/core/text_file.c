@@ -6,6 +6,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "input_file.h"
+
 static char *duplicate(const char *s)
 {
     size_t n = strlen(s) + 1;
@@ -21,11 +23,12 @@ CloudStatus text_file_load(const char *path, size_t max_bytes, TextFile *out, Di
     out->text = NULL;
     out->length = 0;
 
-    int from_stdin = strcmp(path, "-") == 0;
-    const char *shown = from_stdin ? "<stdin>" : path;
-    FILE *stream = from_stdin ? stdin : fopen(path, "rb");
-    if (!stream)
-        return diag_set(d, CLOUD_ERR_IO, shown, 0, 0, "cannot open: %s", strerror(errno));
+    InputFile in;
+    CloudStatus opened = input_file_open(&in, path, "text file", d);
+    if (opened != CLOUD_OK)
+        return opened;
+    const char *shown = in.shown;
+    FILE *stream = in.stream;
 
     size_t capacity = 4096, length = 0;
     char *text = malloc(capacity);
@@ -58,8 +61,7 @@ CloudStatus text_file_load(const char *path, size_t max_bytes, TextFile *out, Di
     if (status == CLOUD_OK && length > max_bytes)
         status = diag_set(d, CLOUD_ERR_LIMIT, shown, 0, 0,
                           "file is larger than the limit of %zu bytes", max_bytes);
-    if (!from_stdin)
-        fclose(stream);
+    input_file_close(&in);
     if (status == CLOUD_OK) {
         out->path = duplicate(shown);
         if (!out->path)

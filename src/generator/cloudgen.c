@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cleanup.h"
 #include "cloud_desc.h"
 #include "diag.h"
 #include "generator.h"
@@ -86,6 +87,7 @@ int main(int argc, char **argv)
         {"version", no_argument, NULL, 'V'},
         {NULL, 0, NULL, 0},
     };
+    cleanup_install_signal_handlers(); /* no temporary outlives Ctrl-C */
     const char *output = "-";
     int have_seed = 0, summary = 0;
     unsigned long long seed = 0, threads = 0;

@@ -12,6 +12,7 @@
 #include <strings.h>
 #include <unistd.h>
 
+#include "cleanup.h"
 #include "diag.h"
 #include "grid.h"
 #include "image.h"
@@ -290,6 +291,7 @@ int main(int argc, char **argv)
         {"version", no_argument, NULL, 'V'},
         {NULL, 0, NULL, 0},
     };
+    cleanup_install_signal_handlers(); /* no temporary outlives Ctrl-C */
     const char *output = NULL, *error_image = NULL;
     int order = -1, pattern_size = -1, threads = 0, stats = 0, quiet = 0, spp = 0, order_images = 0;
     int method = -1, views = 0, above = 0, have_ground = 0;

@@ -11,6 +11,7 @@
 #include <strings.h>
 #include <time.h>
 
+#include "cleanup.h"
 #include "clock.h"
 #include "context.h"
 #include "image.h"
@@ -163,6 +164,7 @@ int main(int argc, char **argv)
         {"help", no_argument, NULL, 'h'},           {"version", no_argument, NULL, 'V'},
         {NULL, 0, NULL, 0},
     };
+    cleanup_install_signal_handlers(); /* no temporary outlives Ctrl-C */
     int headless = 0, width = 0, height = 0, have_camera = 0, benchmark = 0, max_texture = 0;
     const char *output = "frame.png", *path_file = NULL, *keys_text = NULL, *screenshot = NULL;
     double camera[5] = {0, 0, 0, 0, 0}, step = 1.0 / 30.0;

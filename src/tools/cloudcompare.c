@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cleanup.h"
 #include "diag.h"
 #include "image.h"
 #include "version.h"
@@ -95,6 +96,7 @@ int main(int argc, char **argv)
         {"version", no_argument, NULL, 'V'},
         {NULL, 0, NULL, 0},
     };
+    cleanup_install_signal_handlers(); /* no temporary outlives Ctrl-C */
     Bound bounds[BOUND_COUNT] = {
         [BOUND_RMSE] = {"max-rmse", "RMSE RGB", 0, 0.0},
         [BOUND_RELATIVE] = {"max-relative-rmse", "relative RMSE RGB", 0, 0.0},
