@@ -9,6 +9,7 @@
 #include <sys/stat.h>
 
 #include "atomic_file.h"
+#include "input_file.h"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -146,7 +147,14 @@ CloudStatus grid_save_text(const VoxelGrid *grid, const char *path, Diagnostic *
 
 /* ---- reading ---------------------------------------------------------------------- */
 
-enum { READ_BUFFER_BYTES = 1 << 16, TOKEN_MAX = 64 };
+enum {
+    READ_BUFFER_BYTES = 1 << 16,
+    TOKEN_MAX = 64,
+    /* What a stream of unknown size may hold, so that an endless one (a FIFO, a pipe)
+     * ends in an error: before the header, and per promised value after it. */
+    HEADER_BYTES_MAX = 1 << 20,
+    BYTES_PER_VALUE_MAX = 64
+};
 
 /* A buffered token reader that knows the line and column of each token. */
 typedef struct TokenReader {
@@ -158,6 +166,10 @@ typedef struct TokenReader {
     long long line_start;  /* absolute offset of the current line's first byte */
     long long consumed;    /* absolute offset of buffer[0] */
     int eof, read_error;
+    long long byte_limit;  /* bytes the input may hold; -1: any */
+    int bad_byte;          /* a byte that has no place in a text file (NUL, control) */
+    int over_limit;        /* the input went on past byte_limit */
+    int stop_line, stop_column; /* where the bad byte or the limit was met */
     /* the token last read */
     char token[TOKEN_MAX + 1];
     size_t token_length;
@@ -179,7 +191,26 @@ static int reader_peek(TokenReader *r)
             return EOF;
         }
     }
-    return (unsigned char)r->buffer[r->pos];
+    if (r->byte_limit >= 0 && r->consumed + (long long)r->pos >= r->byte_limit) {
+        r->over_limit = 1;
+        r->eof = 1;
+        r->stop_line = r->line;
+        r->stop_column = (int)(r->consumed + (long long)r->pos - r->line_start) + 1;
+        r->fill = r->pos;
+        return EOF;
+    }
+    unsigned char c = (unsigned char)r->buffer[r->pos];
+    if ((c < 0x20 && c != ' ' && c != '\t' && c != '\n' && c != '\r' && c != '\v' && c != '\f') ||
+        c == 0x7f) {
+        /* Not text: stop here rather than read on (/dev/zero, a binary file). */
+        r->bad_byte = 1;
+        r->eof = 1;
+        r->stop_line = r->line;
+        r->stop_column = (int)(r->consumed + (long long)r->pos - r->line_start) + 1;
+        r->fill = r->pos;
+        return EOF;
+    }
+    return c;
 }
 
 static int is_space(int c)
@@ -187,7 +218,8 @@ static int is_space(int c)
     return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f';
 }
 
-/* Reads the next whitespace-separated token; returns 0 at end of input. */
+/* Reads the next whitespace-separated token; returns 0 at end of input. A token longer
+ * than TOKEN_MAX ends there, marked truncated: nothing a reader accepts is that long. */
 static int reader_next(TokenReader *r)
 {
     int c;
@@ -205,10 +237,11 @@ static int reader_next(TokenReader *r)
     r->token_length = 0;
     r->token_truncated = 0;
     while ((c = reader_peek(r)) != EOF && !is_space(c)) {
-        if (r->token_length < TOKEN_MAX)
-            r->token[r->token_length++] = (char)c;
-        else
+        if (r->token_length == TOKEN_MAX) {
             r->token_truncated = 1;
+            break;
+        }
+        r->token[r->token_length++] = (char)c;
         r->pos++;
     }
     r->token[r->token_length] = '\0';
@@ -262,17 +295,41 @@ static int is_decimal_number(const char *s)
     return s[i] == '\0';
 }
 
+/* The reader stopped early: a byte that is not text, or more input than can be a
+ * density file. CLOUD_OK when neither. */
+static CloudStatus stream_error(const TokenReader *r, Diagnostic *d)
+{
+    if (r->bad_byte)
+        return diag_set(d, CLOUD_ERR_SYNTAX, r->shown_path, r->stop_line, r->stop_column,
+                        "not a density file: a byte that is not text (NUL or a control byte)");
+    if (r->over_limit)
+        return diag_set(d, CLOUD_ERR_LIMIT, r->shown_path, r->stop_line, r->stop_column,
+                        "the input goes on past the %lld bytes a density file of its header "
+                        "can hold",
+                        r->byte_limit);
+    return CLOUD_OK;
+}
+
 static CloudStatus read_dimension(TokenReader *r, const char *axis, int *out, Diagnostic *d)
 {
     char what[64];
     snprintf(what, sizeof what, "expected the grid dimension %s", axis);
-    if (!reader_next(r))
-        return diag_set(d, CLOUD_ERR_SYNTAX, r->shown_path, r->line, 0,
-                        "%s, found end of file", what);
+    if (!reader_next(r)) {
+        CloudStatus status = stream_error(r, d);
+        return status != CLOUD_OK ? status
+                                  : diag_set(d, CLOUD_ERR_SYNTAX, r->shown_path, r->line, 0,
+                                             "%s, found end of file", what);
+    }
     const char *s = r->token;
     size_t i = s[0] == '+' ? 1 : 0;
-    if (r->token_truncated || s[i] == '\0' || strspn(s + i, "0123456789") != strlen(s + i))
+    if (r->token_truncated || s[i] == '\0' || strspn(s + i, "0123456789") != strlen(s + i)) {
+        /* A file that does not even begin like a density file is not echoed: it may be
+         * anything the parameter file pointed at (docs/internals.md, "Files we read"). */
+        if (strcmp(axis, "nx") == 0)
+            return diag_set(d, CLOUD_ERR_SYNTAX, r->shown_path, r->token_line, r->token_column,
+                            "not a density file: it must begin with the grid dimension nx");
         return token_error(r, CLOUD_ERR_SYNTAX, d, what);
+    }
     errno = 0;
     unsigned long long v = strtoull(s + i, NULL, 10);
     if (errno || v < 1 || v > GRID_MAX_DIMENSION) {
@@ -296,6 +353,7 @@ CloudStatus grid_read_text(FILE *stream, const char *shown_path, long long size_
     r->stream = stream;
     r->shown_path = shown_path;
     r->line = 1;
+    r->byte_limit = size_hint >= 0 ? -1 : HEADER_BYTES_MAX;
 
     int dims[3];
     CloudStatus status = read_dimension(r, "nx", &dims[0], d);
@@ -321,6 +379,8 @@ CloudStatus grid_read_text(FILE *stream, const char *shown_path, long long size_
         free(r);
         return CLOUD_ERR_VALUE;
     }
+    if (size_hint < 0)
+        r->byte_limit = header_bytes + (long long)total * BYTES_PER_VALUE_MAX;
     /* Without a size, grow as values arrive, so a lying header costs no memory. */
     size_t capacity = size_hint >= 0 ? total : (total < ((size_t)1 << 20) ? total : (size_t)1 << 20);
     float *values = malloc(capacity * sizeof *values);
@@ -371,6 +431,8 @@ CloudStatus grid_read_text(FILE *stream, const char *shown_path, long long size_
         }
         values[count++] = v;
     }
+    if (status == CLOUD_OK)
+        status = stream_error(r, d);
     if (status == CLOUD_OK && r->read_error)
         status = diag_set(d, CLOUD_ERR_IO, shown_path, 0, 0, "read error: %s", strerror(errno));
     if (status == CLOUD_OK && count < total)
@@ -393,23 +455,12 @@ CloudStatus grid_load_text(const char *path, VoxelGrid *out, Diagnostic *d)
 {
     out->nx = out->ny = out->nz = 0;
     out->density = NULL;
-    if (strcmp(path, "-") == 0)
-        return grid_read_text(stdin, "<stdin>", -1, out, d);
-    FILE *stream = fopen(path, "rb");
-    if (!stream)
-        return diag_set(d, CLOUD_ERR_IO, path, 0, 0, "cannot open: %s", strerror(errno));
-    struct stat info;
-    long long size_hint = -1;
-    if (fstat(fileno(stream), &info) == 0) {
-        if (S_ISDIR(info.st_mode)) {
-            fclose(stream);
-            return diag_set(d, CLOUD_ERR_IO, path, 0, 0, "is a folder, not a density file");
-        }
-        if (S_ISREG(info.st_mode))
-            size_hint = (long long)info.st_size;
-    }
-    CloudStatus status = grid_read_text(stream, path, size_hint, out, d);
-    fclose(stream);
+    InputFile in;
+    CloudStatus status = input_file_open(&in, path, "density file", d);
+    if (status != CLOUD_OK)
+        return status;
+    status = grid_read_text(in.stream, in.shown, in.size, out, d);
+    input_file_close(&in);
     return status;
 }
 

@@ -29,8 +29,10 @@
 #include <png.h>
 
 #include "atomic_file.h"
+#include "cloud_limits.h"
+#include "input_file.h"
 
-enum { IMAGE_MAX_SIZE = 65536 };
+enum { IMAGE_MAX_SIZE = CLOUD_IMAGE_MAX_SIDE };
 
 static const double PI = 3.14159265358979323846;
 
@@ -45,9 +47,11 @@ CloudStatus image_create(Image *image, int width, int height, Diagnostic *d)
     if (width < 1 || height < 1)
         return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "image size %d x %d: both must be at least 1",
                         width, height);
-    if (width > IMAGE_MAX_SIZE || height > IMAGE_MAX_SIZE)
-        return diag_set(d, CLOUD_ERR_LIMIT, NULL, 0, 0, "image size %d x %d is too large (limit is %d)",
-                        width, height, IMAGE_MAX_SIZE);
+    if (width > IMAGE_MAX_SIZE || height > IMAGE_MAX_SIZE ||
+        (long long)width * height > CLOUD_IMAGE_MAX_PIXELS)
+        return diag_set(d, CLOUD_ERR_LIMIT, NULL, 0, 0,
+                        "image size %d x %d is beyond the limit of %d per side and %ld pixels",
+                        width, height, IMAGE_MAX_SIZE, CLOUD_IMAGE_MAX_PIXELS);
     size_t pixels = (size_t)width * (size_t)height;
     if (pixels > SIZE_MAX / (4 * sizeof(float)))
         return diag_set(d, CLOUD_ERR_LIMIT, NULL, 0, 0, "image size %d x %d is too large for memory",
@@ -577,10 +581,12 @@ static CloudStatus read_exr(const char *path, int fd, int64_t size, Image *image
     }
     int64_t width = (int64_t)layout.display.max.x - layout.display.min.x + 1;
     int64_t height = (int64_t)layout.display.max.y - layout.display.min.y + 1;
-    if (width < 1 || height < 1 || width > IMAGE_MAX_SIZE || height > IMAGE_MAX_SIZE) {
+    if (width < 1 || height < 1 || width > IMAGE_MAX_SIZE || height > IMAGE_MAX_SIZE ||
+        width * height > CLOUD_IMAGE_MAX_PIXELS) {
         status = diag_set(d, CLOUD_ERR_LIMIT, path, 0, 0,
-                          "display window of %lld x %lld pixels (the limit is 1 to %d per side)",
-                          (long long)width, (long long)height, IMAGE_MAX_SIZE);
+                          "display window of %lld x %lld pixels (the limit is 1 to %d per side "
+                          "and %ld pixels)",
+                          (long long)width, (long long)height, IMAGE_MAX_SIZE, CLOUD_IMAGE_MAX_PIXELS);
         goto done;
     }
     status = image_create(image, (int)width, (int)height, d);
@@ -699,27 +705,43 @@ static CloudStatus read_png(const char *path, FILE *f, Image *image, Diagnostic 
     return CLOUD_OK;
 }
 
+/* A picture is read from a regular file (EXR needs to seek; a FIFO or a device is not
+ * a picture): input_file.h's checks, then that one. */
+static CloudStatus open_picture(const char *path, FILE **out, long long *size, Diagnostic *d)
+{
+    InputFile in;
+    *out = NULL;
+    if (strcmp(path, "-") == 0)
+        return diag_set(d, CLOUD_ERR_IO, path, 0, 0, "pictures are read from files, not standard input");
+    CloudStatus status = input_file_open(&in, path, "picture", d);
+    if (status != CLOUD_OK)
+        return status;
+    if (in.size < 0) {
+        input_file_close(&in);
+        return diag_set(d, CLOUD_ERR_IO, path, 0, 0, "cannot read: it is not a regular file, not a picture");
+    }
+    *out = in.stream;
+    *size = in.size;
+    return CLOUD_OK;
+}
+
 CloudStatus image_read(const char *path, Image *image, Diagnostic *d)
 {
     image->width = 0;
     image->height = 0;
     image->rgba = NULL;
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return diag_set(d, CLOUD_ERR_IO, path, 0, 0, "cannot open: %s", strerror(errno));
-    struct stat st;
-    if (fstat(fileno(f), &st) != 0 || S_ISDIR(st.st_mode)) {
-        int err = S_ISDIR(st.st_mode) ? EISDIR : errno;
-        fclose(f);
-        return diag_set(d, CLOUD_ERR_IO, path, 0, 0, "cannot read: %s", strerror(err));
-    }
+    FILE *f = NULL;
+    long long size = 0;
+    CloudStatus opened = open_picture(path, &f, &size, d);
+    if (opened != CLOUD_OK)
+        return opened;
     unsigned char magic[8] = {0};
     size_t got = fread(magic, 1, sizeof magic, f);
     static const unsigned char exr_magic[4] = {0x76, 0x2f, 0x31, 0x01};
     static const unsigned char png_magic[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
     CloudStatus status;
     if (got >= 4 && memcmp(magic, exr_magic, 4) == 0) {
-        status = read_exr(path, fileno(f), (int64_t)st.st_size, image, d);
+        status = read_exr(path, fileno(f), (int64_t)size, image, d);
     } else if (got == 8 && memcmp(magic, png_magic, 8) == 0) {
         rewind(f);
         status = read_png(path, f, image, d);
@@ -831,20 +853,37 @@ CloudStatus image_difference(const Image *test, const Image *reference, Image *d
 CloudStatus image_read_png_bytes(const char *path, int *width, int *height, unsigned char **rgba,
                                  Diagnostic *d)
 {
+    return image_read_png_bytes_sized(path, 0, 0, width, height, rgba, d);
+}
+
+CloudStatus image_read_png_bytes_sized(const char *path, int want_width, int want_height, int *width,
+                                       int *height, unsigned char **rgba, Diagnostic *d)
+{
     *rgba = NULL;
     *width = *height = 0;
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return diag_set(d, CLOUD_ERR_IO, path, 0, 0, "cannot open: %s", strerror(errno));
+    FILE *f = NULL;
+    long long size = 0;
+    CloudStatus opened = open_picture(path, &f, &size, d);
+    if (opened != CLOUD_OK)
+        return opened;
     png_image png;
     memset(&png, 0, sizeof png);
     png.version = PNG_IMAGE_VERSION;
     CloudStatus status = CLOUD_OK;
     if (!png_image_begin_read_from_stdio(&png, f)) {
         status = diag_set(d, CLOUD_ERR_IO, path, 0, 0, "not a readable PNG file: %s", png.message);
-    } else if (png.width < 1 || png.height < 1 || png.width > IMAGE_MAX_SIZE || png.height > IMAGE_MAX_SIZE) {
-        status = diag_set(d, CLOUD_ERR_LIMIT, path, 0, 0, "PNG of %lu x %lu pixels (the limit is %d per side)",
-                          (unsigned long)png.width, (unsigned long)png.height, IMAGE_MAX_SIZE);
+    } else if (png.width < 1 || png.height < 1 || png.width > IMAGE_MAX_SIZE || png.height > IMAGE_MAX_SIZE ||
+               (long long)png.width * (long long)png.height > CLOUD_IMAGE_MAX_PIXELS) {
+        /* Checked on the header, before a byte is decoded or allocated. */
+        status = diag_set(d, CLOUD_ERR_LIMIT, path, 0, 0,
+                          "PNG of %lu x %lu pixels (the limit is %d per side and %ld pixels)",
+                          (unsigned long)png.width, (unsigned long)png.height, IMAGE_MAX_SIZE,
+                          CLOUD_IMAGE_MAX_PIXELS);
+        png_image_free(&png);
+    } else if (want_width > 0 && ((int)png.width != want_width || (int)png.height != want_height)) {
+        status = diag_set(d, CLOUD_ERR_VALUE, path, 0, 0,
+                          "PNG of %lu x %lu pixels where %d x %d were expected",
+                          (unsigned long)png.width, (unsigned long)png.height, want_width, want_height);
         png_image_free(&png);
     } else {
         png.format = PNG_FORMAT_RGBA;

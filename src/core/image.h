@@ -18,7 +18,8 @@ typedef struct Image {
     float *rgba; /* owned; width·height·4 floats */
 } Image;
 
-/* A black, transparent image. Sizes from 1 to 65536 per side (CLOUD_ERR_VALUE below,
+/* A black, transparent image. Sizes from 1 to CLOUD_IMAGE_MAX_SIDE per side and at most
+ * CLOUD_IMAGE_MAX_PIXELS in all (cloud_limits.h) (CLOUD_ERR_VALUE below,
  * CLOUD_ERR_LIMIT above); on failure *image is left empty. */
 CloudStatus image_create(Image *image, int width, int height, Diagnostic *d);
 /* Frees the pixels and leaves the image empty; image may be NULL or already freed. */
@@ -66,6 +67,11 @@ CloudStatus image_read(const char *path, Image *image, Diagnostic *d);
  * allocated, width·height·4 bytes, rows top to bottom. For textures. */
 CloudStatus image_read_png_bytes(const char *path, int *width, int *height, unsigned char **rgba,
                                  Diagnostic *d);
+
+/* The same, refusing on its header (before decoding) a picture that is not want_width ×
+ * want_height; 0 for either: any size within the limits. */
+CloudStatus image_read_png_bytes_sized(const char *path, int want_width, int want_height, int *width,
+                                       int *height, unsigned char **rgba, Diagnostic *d);
 
 /* Writes 8-bit RGBA bytes as they are (atomic, like every writer here). For frames. */
 CloudStatus image_write_png_bytes(const unsigned char *rgba, int width, int height, const char *path,

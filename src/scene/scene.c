@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cloud_limits.h"
 #include "image.h"
 
 #ifndef GL_CLAMP_TO_EDGE
@@ -35,10 +36,14 @@ struct SceneCloudState {
 
 /* ---- loading ------------------------------------------------------------------------ */
 
-static CloudStatus load_picture(const char *path, Picture *p, Diagnostic *d)
+/* want_width × want_height: the size the set's first picture had (0: any), checked on the
+ * PNG's header before anything is decoded. */
+static CloudStatus load_picture(const char *path, int want_width, int want_height, Picture *p,
+                                Diagnostic *d)
 {
     memset(p, 0, sizeof *p);
-    CloudStatus status = image_read_png_bytes(path, &p->width, &p->height, &p->pixels, d);
+    CloudStatus status =
+        image_read_png_bytes_sized(path, want_width, want_height, &p->width, &p->height, &p->pixels, d);
     if (status != CLOUD_OK)
         return status;
     size_t n = (size_t)p->width * (size_t)p->height;
@@ -78,7 +83,8 @@ static void free_picture(Scene *s, Picture *p)
     memset(p, 0, sizeof *p);
 }
 
-static CloudStatus load_cloud(const SceneCloud *sc, SceneCloudState *c, Diagnostic *d)
+static CloudStatus load_cloud(const SceneCloud *sc, SceneCloudState *c, double *texel_bytes,
+                              Diagnostic *d)
 {
     CloudStatus status = viewset_manifest_load(sc->manifest_path, &c->m, d);
     if (status != CLOUD_OK)
@@ -86,24 +92,25 @@ static CloudStatus load_cloud(const SceneCloud *sc, SceneCloudState *c, Diagnost
     c->views = calloc(c->m.view_count, sizeof *c->views);
     if (!c->views)
         return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
+    /* The combiners blend pictures texel for texel: they must share their size, which the
+     * first picture sets and each next one's header must repeat before it is decoded. */
+    status = load_picture(c->m.below.path, 0, 0, &c->below, d);
+    int w = c->below.width, h = c->below.height;
     for (size_t i = 0; i < c->m.view_count && status == CLOUD_OK; i++)
-        status = load_picture(c->m.views[i].path, &c->views[i], d);
-    if (status == CLOUD_OK)
-        status = load_picture(c->m.below.path, &c->below, d);
+        status = load_picture(c->m.views[i].path, w, h, &c->views[i], d);
     if (status == CLOUD_OK && c->m.has_above)
-        status = load_picture(c->m.above.path, &c->above, d);
+        status = load_picture(c->m.above.path, w, h, &c->above, d);
     if (status == CLOUD_OK)
         status = load_shadow(c->m.shadow_path, c, d);
     if (status != CLOUD_OK)
         return status;
-    /* The combiners blend pictures texel for texel: they must share their size. */
-    for (size_t i = 0; i < c->m.view_count; i++)
-        if (c->views[i].width != c->below.width || c->views[i].height != c->below.height ||
-            (c->m.has_above && (c->above.width != c->below.width || c->above.height != c->below.height)))
-            return diag_set(d, CLOUD_ERR_VALUE, sc->manifest_path, 0, 0,
-                            "the pictures of a view set must all have one size (%s is %d x %d, %s is %d x %d)",
-                            c->m.views[i].file, c->views[i].width, c->views[i].height, c->m.below.file,
-                            c->below.width, c->below.height);
+    double bytes = 4.0 * w * h * (double)(c->m.view_count + 1 + (c->m.has_above ? 1 : 0)) +
+                   4.0 * c->shadow_width * c->shadow_height;
+    *texel_bytes += bytes;
+    if (*texel_bytes > CLOUD_SCENE_MAX_TEXEL_BYTES)
+        return diag_set(d, CLOUD_ERR_LIMIT, sc->manifest_path, 0, 0,
+                        "the scene's pictures would take more than the limit of %.0f MiB of texels",
+                        CLOUD_SCENE_MAX_TEXEL_BYTES / 1048576.0);
     return CLOUD_OK;
 }
 
@@ -135,9 +142,10 @@ CloudStatus scene_load(Scene *s, const char *path, Diagnostic *d)
         scene_free(s);
         return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
     }
+    double texel_bytes = 0.0;
     for (size_t i = 0; i < s->desc.cloud_count; i++) {
         s->cloud_count = i + 1;
-        status = load_cloud(&s->desc.clouds[i], &s->clouds[i], d);
+        status = load_cloud(&s->desc.clouds[i], &s->clouds[i], &texel_bytes, d);
         if (status != CLOUD_OK) {
             scene_free(s);
             return status;

@@ -17,6 +17,33 @@ static CloudStatus read_string(const char *text, long long hint, VoxelGrid *g, D
     return s;
 }
 
+/* NUL bytes (/dev/zero, "0.5\0GARBAGE") end the read at once, with their position. */
+static void test_not_text(void)
+{
+    static const struct {
+        const char *text;
+        size_t length;
+        int line, column;
+    } cases[] = {
+        {"\0\0\0\0", 4, 1, 1},
+        {"1\n1\n1\n0.5\0GARBAGE\n", 20, 4, 4},
+        {"1\n1\n2\n0.5\n\0", 13, 5, 1},
+    };
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++)
+        for (int hinted = 0; hinted < 2; hinted++) {
+            FILE *f = fmemopen((void *)(uintptr_t)cases[c].text, cases[c].length, "rb");
+            VoxelGrid g;
+            Diagnostic d;
+            diag_clear(&d);
+            CHECK(grid_read_text(f, "t.txt", hinted ? (long long)cases[c].length : -1, &g, &d) ==
+                  CLOUD_ERR_SYNTAX);
+            fclose(f);
+            CHECK(g.density == NULL);
+            CHECK_STR(d.message, "not a density file: a byte that is not text (NUL or a control byte)");
+            CHECK(d.line == cases[c].line && d.column == cases[c].column);
+        }
+}
+
 static void test_round_trip(void)
 {
     VoxelGrid g;
@@ -86,7 +113,17 @@ static void test_rejections(void)
     static const BadCase cases[] = {
         {"", 1, 0, "t.txt:1: error: expected the grid dimension nx, found end of file"},
         {"2\n2\n", 3, 0, "t.txt:3: error: expected the grid dimension nz, found end of file"},
-        {"x\n", 1, 1, "t.txt:1:1: error: expected the grid dimension nx, found 'x'"},
+        /* a file that does not begin like a density file is not echoed (internals.md) */
+        {"x\n", 1, 1, "t.txt:1:1: error: not a density file: it must begin with the grid dimension nx"},
+        {"root:x:0:0:root:/root:/bin/bash\n", 1, 1,
+         "t.txt:1:1: error: not a density file: it must begin with the grid dimension nx"},
+        {"2\nx\n", 2, 1, "t.txt:2:1: error: expected the grid dimension ny, found 'x'"},
+        /* a control byte ends the read at once (binary files); NUL bytes: test_not_text */
+        {"1\n1\n1\n0.5\x01", 4, 4, "t.txt:4:4: error: not a density file: a byte that is not text (NUL or a control byte)"},
+        /* a stream of unknown size may not go on past what its header can need: 5 bytes
+         * of header and 64 for its one value */
+        {"1\n1\n1\n                                                                                 0\n",
+         4, 64, "t.txt:4:64: error: the input goes on past the 69 bytes a density file of its header can hold"},
         {"2\n-2\n1\n", 2, 1, "t.txt:2:1: error: expected the grid dimension ny, found '-2'"},
         {"2\n0\n1\n", 2, 1, "t.txt:2:1: error: grid dimension ny must be between 1 and 65536, found '0'"},
         {"2\n2.5\n1\n", 2, 1, "t.txt:2:1: error: expected the grid dimension ny, found '2.5'"},
@@ -166,6 +203,7 @@ static void test_summary(void)
 
 int main(void)
 {
+    test_not_text();
     test_round_trip();
     test_index_order();
     test_rejections();

@@ -158,8 +158,10 @@ static void test_create(void)
     CHECK(image_create(&image, 0, 5, &d) == CLOUD_ERR_VALUE);
     CHECK(image.rgba == NULL && image.width == 0);
     CHECK(image_create(&image, 4, -1, &d) == CLOUD_ERR_VALUE);
-    CHECK(image_create(&image, 65537, 1, &d) == CLOUD_ERR_LIMIT);
-    CHECK_STR(d.message, "image size 65537 x 1 is too large (limit is 65536)");
+    CHECK(image_create(&image, 16385, 1, &d) == CLOUD_ERR_LIMIT);
+    CHECK_STR(d.message, "image size 16385 x 1 is beyond the limit of 16384 per side and 67108864 pixels");
+    CHECK(image_create(&image, 16384, 4097, &d) == CLOUD_ERR_LIMIT); /* 2^26 pixels and one row */
+    CHECK(image.rgba == NULL && image.width == 0);
     CHECK(image_create(&image, 3, 2, &d) == CLOUD_OK);
     CHECK(image.width == 3 && image.height == 2 && image.rgba != NULL);
     int zero = 1;
