@@ -13,6 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "grid.h"
 #include "lexer.h"
 #include "text_file.h"
 
@@ -110,6 +111,13 @@ static CloudStatus maximal(Parser *p)
                                   "the grid is %lld voxels along %c (limit is %d)", hi - lo + 1,
                                   axis_name[i], CLOUD_DESC_MAX_EXTENT);
     }
+    double voxels = 1.0;
+    for (int i = 0; i < 3; i++)
+        voxels *= (double)(p->desc.max[i] - p->desc.min[i] + 1);
+    if (voxels > (double)GRID_MAX_VOXELS)
+        return lexer_error_at(&p->lx, CLOUD_ERR_LIMIT, t.open.offset,
+                              "the grid would hold %.0f voxels, more than the limit of %zu",
+                              voxels, (size_t)GRID_MAX_VOXELS);
     return CLOUD_OK;
 }
 
@@ -342,7 +350,7 @@ static CloudStatus cloud(Parser *p)
 {
     Token tok;
     CloudStatus status =
-        lexer_expect_keyword(&p->lx, "cloud", "at the start of the description", NULL);
+        lexer_expect_opening(&p->lx, "cloud", "cloud description");
     if (status == CLOUD_OK)
         status = minimal(p);
     if (status == CLOUD_OK)

@@ -10,6 +10,8 @@
  */
 #include "lexer.h"
 
+#include "cloud_limits.h"
+
 #include <errno.h>
 #include <math.h>
 #include <stdarg.h>
@@ -441,6 +443,26 @@ CloudStatus lexer_expect_keyword(Lexer *lx, const char *keyword, const char *con
     return CLOUD_OK;
 }
 
+CloudStatus lexer_expect_opening(Lexer *lx, const char *keyword, const char *format)
+{
+    CloudStatus status = lexer_expect_keyword(lx, keyword, "at the start of the file", NULL);
+    if (status == CLOUD_OK || status == CLOUD_ERR_NOMEM)
+        return status;
+    /* One of ours with a typo begins with the keyword's first word: keep the echo. */
+    Lexer probe;
+    Diagnostic scratch;
+    lexer_init(&probe, lx->path, lx->text, lx->length, &scratch);
+    Token first;
+    if (lexer_peek(&probe, &first) == CLOUD_OK &&
+        word_matches(&probe, &first, keyword, strcspn(keyword, " ")))
+        return status;
+    /* Anything else may be any file a name pointed at: say what it is not, show none of it. */
+    int line = lx->diag ? lx->diag->line : 1;
+    int column = lx->diag ? lx->diag->column : 1;
+    return diag_set(lx->diag, CLOUD_ERR_SYNTAX, lx->path, line, column,
+                    "not a %s: it must begin with '%s'", format, keyword);
+}
+
 CloudStatus lexer_expect_number(Lexer *lx, const char *what, Token *tok)
 {
     CloudStatus status = lexer_peek(lx, tok);
@@ -503,6 +525,16 @@ CloudStatus lexer_expect_triple(Lexer *lx, const char *context, Triple *out)
         return lexer_error_found(lx, &tok, "expected '>' to close the triple");
     }
     lexer_consume(lx);
+    return CLOUD_OK;
+}
+
+CloudStatus lexer_check_world_triple(Lexer *lx, const Triple *t, const char *what)
+{
+    for (int a = 0; a < 3; a++)
+        if (!(fabs(t->v[a]) <= CLOUD_WORLD_MAX))
+            return lexer_error_at(lx, CLOUD_ERR_VALUE, t->part[a].offset,
+                                  "%s must lie within -%g and %g in each component", what,
+                                  CLOUD_WORLD_MAX, CLOUD_WORLD_MAX);
     return CLOUD_OK;
 }
 

@@ -116,6 +116,11 @@ CloudStatus lexer_expect_keyword(Lexer *lx, const char *keyword, const char *con
 
 /* number / integer — a number token for `what` ("expected a number for <what>, found ...",
  * "expected an integer for <what>, found ..."). */
+/* The keyword a format opens with. A file that does not begin with its first word is
+ * not one of ours with a typo: the error says it is not a `format` and echoes none of it
+ * (docs/internals.md, "Files we read"). */
+CloudStatus lexer_expect_opening(Lexer *lx, const char *keyword, const char *format);
+
 CloudStatus lexer_expect_number(Lexer *lx, const char *what, Token *tok);
 CloudStatus lexer_expect_integer(Lexer *lx, const char *what, Token *tok);
 
@@ -133,6 +138,10 @@ CloudStatus lexer_expect_triple(Lexer *lx, const char *context, Triple *out);
 
 /* Whether a triple is (0,0,0). */
 int triple_is_zero(const Triple *t);
+
+/* A position (or size) in world units: each component within ±CLOUD_WORLD_MAX
+ * (cloud_limits.h), else a value error at the first that is not. */
+CloudStatus lexer_check_world_triple(Lexer *lx, const Triple *t, const char *what);
 
 /* The token's text as written, cut like token_describe but without quotes, for
  * value messages ("... must be positive, not -2"). */

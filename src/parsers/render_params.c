@@ -9,10 +9,12 @@
 #include "render_params.h"
 
 #include <limits.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "cloud_limits.h"
 #include "lexer.h"
 #include "text_file.h"
 
@@ -21,12 +23,16 @@ enum {
     EXTENSION_COUNT = 16 /* the RENDER_SET_* bits */
 };
 
-#define MAX_PIXELS 268435456.0 /* 2^28 */
+#define MAX_PIXELS ((double)CLOUD_IMAGE_MAX_PIXELS)
+/* Lengths in world units (cloud_limits.h): positive, and small and large enough that
+ * the renderer's float geometry stays finite. */
+#define LENGTH_RULE "between 1e-9 and 1e9"
 
 typedef struct Parser {
     Lexer lx;
     RenderParams params;
     char *folder;                     /* the parameter file's folder; owned */
+    Triple up_vector;                 /* as written, for the cross-field check */
     int set_line[EXTENSION_COUNT];    /* where each extension was given */
 } Parser;
 
@@ -114,6 +120,34 @@ static CloudStatus file_name(Parser *p, const char *what, const char *context, c
     return CLOUD_OK;
 }
 
+/* An output name: a plain name in the parameter file's folder — no folder part, not "."
+ * or "..". A file from someone else cannot write elsewhere; the command line can
+ * (docs/internals.md, "Files we write"). */
+static CloudStatus output_name(Parser *p, char **path)
+{
+    Token tok;
+    CloudStatus status = lexer_peek_name(&p->lx, &tok);
+    if (status != CLOUD_OK)
+        return status;
+    status = file_name(p, "the output name", "after 'output'", NULL, path);
+    if (status != CLOUD_OK)
+        return status;
+    char *written = NULL;
+    status = token_name_value(&p->lx, &tok, &written);
+    if (status != CLOUD_OK)
+        return status;
+    int plain = strchr(written, '/') == NULL && strcmp(written, ".") != 0 && strcmp(written, "..") != 0;
+    free(written);
+    if (!plain) {
+        free(*path);
+        *path = NULL;
+        return lexer_error_at(&p->lx, CLOUD_ERR_VALUE, tok.offset,
+                              "the output name must be a plain file name in the parameter file's "
+                              "folder (no '/'); name another place with -o");
+    }
+    return CLOUD_OK;
+}
+
 /* Colour = Tripple — three components, none negative. */
 static CloudStatus colour(Parser *p, const char *context, const char *what, double out[3])
 {
@@ -128,11 +162,15 @@ static CloudStatus colour(Parser *p, const char *context, const char *what, doub
     return CLOUD_OK;
 }
 
-/* A triple that must not be zero. */
-static CloudStatus direction(Parser *p, const char *context, const char *what, double out[3])
+/* A triple that must not be zero (any finite size: directions are normalised in double).
+ * The triple as written goes to *written when not NULL. */
+static CloudStatus direction(Parser *p, const char *context, const char *what, double out[3],
+                             Triple *written)
 {
     Triple t;
     CloudStatus status = lexer_expect_triple(&p->lx, context, &t);
+    if (status == CLOUD_OK && written)
+        *written = t;
     if (status != CLOUD_OK)
         return status;
     if (triple_is_zero(&t))
@@ -155,6 +193,8 @@ static CloudStatus cloud(Parser *p)
     if (status == CLOUD_OK)
         status = lexer_expect_triple(&p->lx, "after the data file name", &t);
     if (status == CLOUD_OK)
+        status = lexer_check_world_triple(&p->lx, &t, "the cloud position");
+    if (status == CLOUD_OK)
         memcpy(p->params.cloud_position, t.v, sizeof t.v);
     return status;
 }
@@ -168,6 +208,8 @@ static CloudStatus observer(Parser *p)
     if (status == CLOUD_OK)
         status = lexer_expect_triple(&p->lx, "after 'observer'", &t);
     if (status == CLOUD_OK)
+        status = lexer_check_world_triple(&p->lx, &t, "the observer position");
+    if (status == CLOUD_OK)
         memcpy(p->params.observer, t.v, sizeof t.v);
     return status;
 }
@@ -179,7 +221,7 @@ static CloudStatus view_direction(Parser *p)
         lexer_expect_keyword(&p->lx, "view direction", "after the observer position", NULL);
     if (status == CLOUD_OK)
         status = direction(p, "after 'view direction'", "the view direction",
-                           p->params.view_direction);
+                           p->params.view_direction, NULL);
     return status;
 }
 
@@ -190,7 +232,7 @@ static CloudStatus light_vector(Parser *p)
         lexer_expect_keyword(&p->lx, "light vector", "after the view direction", NULL);
     if (status == CLOUD_OK)
         status =
-            direction(p, "after 'light vector'", "the light vector", p->params.light_vector);
+            direction(p, "after 'light vector'", "the light vector", p->params.light_vector, NULL);
     return status;
 }
 
@@ -200,7 +242,8 @@ static CloudStatus picture_plane_distance(Parser *p)
     CloudStatus status =
         lexer_expect_keyword(&p->lx, "picture plane distance", "after the light vector", NULL);
     if (status == CLOUD_OK)
-        status = number_in(p, "picture plane distance", BOUND_OPEN, 0, BOUND_NONE, 0, "positive",
+        status = number_in(p, "picture plane distance", BOUND_CLOSED, CLOUD_LENGTH_MIN,
+                           BOUND_CLOSED, CLOUD_WORLD_MAX, LENGTH_RULE,
                            &p->params.picture_plane_distance);
     return status;
 }
@@ -211,8 +254,8 @@ static CloudStatus pixel_distance(Parser *p)
     CloudStatus status = lexer_expect_keyword(&p->lx, "pixel distance",
                                               "after the picture plane distance", NULL);
     if (status == CLOUD_OK)
-        status = number_in(p, "pixel distance", BOUND_OPEN, 0, BOUND_NONE, 0, "positive",
-                           &p->params.pixel_distance);
+        status = number_in(p, "pixel distance", BOUND_CLOSED, CLOUD_LENGTH_MIN, BOUND_CLOSED,
+                           CLOUD_WORLD_MAX, LENGTH_RULE, &p->params.pixel_distance);
     return status;
 }
 
@@ -238,7 +281,6 @@ static CloudStatus resolution(Parser *p)
     status = integer_in(p, "resolution height", 1, RENDER_MAX_RESOLUTION, &height);
     if (status != CLOUD_OK)
         return status;
-    /* Unreachable while RENDER_MAX_RESOLUTION is 2^14; kept for a larger limit. */
     if (width * height > MAX_PIXELS)
         return lexer_error_at(&p->lx, CLOUD_ERR_VALUE, first.offset,
                               "resolution %.0fx%.0f has more than %.0f pixels", width, height,
@@ -304,7 +346,8 @@ static CloudStatus extension(Parser *p, const Token *first)
     unsigned bit = 1u << which;
     switch (bit) {
     case RENDER_SET_VOXEL_SIZE:
-        status = number_in(p, keyword, BOUND_OPEN, 0, BOUND_NONE, 0, "positive", &r->voxel_size_m);
+        status = number_in(p, keyword, BOUND_CLOSED, CLOUD_LENGTH_MIN, BOUND_CLOSED, CLOUD_WORLD_MAX,
+                           LENGTH_RULE, &r->voxel_size_m);
         break;
     case RENDER_SET_EXTINCTION:
         status = number_in(p, keyword, BOUND_CLOSED, 0, BOUND_NONE, 0, "0 or more",
@@ -323,7 +366,7 @@ static CloudStatus extension(Parser *p, const Token *first)
                            &r->albedo);
         break;
     case RENDER_SET_UP_VECTOR:
-        status = direction(p, "after 'up vector'", "the up vector", r->up_vector);
+        status = direction(p, "after 'up vector'", "the up vector", r->up_vector, &p->up_vector);
         break;
     case RENDER_SET_METHOD:
         status = method(p);
@@ -354,7 +397,7 @@ static CloudStatus extension(Parser *p, const Token *first)
         status = number_in(p, keyword, BOUND_NONE, 0, BOUND_NONE, 0, "", &r->exposure_ev);
         break;
     case RENDER_SET_OUTPUT:
-        status = file_name(p, "the output name", "after 'output'", NULL, &r->output);
+        status = output_name(p, &r->output);
         break;
     case RENDER_SET_SKY: {
         int preetham = 0;
@@ -399,12 +442,33 @@ static CloudStatus extension(Parser *p, const Token *first)
     return status;
 }
 
+/* An up vector along the view direction leaves the picture's roll undefined (the thesis'
+ * fallback is for the default up only): refused where it was written. */
+static CloudStatus check_up_vector(Parser *p)
+{
+    const double *v = p->params.view_direction, *u = p->params.up_vector;
+    double sv = fmax(fabs(v[0]), fmax(fabs(v[1]), fabs(v[2])));
+    double su = fmax(fabs(u[0]), fmax(fabs(u[1]), fabs(u[2])));
+    double a[3], b[3];
+    for (int i = 0; i < 3; i++) {
+        a[i] = v[i] / sv;
+        b[i] = u[i] / su;
+    }
+    double c[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+    double sine = sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]) /
+                  (sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]) * sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]));
+    if (!(sine > 1e-6))
+        return lexer_error_at(&p->lx, CLOUD_ERR_VALUE, p->up_vector.open.offset,
+                              "the up vector must not be parallel to the view direction");
+    return CLOUD_OK;
+}
+
 /* RenderParams = "render parameters" Cloud ObserverPos ViewDir LightVector
  *                PicPlaneDist PixelDist Resolution {Extension} . */
 static CloudStatus render_parameters(Parser *p)
 {
     CloudStatus status =
-        lexer_expect_keyword(&p->lx, "render parameters", "at the start of the file", NULL);
+        lexer_expect_opening(&p->lx, "render parameters", "render parameter file");
     if (status == CLOUD_OK)
         status = cloud(p);
     if (status == CLOUD_OK)
@@ -428,6 +492,8 @@ static CloudStatus render_parameters(Parser *p)
             return lexer_error_found(&p->lx, &tok, "expected a render parameter or end of file");
         status = extension(p, &tok);
     }
+    if (status == CLOUD_OK && (p->params.set & RENDER_SET_UP_VECTOR))
+        status = check_up_vector(p);
     return status;
 }
 

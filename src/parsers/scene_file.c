@@ -13,6 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cloud_limits.h"
 #include "lexer.h"
 #include "text_file.h"
 
@@ -118,14 +119,21 @@ static CloudStatus terrain(Parser *p)
         return status;
     s->terrain_size = (int)v;
     status = lexer_expect_keyword(&p->lx, "spacing", "after the terrain size", NULL);
+    Token spacing;
     if (status == CLOUD_OK)
-        status = number_in(p, "terrain spacing", BOUND_OPEN, 0, BOUND_NONE, 0, "positive",
-                           &s->terrain_spacing);
+        status = lexer_peek(&p->lx, &spacing);
+    if (status == CLOUD_OK)
+        status = number_in(p, "terrain spacing", BOUND_CLOSED, CLOUD_LENGTH_MIN, BOUND_CLOSED,
+                           CLOUD_WORLD_MAX, "between 1e-9 and 1e9", &s->terrain_spacing);
+    if (status == CLOUD_OK && (s->terrain_size - 1) * s->terrain_spacing > CLOUD_WORLD_MAX)
+        return lexer_error_at(&p->lx, CLOUD_ERR_VALUE, spacing.offset,
+                              "the terrain would span %g world units, more than the limit of %g",
+                              (s->terrain_size - 1) * s->terrain_spacing, CLOUD_WORLD_MAX);
     if (status == CLOUD_OK)
         status = lexer_accept_word(&p->lx, "height", &matched);
     if (status == CLOUD_OK && matched)
-        status = number_in(p, "terrain height", BOUND_CLOSED, 0, BOUND_NONE, 0, "0 or more",
-                           &s->height_scale);
+        status = number_in(p, "terrain height", BOUND_CLOSED, 0, BOUND_CLOSED, CLOUD_WORLD_MAX,
+                           "between 0 and 1e9", &s->height_scale);
     if (status == CLOUD_OK)
         status = lexer_accept_word(&p->lx, "seed", &matched);
     if (status == CLOUD_OK && matched) {
@@ -181,6 +189,8 @@ static CloudStatus observer(Parser *p)
     Triple t;
     int matched = 0;
     CloudStatus status = lexer_expect_triple(&p->lx, "after 'observer'", &t);
+    if (status == CLOUD_OK)
+        status = lexer_check_world_triple(&p->lx, &t, "the observer");
     if (status != CLOUD_OK)
         return status;
     if (!(t.v[1] >= 0.0))
@@ -188,7 +198,8 @@ static CloudStatus observer(Parser *p)
     memcpy(s->observer, t.v, sizeof t.v);
     status = lexer_accept_word(&p->lx, "heading", &matched);
     if (status == CLOUD_OK && matched)
-        status = number_in(p, "heading", BOUND_NONE, 0, BOUND_NONE, 0, "", &s->heading_deg);
+        status = number_in(p, "heading", BOUND_CLOSED, -CLOUD_WORLD_MAX, BOUND_CLOSED, CLOUD_WORLD_MAX,
+                           "between -1e9 and 1e9 degrees", &s->heading_deg);
     if (status == CLOUD_OK)
         status = lexer_accept_word(&p->lx, "pitch", &matched);
     if (status == CLOUD_OK && matched)
@@ -274,6 +285,8 @@ static CloudStatus cloud(Parser *p, const Token *first)
     if (status == CLOUD_OK)
         status = lexer_expect_triple(&p->lx, "after 'position'", &t);
     if (status == CLOUD_OK)
+        status = lexer_check_world_triple(&p->lx, &t, "the cloud position");
+    if (status == CLOUD_OK)
         memcpy(c->position, t.v, sizeof t.v);
     return status;
 }
@@ -281,7 +294,7 @@ static CloudStatus cloud(Parser *p, const Token *first)
 /* Scene = "scene" Terrain Sun {Option} {Cloud} EOF . */
 static CloudStatus scene(Parser *p)
 {
-    CloudStatus status = lexer_expect_keyword(&p->lx, "scene", "at the start of the file", NULL);
+    CloudStatus status = lexer_expect_opening(&p->lx, "scene", "scene file");
     if (status == CLOUD_OK)
         status = terrain(p);
     if (status == CLOUD_OK)

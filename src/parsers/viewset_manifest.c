@@ -7,7 +7,11 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cloud_limits.h"
 #include "lexer.h"
+
+#define LENGTH_RULE "between 1e-9 and 1e9"
+#define COORDINATE_RULE "between -1e9 and 1e9"
 #include "text_file.h"
 
 typedef struct Parser {
@@ -59,6 +63,11 @@ static CloudStatus picture_name(Parser *p, const char *context, char **file, cha
     status = token_name_value(&p->lx, &tok, file);
     if (status != CLOUD_OK)
         return status;
+    /* Pictures lie beside their manifest: a manifest from someone else cannot make the
+     * fly-through read files elsewhere (docs/internals.md, "Files we read"). */
+    if (path && (strchr(*file, '/') || strcmp(*file, ".") == 0 || strcmp(*file, "..") == 0))
+        return lexer_error_at(&p->lx, CLOUD_ERR_VALUE, tok.offset,
+                              "a picture's name must be a plain file name in the manifest's folder (no '/')");
     if (path) {
         *path = path_join(p->folder, *file);
         if (!*path)
@@ -77,17 +86,22 @@ static CloudStatus placement(Parser *p, ViewPicture *v, const char *what)
     if (status == CLOUD_OK)
         status = keyword_number(p, "elevation", "after the azimuth", -90.0, 1, 90.0, 1, "in [-90, 90]", &v->elevation_deg);
     if (status == CLOUD_OK)
-        status = keyword_number(p, "distance", "after the elevation", 0.0, 0, HUGE_VAL, 0, "positive", &v->distance);
+        status = keyword_number(p, "distance", "after the elevation", CLOUD_LENGTH_MIN, 1, CLOUD_WORLD_MAX, 1,
+                                LENGTH_RULE, &v->distance);
     if (status == CLOUD_OK)
-        status = keyword_number(p, "width", "after the distance", 0.0, 0, HUGE_VAL, 0, "positive", &v->width);
+        status = keyword_number(p, "width", "after the distance", CLOUD_LENGTH_MIN, 1, CLOUD_WORLD_MAX, 1,
+                                LENGTH_RULE, &v->width);
     if (status == CLOUD_OK)
-        status = keyword_number(p, "height", "after the width", 0.0, 0, HUGE_VAL, 0, "positive", &v->height);
+        status = keyword_number(p, "height", "after the width", CLOUD_LENGTH_MIN, 1, CLOUD_WORLD_MAX, 1,
+                                LENGTH_RULE, &v->height);
     int has_offset = 0;
     if (status == CLOUD_OK)
         status = lexer_accept_word(&p->lx, "offset", &has_offset);
     for (int a = 0; a < 2 && has_offset && status == CLOUD_OK; a++) {
         Token tok;
         status = lexer_expect_number(&p->lx, a == 0 ? "the offset along the picture's right" : "the offset along the picture's up", &tok);
+        if (status == CLOUD_OK && !(fabs(tok.number) <= CLOUD_WORLD_MAX))
+            return bad_value(p, &tok, "the offset", COORDINATE_RULE);
         v->offset[a] = tok.number;
     }
     return status;
@@ -104,6 +118,8 @@ static CloudStatus cloud(Parser *p)
     Triple t;
     if (status == CLOUD_OK)
         status = lexer_expect_triple(&p->lx, "after 'position'", &t);
+    if (status == CLOUD_OK)
+        status = lexer_check_world_triple(&p->lx, &t, "the cloud position");
     if (status != CLOUD_OK)
         return status;
     memcpy(p->m.position, t.v, sizeof t.v);
@@ -141,14 +157,15 @@ static CloudStatus shadow(Parser *p)
 {
     CloudStatus status = picture_name(p, "after 'shadow'", &p->m.shadow_file, &p->m.shadow_path);
     if (status == CLOUD_OK)
-        status = keyword_number(p, "ground", "after the shadow picture's name", -HUGE_VAL, 0, HUGE_VAL, 0,
-                                "finite", &p->m.ground);
+        status = keyword_number(p, "ground", "after the shadow picture's name", -CLOUD_WORLD_MAX, 1,
+                                CLOUD_WORLD_MAX, 1, COORDINATE_RULE, &p->m.ground);
     const char *axes[2] = {"x", "z"};
     double *ranges[2] = {p->m.shadow_x, p->m.shadow_z};
     for (int a = 0; a < 2 && status == CLOUD_OK; a++) {
         char context[48];
         snprintf(context, sizeof context, "after the %s", a == 0 ? "ground height" : "x range");
-        status = keyword_number(p, axes[a], context, -HUGE_VAL, 0, HUGE_VAL, 0, "finite", &ranges[a][0]);
+        status = keyword_number(p, axes[a], context, -CLOUD_WORLD_MAX, 1, CLOUD_WORLD_MAX, 1, COORDINATE_RULE,
+                                &ranges[a][0]);
         if (status != CLOUD_OK)
             break;
         status = lexer_expect_keyword(&p->lx, "to", "between the two ends of the range", NULL);
@@ -157,8 +174,8 @@ static CloudStatus shadow(Parser *p)
             status = lexer_expect_number(&p->lx, "the end of the range", &tok);
         if (status != CLOUD_OK)
             break;
-        if (!(tok.number > ranges[a][0]))
-            return bad_value(p, &tok, "the end of the range", "greater than its start");
+        if (!(tok.number - ranges[a][0] >= CLOUD_LENGTH_MIN && tok.number <= CLOUD_WORLD_MAX))
+            return bad_value(p, &tok, "the end of the range", "greater than its start, and at most 1e9");
         ranges[a][1] = tok.number;
     }
     return status;
@@ -168,7 +185,7 @@ static CloudStatus shadow(Parser *p)
  * View = "view" name Placement .  Below = "below" name Placement .  Above = "above" … */
 static CloudStatus view_set(Parser *p)
 {
-    CloudStatus status = lexer_expect_keyword(&p->lx, "view set", "at the start of a view-set manifest", NULL);
+    CloudStatus status = lexer_expect_opening(&p->lx, "view set", "view-set manifest");
     if (status == CLOUD_OK)
         status = cloud(p);
     if (status == CLOUD_OK)

@@ -228,11 +228,11 @@ refuse "$work/view.render" "$work/view.render:4:16: error: the view direction mu
 variant light 's/^light vector .*/light vector <0, 0, 0>/'
 refuse "$work/light.render" "$work/light.render:5:14: error: the light vector must not be zero"
 variant plane0 's/^picture plane distance .*/picture plane distance 0/'
-refuse "$work/plane0.render" "$work/plane0.render:6:24: error: picture plane distance must be positive, not 0"
+refuse "$work/plane0.render" "$work/plane0.render:6:24: error: picture plane distance must be between 1e-9 and 1e9, not 0"
 variant planeneg 's/^picture plane distance .*/picture plane distance -1.5/'
-refuse "$work/planeneg.render" "$work/planeneg.render:6:24: error: picture plane distance must be positive, not -1.5"
+refuse "$work/planeneg.render" "$work/planeneg.render:6:24: error: picture plane distance must be between 1e-9 and 1e9, not -1.5"
 variant pixel0 's/^pixel distance .*/pixel distance 0/'
-refuse "$work/pixel0.render" "$work/pixel0.render:7:16: error: pixel distance must be positive, not 0"
+refuse "$work/pixel0.render" "$work/pixel0.render:7:16: error: pixel distance must be between 1e-9 and 1e9, not 0"
 variant res0 's/^resolution .*/resolution 0x10/'
 refuse "$work/res0.render" "$work/res0.render:8:12: error: resolution width must be between 1 and 16384, not 0"
 variant reshuge 's/^resolution .*/resolution 100000x100000/'

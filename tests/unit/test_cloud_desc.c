@@ -227,7 +227,8 @@ static void test_extensions(void)
 
 static const BadCase bad_cases[] = {
     /* truncated files, end of file in each place */
-    {"", 1, 1, SYN, "expected 'cloud' at the start of the description, found end of file"},
+    {"", 1, 1, SYN, "not a cloud description: it must begin with 'cloud'"},
+    {"root:x:0:0:root:/root:/bin/bash\n", 1, 1, SYN, "not a cloud description: it must begin with 'cloud'"},
     {"cloud", 1, 6, SYN, "expected 'minimal coordinates' after 'cloud', found end of file"},
     {"cloud minimal", 1, 14, SYN,
      "expected 'minimal coordinates' after 'cloud', found end of file"},
@@ -254,7 +255,7 @@ static const BadCase bad_cases[] = {
      "expected a number for the border density, found end of file"},
     {HEAD ELL "noise", 3, 6, SYN, "expected 'noise factor', found end of file"},
     /* the grammar */
-    {"clouds", 1, 1, SYN, "expected 'cloud' at the start of the description, found 'clouds'"},
+    {"clouds", 1, 1, SYN, "not a cloud description: it must begin with 'cloud'"},
     {"cloud minimal coordinate <0,0,0>", 1, 15, SYN,
      "expected 'minimal coordinates' after 'cloud', found 'coordinate'"},
     {"cloud minimal coordinates <0,,0,0>", 1, 30, SYN,

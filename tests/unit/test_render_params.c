@@ -127,21 +127,21 @@ static void test_extensions(void)
                      "asymmetry -0.5\n"
                      "mie weight 0.5\n"
                      "albedo 0.99\n"
-                     "up vector <0,0,1>\n"
+                     "up vector <1,0,0>\n"
                      "method PathTrace\n"
                      "order 0\n"
                      "pattern size 63\n"
                      "samples 1000\n"
                      "seed 4294967295\n"
                      "exposure -1.5\n"
-                     "output \"out/my image\"\n",
+                     "output \"my image\"\n",
                 &r, &d) == CLOUD_OK);
     CHECK_NEAR(r.voxel_size_m, 25, 0);
     CHECK_NEAR(r.extinction_per_km, 20.5, 0);
     CHECK_NEAR(r.asymmetry, -0.5, 0);
     CHECK_NEAR(r.mie_weight, 0.5, 0);
     CHECK_NEAR(r.albedo, 0.99, 0);
-    CHECK(r.up_vector[0] == 0 && r.up_vector[1] == 0 && r.up_vector[2] == 1);
+    CHECK(r.up_vector[0] == 1 && r.up_vector[1] == 0 && r.up_vector[2] == 0);
     CHECK(r.method == RENDER_METHOD_PATHTRACE);
     CHECK(r.order == 0);
     CHECK(r.pattern_size == 63);
@@ -150,7 +150,7 @@ static void test_extensions(void)
     CHECK_NEAR(r.exposure_ev, -1.5, 0);
     CHECK(r.output != NULL);
     if (r.output)
-        CHECK_STR(r.output, "out/my image");
+        CHECK_STR(r.output, "my image");
     CHECK(r.set == 0x1fffu);
     render_params_free(&r);
 
@@ -208,6 +208,16 @@ static void test_paths(void)
                  cases[i].name, cases[i].name);
         RenderParams r;
         Diagnostic d;
+        int plain = strchr(cases[i].data_file, '/') == NULL;
+        if (!plain) {
+            /* the same file with the output left out */
+            char *out = strstr(text, " output ");
+            CHECK(parse_at(cases[i].path, text, &r, &d) == CLOUD_ERR_VALUE);
+            CHECK_STR(d.message, "the output name must be a plain file name in the parameter "
+                                 "file's folder (no '/'); name another place with -o");
+            if (out)
+                *out = '\0';
+        }
         CloudStatus status = parse_at(cases[i].path, text, &r, &d);
         CHECK(status == CLOUD_OK);
         if (status != CLOUD_OK) {
@@ -216,11 +226,15 @@ static void test_paths(void)
         }
         CHECK_STR(r.data_file, cases[i].data_file);
         CHECK_STR(r.data_path, cases[i].data_path);
-        CHECK(r.output != NULL);
-        if (r.output)
-            CHECK_STR(r.output, cases[i].data_path);
+        /* An output name with a folder part is refused (only plain names: internals.md);
+         * a plain one lies in the parameter file's folder, as the data file does. */
+        if (plain) {
+            CHECK(r.output != NULL);
+            if (r.output)
+                CHECK_STR(r.output, cases[i].data_path);
+            CHECK(r.set == RENDER_SET_OUTPUT);
+        }
         CHECK(r.cloud_position[0] == 1 && r.cloud_position[2] == 3);
-        CHECK(r.set == RENDER_SET_OUTPUT);
         render_params_free(&r);
     }
 
@@ -249,7 +263,9 @@ static void test_paths(void)
 
 static const BadCase bad_cases[] = {
     /* truncated files, end of file in each place */
-    {"", 1, 1, SYN, "expected 'render parameters' at the start of the file, found end of file"},
+    {"", 1, 1, SYN, "not a render parameter file: it must begin with 'render parameters'"},
+    {"root:x:0:0:root:/root:/bin/bash\n", 1, 1, SYN,
+     "not a render parameter file: it must begin with 'render parameters'"},
     {"render", 1, 7, SYN,
      "expected 'render parameters' at the start of the file, found end of file"},
     {"render parameters", 1, 18, SYN,
@@ -332,6 +348,14 @@ static const BadCase bad_cases[] = {
     {"render parameters cloud \"\" <0,0,0>", 1, 25, VAL,
      "the data file name must not be empty"},
     {HEAD "output \"\"", 9, 8, VAL, "the output name must not be empty"},
+    {HEAD "output ../../x.png", 9, 8, VAL,
+     "the output name must be a plain file name in the parameter file's folder (no '/'); name another place with -o"},
+    {HEAD "output /tmp/x.png", 9, 8, VAL,
+     "the output name must be a plain file name in the parameter file's folder (no '/'); name another place with -o"},
+    {HEAD "output ..", 9, 8, VAL,
+     "the output name must be a plain file name in the parameter file's folder (no '/'); name another place with -o"},
+    {HEAD "up vector <0, 0, 5>", 9, 11, VAL, "the up vector must not be parallel to the view direction"},
+    {HEAD "up vector <0, 0, -1e-300>", 9, 11, VAL, "the up vector must not be parallel to the view direction"},
     /* numbers */
     {HEAD "exposure 1e999", 9, 10, VAL, "number out of range"},
     {R1 "observer <0,-1e400,0>", 2, 13, VAL, "number out of range"},
@@ -343,13 +367,15 @@ static const BadCase bad_cases[] = {
     {R2 "view direction <0,0,0>", 3, 16, VAL, "the view direction must not be zero"},
     {R3 "light vector <0,-0,0.0>", 4, 14, VAL, "the light vector must not be zero"},
     {R4 "picture plane distance 0", 5, 24, VAL,
-     "picture plane distance must be positive, not 0"},
-    {R5 "pixel distance -0.5", 6, 16, VAL, "pixel distance must be positive, not -0.5"},
+     "picture plane distance must be between 1e-9 and 1e9, not 0"},
+    {R5 "pixel distance -0.5", 6, 16, VAL, "pixel distance must be between 1e-9 and 1e9, not -0.5"},
+    {R5 "pixel distance 1e-320", 6, 16, VAL, "pixel distance must be between 1e-9 and 1e9, not 1e-320"},
+    {R5 "pixel distance 1e39", 6, 16, VAL, "pixel distance must be between 1e-9 and 1e9, not 1e39"},
     {R6 "resolution 0x256", 7, 12, VAL, "resolution width must be between 1 and 16384, not 0"},
     {R6 "resolution 256 x 16385", 7, 18, VAL,
      "resolution height must be between 1 and 16384, not 16385"},
     {R6 "resolution -1x5", 7, 12, VAL, "resolution width must be between 1 and 16384, not -1"},
-    {HEAD "voxel size 0", 9, 12, VAL, "voxel size must be positive, not 0"},
+    {HEAD "voxel size 0", 9, 12, VAL, "voxel size must be between 1e-9 and 1e9, not 0"},
     {HEAD "extinction -1", 9, 12, VAL, "extinction must be 0 or more, not -1"},
     {HEAD "asymmetry 1", 9, 11, VAL, "asymmetry must be greater than -1 and less than 1, not 1"},
     {HEAD "asymmetry -1.0", 9, 11, VAL,
@@ -421,13 +447,13 @@ static void test_load(void)
         f = fdopen(fd, "w");
     CHECK(f != NULL);
     if (f) {
-        fputs(HEAD "output pictures/a\n", f);
+        fputs(HEAD "output a\n", f);
         fclose(f);
         CHECK(render_params_load(path, &r, &d) == CLOUD_OK);
         if (r.data_path)
             CHECK_STR(r.data_path, "/tmp/d.txt");
         if (r.output)
-            CHECK_STR(r.output, "/tmp/pictures/a");
+            CHECK_STR(r.output, "/tmp/a");
         render_params_free(&r);
         remove(path);
     }

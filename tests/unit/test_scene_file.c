@@ -295,7 +295,7 @@ static void test_cloud_limit(void)
 
 static const BadCase bad_cases[] = {
     /* truncated files, end of file in each place */
-    {"", 1, 1, SYN, "expected 'scene' at the start of the file, found end of file"},
+    {"", 1, 1, SYN, "not a scene file: it must begin with 'scene'"},
     {"scene", 1, 6, SYN, "expected 'terrain' after 'scene', found end of file"},
     {"scene terrain", 1, 14, SYN, "expected 'size' after 'terrain', found end of file"},
     {"scene terrain size", 1, 19, SYN,
@@ -326,7 +326,7 @@ static const BadCase bad_cases[] = {
      "expected 'position' after the manifest name, found end of file"},
     {S2 "cloud a.views position", 3, 23, SYN, "expected '<' after 'position', found end of file"},
     /* the grammar */
-    {"scenery", 1, 1, SYN, "expected 'scene' at the start of the file, found 'scenery'"},
+    {"scenery", 1, 1, SYN, "not a scene file: it must begin with 'scene'"},
     {"scene size 8", 1, 7, SYN, "expected 'terrain' after 'scene', found 'size'"},
     {"scene terrain 8", 1, 15, SYN, "expected 'size' after 'terrain', found '8'"},
     {"scene terrain size eight", 1, 20, SYN,
@@ -387,10 +387,13 @@ static const BadCase bad_cases[] = {
      "terrain size must be an integer between 2 and 1025, not 96.5"},
     {"scene terrain size 1e2 spacing 4", 1, 20, VAL,
      "terrain size must be an integer between 2 and 1025, not 1e2"},
-    {"scene terrain size 8 spacing 0", 1, 30, VAL, "terrain spacing must be positive, not 0"},
-    {"scene terrain size 8 spacing -1.5", 1, 30, VAL, "terrain spacing must be positive, not -1.5"},
+    {"scene terrain size 8 spacing 0", 1, 30, VAL, "terrain spacing must be between 1e-9 and 1e9, not 0"},
+    {"scene terrain size 8 spacing -1.5", 1, 30, VAL, "terrain spacing must be between 1e-9 and 1e9, not -1.5"},
+    {"scene terrain size 16 spacing 1e39", 1, 31, VAL, "terrain spacing must be between 1e-9 and 1e9, not 1e39"},
+    {"scene terrain size 1025 spacing 1e9", 1, 33, VAL,
+     "the terrain would span 1.024e+12 world units, more than the limit of 1e+09"},
     {"scene terrain size 8 spacing 1e999", 1, 30, VAL, "number out of range"},
-    {S1 "height -1", 2, 8, VAL, "terrain height must be 0 or more, not -1"},
+    {S1 "height -1", 2, 8, VAL, "terrain height must be between 0 and 1e9, not -1"},
     {S1 "seed -1", 2, 6, VAL, "terrain seed must be an integer between 0 and 4294967295, not -1"},
     {S1 "seed 4294967296", 2, 6, VAL,
      "terrain seed must be an integer between 0 and 4294967295, not 4294967296"},
@@ -404,6 +407,8 @@ static const BadCase bad_cases[] = {
     {S2 "window 800.5x600", 3, 8, VAL,
      "window width must be an integer between 16 and 16384, not 800.5"},
     {S2 "observer <0,-1,0>", 3, 13, VAL, "the observer's eye height must be 0 or more, not -1"},
+    {S2 "observer <1e10,1,0>", 3, 11, VAL, "the observer must lie within -1e+09 and 1e+09 in each component"},
+    {S2 "observer <0,1,0> heading 1e300", 3, 26, VAL, "heading must be between -1e9 and 1e9 degrees, not 1e300"},
     {S2 "observer <0,0,0> pitch 90", 3, 24, VAL, "pitch must be between -89 and 89, not 90"},
     {S2 "observer <0,0,0> heading 10 pitch -89.5", 3, 35, VAL,
      "pitch must be between -89 and 89, not -89.5"},

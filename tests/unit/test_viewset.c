@@ -689,7 +689,7 @@ static void test_manifest_round_trip(void)
     ViewSetManifest m;
     memset(&m, 0, sizeof m);
     m.cloud_file = names[0];
-    set3(m.position, 0.1, -2.5e-300, 1e300);
+    set3(m.position, 0.1, -2.5e-300, 999999999.99999988);
     m.grid_size[0] = 1;
     m.grid_size[1] = 65536;
     m.grid_size[2] = 77;
@@ -697,13 +697,13 @@ static void test_manifest_round_trip(void)
     m.views = views;
     m.view_count = 3;
     m.below = (ViewPicture){names[4], NULL, 0.0, -90.0, 12.25, 3.0000000000000004, 0.30000000000000004, {0.0, 0.0}};
-    m.above = (ViewPicture){names[5], NULL, 359.99999999999994, 90.0, 12.25, 1e-300, 5e-324, {-1.5e-7, 3.25}};
+    m.above = (ViewPicture){names[5], NULL, 359.99999999999994, 90.0, 12.25, 1.0000000000000001e-9, 2.5e-9, {-1.5e-7, 3.25}};
     m.shadow_file = names[6];
     m.ground = -0.0;
     m.shadow_x[0] = -1.0 / 3.0;
-    m.shadow_x[1] = -1.0 / 3.0 + 1e-15;
-    m.shadow_z[0] = 1e15;
-    m.shadow_z[1] = 1e15 + 0.125;
+    m.shadow_x[1] = -1.0 / 3.0 + 1e-8;
+    m.shadow_z[0] = 1e8;
+    m.shadow_z[1] = 1e8 + 0.125;
     for (int above = 0; above <= 1; above++) {
         m.has_above = above;
         char *text = write_manifest(&m);
@@ -747,20 +747,34 @@ static void test_manifest_round_trip(void)
         }
         free(text);
     }
-    /* A manifest without a folder: paths relative to "."; absolute names stay absolute. */
+    /* A manifest without a folder: paths relative to "."; a picture's name with a folder
+     * part is refused (pictures lie beside their manifest: internals.md). */
     const char *text = "view set cloud c.txt position <0,0,0> size <2,2,2> light vector <0,-1,0>\n"
                        "view v.png azimuth 0 elevation 0 distance 1 width 1 height 1\n"
-                       "below /abs/b.png azimuth 0 elevation -90 distance 1 width 1 height 1\n"
+                       "below b.png azimuth 0 elevation -90 distance 1 width 1 height 1\n"
                        "shadow s.png ground 0 x 0 to 1 z 0 to 1\n";
     ViewSetManifest r;
     Diagnostic d;
     CHECK(viewset_manifest_parse("set.views", text, strlen(text), &r, &d) == CLOUD_OK);
     if (r.views) {
         CHECK_STR(r.views[0].path, "v.png");
-        CHECK_STR(r.below.path, "/abs/b.png");
+        CHECK_STR(r.below.path, "b.png");
         CHECK_STR(r.shadow_path, "s.png");
     }
     viewset_manifest_free(&r);
+    static const char *const elsewhere[] = {"/abs/b.png", "../b.png", "sub/b.png", ".."};
+    for (size_t i = 0; i < sizeof elsewhere / sizeof elsewhere[0]; i++) {
+        char bad[512];
+        snprintf(bad, sizeof bad,
+                 "view set cloud c.txt position <0,0,0> size <2,2,2> light vector <0,-1,0>\n"
+                 "view v.png azimuth 0 elevation 0 distance 1 width 1 height 1\n"
+                 "below %s azimuth 0 elevation -90 distance 1 width 1 height 1\n"
+                 "shadow s.png ground 0 x 0 to 1 z 0 to 1\n",
+                 elsewhere[i]);
+        CHECK(viewset_manifest_parse("set.views", bad, strlen(bad), &r, &d) == CLOUD_ERR_VALUE);
+        CHECK_STR(d.message, "a picture's name must be a plain file name in the manifest's folder (no '/')");
+        CHECK(d.line == 3 && d.column == 7);
+    }
 }
 
 /* ---- 6. damaged manifests ------------------------------------------------------------ */
@@ -785,11 +799,11 @@ typedef struct BadManifest {
 
 static const BadManifest bad_manifests[] = {
     {"", SYN,
-     "m.views:1:1: error: expected 'view set' at the start of a view-set manifest, found end of file"},
+     "m.views:1:1: error: not a view-set manifest: it must begin with 'view set'"},
     {"cloud c.txt", SYN,
-     "m.views:1:1: error: expected 'view set' at the start of a view-set manifest, found 'cloud'"},
+     "m.views:1:1: error: not a view-set manifest: it must begin with 'view set'"},
     {"view sets\n", SYN,
-     "m.views:1:6: error: expected 'view set' at the start of a view-set manifest, found 'sets'"},
+     "m.views:1:6: error: expected 'view set' at the start of the file, found 'sets'"},
     {M1, SYN, "m.views:2:1: error: expected 'cloud' after 'view set', found end of file"},
     {M1 "cloud", SYN, "m.views:2:6: error: expected a file name after 'cloud', found end of file"},
     {M1 "cloud c.txt position <0, 0", SYN,
@@ -810,9 +824,9 @@ static const BadManifest bad_manifests[] = {
     {M3 "view v0.png azimuth 0 elevation 91 distance 60 width 20 height 20\n" MB MS, VAL,
      "m.views:4:33: error: elevation must be in [-90, 90], not 91"},
     {M3 "view v0.png azimuth 0 elevation 10 distance 0 width 20 height 20\n" MB MS, VAL,
-     "m.views:4:45: error: distance must be positive, not 0"},
+     "m.views:4:45: error: distance must be between 1e-9 and 1e9, not 0"},
     {M3 "view v0.png azimuth 0 elevation 10 distance 60 width -1 height 20\n" MB MS, VAL,
-     "m.views:4:54: error: width must be positive, not -1"},
+     "m.views:4:54: error: width must be between 1e-9 and 1e9, not -1"},
     {M3 "view \"\" azimuth 0 elevation 10 distance 60 width 20 height 20\n" MB MS, VAL,
      "m.views:4:6: error: the file name must not be empty"},
     {M3 "view azimuth 0 elevation 10 distance 60 width 20 height 20\n" MB MS, SYN,
@@ -831,9 +845,9 @@ static const BadManifest bad_manifests[] = {
     {M5 "shadow s.png ground 0 x -10 to", SYN,
      "m.views:6:31: error: expected a number for the end of the range, found end of file"},
     {M5 "shadow s.png ground 0 x 10 to 10 z -12 to 12\n", VAL,
-     "m.views:6:31: error: the end of the range must be greater than its start, not 10"},
+     "m.views:6:31: error: the end of the range must be greater than its start, and at most 1e9, not 10"},
     {M5 "shadow s.png ground 0 x -10 to 10 z 12 to -12\n", VAL,
-     "m.views:6:43: error: the end of the range must be greater than its start, not -12"},
+     "m.views:6:43: error: the end of the range must be greater than its start, and at most 1e9, not -12"},
     {M5 MS "view v1.png\n", SYN,
      "m.views:7:1: error: expected end of file after the shadow picture, found 'view'"},
     {M5 MA MA MS, SYN,
