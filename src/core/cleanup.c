@@ -14,23 +14,24 @@
 
 enum { CLEANUP_SLOTS = 256 };
 
+/* "d" or "f" followed by the path, or NULL */
 static _Atomic(char *) slot_path[CLEANUP_SLOTS];
-static atomic_int slot_is_folder[CLEANUP_SLOTS];
 
 int cleanup_register(const char *path, int is_folder)
 {
+    /* The kind travels in the string's first byte, so one atomic pointer says it all. */
     size_t n = strlen(path) + 1;
-    char *copy = malloc(n);
-    if (!copy)
+    char *entry = malloc(n + 1);
+    if (!entry)
         return 0;
-    memcpy(copy, path, n);
+    entry[0] = is_folder ? 'd' : 'f';
+    memcpy(entry + 1, path, n);
     for (int i = 0; i < CLEANUP_SLOTS; i++) {
         char *expected = NULL;
-        atomic_store(&slot_is_folder[i], is_folder);
-        if (atomic_compare_exchange_strong(&slot_path[i], &expected, copy))
+        if (atomic_compare_exchange_strong(&slot_path[i], &expected, entry))
             return i + 1;
     }
-    free(copy);
+    free(entry);
     return 0;
 }
 
@@ -79,13 +80,13 @@ static void remove_folder_now(const char *folder)
 static void on_signal(int sig)
 {
     for (int i = 0; i < CLEANUP_SLOTS; i++) {
-        char *path = atomic_load(&slot_path[i]);
-        if (!path)
+        const char *entry = atomic_load(&slot_path[i]);
+        if (!entry)
             continue;
-        if (atomic_load(&slot_is_folder[i]))
-            remove_folder_now(path);
+        if (entry[0] == 'd')
+            remove_folder_now(entry + 1);
         else
-            unlink(path);
+            unlink(entry + 1);
     }
     /* SA_RESETHAND | SA_NODEFER: this ends the program the way the signal would have. */
     raise(sig);
