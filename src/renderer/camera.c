@@ -32,9 +32,15 @@ CloudStatus camera_init(Camera *c, const RenderParams *params, Diagnostic *d)
         up = (vec3s){{0.0f, 1.0f, 0.0f}};
     vec3s right = glms_vec3_cross(c->forward, up);
     if (glms_vec3_norm(right) < 1e-6f) {
-        /* Looking along the up vector: SPEC §5's rule for a vertical view. */
-        up = c->forward.raw[1] > 0.0f ? (vec3s){{0.0f, 0.0f, 1.0f}} : (vec3s){{0.0f, 0.0f, -1.0f}};
+        /* Looking along the up vector: the default up, and for a vertical view SPEC §5's
+         * rule. (The parser refuses a given up vector along the view; cameras made in
+         * code fall back the same way rather than give a picture of one colour.) */
+        up = (vec3s){{0.0f, 1.0f, 0.0f}};
         right = glms_vec3_cross(c->forward, up);
+        if (glms_vec3_norm(right) < 1e-6f) {
+            up = c->forward.raw[1] > 0.0f ? (vec3s){{0.0f, 0.0f, 1.0f}} : (vec3s){{0.0f, 0.0f, -1.0f}};
+            right = glms_vec3_cross(c->forward, up);
+        }
     }
     c->right = glms_vec3_normalize(right);
     c->up = glms_vec3_cross(c->right, c->forward);

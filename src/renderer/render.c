@@ -241,10 +241,8 @@ CloudStatus nishita_scene_create(const VoxelGrid *grid, const RenderParams *para
         return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0,
                         "method nishita leaves sky light out, as the thesis did: render a sky with "
                         "method full or pathtrace");
-    double light_length = sqrt(params->light_vector[0] * params->light_vector[0] +
-                               params->light_vector[1] * params->light_vector[1] +
-                               params->light_vector[2] * params->light_vector[2]);
-    if (!(light_length > 0.0))
+    /* Normalised by its largest component first: <1e-300, 0, 0> is a fine direction. */
+    if (glms_vec3_norm(direction_to_unit(params->light_vector)) == 0.0f)
         return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "the light vector is zero");
     NishitaScene *scene = calloc(1, sizeof *scene);
     if (!scene)

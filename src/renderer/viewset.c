@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "atomic_file.h"
+#include "cleanup.h"
 #include "camera.h"
 #include "clock.h"
 #include "full.h"
@@ -203,27 +204,70 @@ static void remove_folder(const char *folder)
     rmdir(folder);
 }
 
-/* Whether `folder` may be replaced: it holds only plain files, among them NAME.views. */
-static int is_previous_set(const char *folder, const char *manifest_name)
+/* Whether `name` is the manifest, a picture it names, or that picture's EXR twin. */
+static int named_by_set(const ViewSetManifest *m, const char *manifest_name, const char *name)
 {
-    DIR *dir = opendir(folder);
-    if (!dir)
+    if (strcmp(name, manifest_name) == 0)
+        return 1;
+    const char *pictures[VIEWSET_MAX_VIEWS + 3];
+    size_t n = 0;
+    for (size_t i = 0; i < m->view_count && n < VIEWSET_MAX_VIEWS; i++)
+        pictures[n++] = m->views[i].file;
+    pictures[n++] = m->below.file;
+    if (m->has_above)
+        pictures[n++] = m->above.file;
+    pictures[n++] = m->shadow_file;
+    size_t length = strlen(name);
+    for (size_t i = 0; i < n; i++) {
+        const char *p = pictures[i];
+        size_t pl = p ? strlen(p) : 0;
+        if (!p)
+            continue;
+        if (strcmp(p, name) == 0)
+            return 1;
+        /* NAME_x.png is written with NAME_x.exr beside it */
+        if (pl == length && pl > 4 && strcmp(p + pl - 4, ".png") == 0 && strncmp(p, name, pl - 4) == 0 &&
+            strcmp(name + pl - 4, ".exr") == 0)
+            return 1;
+    }
+    return 0;
+}
+
+/* Whether `folder` may be replaced: its NAME.views parses, and every entry in it is a
+ * plain file that manifest names (itself, its pictures, their EXR twins). Anything else
+ * in the folder is the user's, so the folder is not ours to delete: *stray gets its name
+ * (or stays "" when the manifest is missing or unreadable). */
+static int is_previous_set(const char *folder, const char *manifest_name, char *stray, size_t stray_size)
+{
+    stray[0] = '\0';
+    char *manifest_path = join2(folder, manifest_name);
+    ViewSetManifest m;
+    Diagnostic ignored;
+    memset(&m, 0, sizeof m);
+    if (!manifest_path || viewset_manifest_load(manifest_path, &m, &ignored) != CLOUD_OK) {
+        free(manifest_path);
         return 0;
-    int has_manifest = 0, other = 0;
+    }
+    free(manifest_path);
+    DIR *dir = opendir(folder);
+    int ours = dir != NULL;
     struct dirent *e;
-    while ((e = readdir(dir)) != NULL) {
+    while (ours && (e = readdir(dir)) != NULL) {
         if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
             continue;
         char *path = join2(folder, e->d_name);
         struct stat info;
-        if (!path || lstat(path, &info) != 0 || !S_ISREG(info.st_mode))
-            other = 1;
+        if (!path || lstat(path, &info) != 0 || !S_ISREG(info.st_mode) ||
+            !named_by_set(&m, manifest_name, e->d_name)) {
+            snprintf(stray, stray_size, "%s", e->d_name);
+            ours = 0;
+        }
         free(path);
-        if (strcmp(e->d_name, manifest_name) == 0)
-            has_manifest = 1;
     }
-    closedir(dir);
-    return has_manifest && !other;
+    if (dir)
+        closedir(dir);
+    viewset_manifest_free(&m);
+    return ours;
 }
 
 static int folder_is_empty(const char *folder)
@@ -340,10 +384,18 @@ CloudStatus viewset_render(const VoxelGrid *grid, const RenderParams *params,
         free(dir);
         return CLOUD_ERR_IO;
     }
-    if (exists && (!S_ISDIR(info.st_mode) || !(folder_is_empty(dir) || is_previous_set(dir, manifest_name)))) {
-        diag_set(d, CLOUD_ERR_IO, dir, 0, 0,
-                 "exists and is not an empty folder or a view set named '%s': not replacing it",
-                 options->name);
+    char stray[256] = "";
+    if (exists && (!S_ISDIR(info.st_mode) ||
+                   !(folder_is_empty(dir) || is_previous_set(dir, manifest_name, stray, sizeof stray)))) {
+        if (stray[0])
+            diag_set(d, CLOUD_ERR_IO, dir, 0, 0,
+                     "holds '%s', which the view set '%s' there does not name: not replacing the folder",
+                     stray, manifest_name);
+        else
+            diag_set(d, CLOUD_ERR_IO, dir, 0, 0,
+                     "exists and is not an empty folder or a view set named '%s' with a readable "
+                     "manifest: not replacing it",
+                     options->name);
         free(manifest_name);
         free(dir);
         return CLOUD_ERR_IO;
@@ -364,6 +416,7 @@ CloudStatus viewset_render(const VoxelGrid *grid, const RenderParams *params,
         return CLOUD_ERR_IO;
     }
     chmod(temp_dir, 0755);
+    int cleanup = cleanup_register(temp_dir, 1); /* a signal removes the half-made set */
 
     SetWriter w = {temp_dir, duplicate(options->name), params->exposure_ev};
     ViewSetManifest m;
@@ -479,6 +532,7 @@ CloudStatus viewset_render(const VoxelGrid *grid, const RenderParams *params,
     }
     if (status != CLOUD_OK)
         remove_folder(temp_dir);
+    cleanup_forget(cleanup);
     nishita_scene_destroy(scene);
     full_scene_destroy(full);
     free(cameras);

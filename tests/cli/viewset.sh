@@ -202,7 +202,7 @@ refuse "$work/plain-file" "$work/base.render" "exists and is not an empty folder
 [ "$(cat "$work/plain-file")" = "precious" ] || fail "an out-dir that is a file was changed"
 
 mkdir "$work/unrelated" && echo "keep me" >"$work/unrelated/notes.txt"
-refuse "$work/unrelated" "$work/base.render" "$work/unrelated: error: exists and is not an empty folder or a view set named 'base': not replacing it"
+refuse "$work/unrelated" "$work/base.render" "$work/unrelated: error: exists and is not an empty folder or a view set named 'base' with a readable manifest: not replacing it"
 [ "$(listing "$work/unrelated")" = "notes.txt " ] || fail "a folder with an unrelated file was changed: $(listing "$work/unrelated")"
 [ "$(cat "$work/unrelated/notes.txt")" = "keep me" ] || fail "the unrelated file was changed"
 
