@@ -14,6 +14,7 @@
 #include "cleanup.h"
 #include "clock.h"
 #include "context.h"
+#include "flight.h"
 #include "image.h"
 #include "scene.h"
 #include "version.h"
@@ -49,69 +50,6 @@ static void print_usage(FILE *stream)
           "\n"
           "Exit status: 0 on success, 1 on bad input or a failed write, 2 on a usage error.\n",
           stream);
-}
-
-typedef struct KeyStep {
-    int key; /* SceneKey, or −1 for wait */
-    int steps;
-} KeyStep;
-
-static int parse_keys(const char *text, KeyStep **out, size_t *count)
-{
-    static const char *names[KEY_COUNT] = {"up",   "down", "left", "right", "pageup", "pagedown",
-                                           "home", "end",  "f1",   "f2",    "f3",     "f4"};
-    size_t capacity = 8, n = 0;
-    KeyStep *steps = malloc(capacity * sizeof *steps);
-    const char *p = text;
-    while (steps && *p) {
-        const char *end = p + strcspn(p, ",");
-        char token[32];
-        size_t len = (size_t)(end - p);
-        if (len == 0 || len >= sizeof token) {
-            free(steps);
-            return 0;
-        }
-        memcpy(token, p, len);
-        token[len] = '\0';
-        char *colon = strchr(token, ':');
-        int repeat = 1;
-        if (colon) {
-            *colon = '\0';
-            char *stop;
-            long v = strtol(colon + 1, &stop, 10);
-            if (*stop || v < 1 || v > 100000) {
-                free(steps);
-                return 0;
-            }
-            repeat = (int)v;
-        }
-        int key = -2;
-        if (strcasecmp(token, "wait") == 0)
-            key = -1;
-        for (int k = 0; k < KEY_COUNT; k++)
-            if (strcasecmp(token, names[k]) == 0)
-                key = k;
-        if (key == -2) {
-            free(steps);
-            return 0;
-        }
-        if (n == capacity) {
-            capacity *= 2;
-            KeyStep *grown = realloc(steps, capacity * sizeof *grown);
-            if (!grown) {
-                free(steps);
-                return 0;
-            }
-            steps = grown;
-        }
-        steps[n].key = key;
-        steps[n].steps = repeat;
-        n++;
-        p = *end ? end + 1 : end;
-    }
-    *out = steps;
-    *count = n;
-    return steps != NULL && n > 0;
 }
 
 /* "frame%04d.png" with index → a name; a name without % stays as it is. */
@@ -167,7 +105,9 @@ int main(int argc, char **argv)
     cleanup_install_signal_handlers(); /* no temporary outlives Ctrl-C */
     int headless = 0, width = 0, height = 0, have_camera = 0, benchmark = 0, max_texture = 0;
     const char *output = "frame.png", *path_file = NULL, *keys_text = NULL, *screenshot = NULL;
-    double camera[5] = {0, 0, 0, 0, 0}, step = 1.0 / 30.0;
+    Viewer camera;
+    double step = 1.0 / 30.0;
+    memset(&camera, 0, sizeof camera);
     int c;
     while ((c = getopt_long(argc, argv, "o:hV", options, NULL)) != -1) {
         switch (c) {
@@ -183,10 +123,10 @@ int main(int argc, char **argv)
             break;
         }
         case 'c': {
-            int used = 0;
-            if (sscanf(optarg, "%lf,%lf,%lf,%lf,%lf%n", &camera[0], &camera[1], &camera[2], &camera[3], &camera[4],
-                       &used) != 5 || optarg[used] != '\0' || camera[2] < 0.0 || fabs(camera[4]) > 89.0) {
-                fprintf(stderr, "cloudscene: --camera wants X,Z,EYE,HEADING,PITCH (eye >= 0, |pitch| <= 89), not '%s'\n", optarg);
+            const char *why = NULL;
+            if (!viewer_parse_camera(optarg, &camera, &why)) {
+                fprintf(stderr, "cloudscene: --camera wants X,Z,EYE,HEADING,PITCH (eye >= 0, |pitch| <= 89), "
+                                "not '%s': %s\n", optarg, why);
                 return 2;
             }
             have_camera = 1;
@@ -197,7 +137,7 @@ int main(int argc, char **argv)
         case 't': {
             char *end;
             step = strtod(optarg, &end);
-            if (*end || !(step > 0.0) || step > 10.0) {
+            if (end == optarg || *end || !(step > 0.0) || step > 10.0) {
                 fprintf(stderr, "cloudscene: --step wants seconds in (0, 10], not '%s'\n", optarg);
                 return 2;
             }
@@ -254,15 +194,30 @@ int main(int argc, char **argv)
     }
     KeyStep *steps = NULL;
     size_t step_count = 0;
-    if (keys_text && !parse_keys(keys_text, &steps, &step_count)) {
+    if (keys_text && !flight_keys_parse(keys_text, &steps, &step_count)) {
         fprintf(stderr, "cloudscene: --keys wants KEY[:STEPS],... with keys up down left right pageup "
-                        "pagedown home end f1 f2 f3 f4 wait, not '%s'\n", keys_text);
+                        "pagedown home end f1 f2 f3 f4 wait (at most %d steps each, %d in all), not '%s'\n",
+                FLIGHT_KEYS_MAX_STEPS, FLIGHT_KEYS_MAX_TOTAL, keys_text);
         return 2;
     }
+    /* The camera path is read before anything is drawn, so a bad line costs no frame. */
+    Viewer *path_frames = NULL;
+    size_t path_count = 0;
 
     Diagnostic diag;
     diag_clear(&diag);
     Scene scene;
+    if (path_file && flight_path_load(path_file, &path_frames, &path_count, &diag) != CLOUD_OK) {
+        diag_write(stderr, &diag);
+        free(steps);
+        return 1;
+    }
+    if (path_count > 1 && !strchr(output, '%')) {
+        fprintf(stderr, "%s: error: a path of several frames needs an output pattern with %%d\n", path_file);
+        free(steps);
+        free(path_frames);
+        return 1;
+    }
     if (scene_load(&scene, argv[optind], &diag) != CLOUD_OK) {
         diag_write(stderr, &diag);
         size_t n = strlen(diag.path);
@@ -272,15 +227,11 @@ int main(int argc, char **argv)
                   "      the scene names them from; ./build.sh demo bakes the examples' into build/demo)\n",
                   stderr);
         free(steps);
+        free(path_frames);
         return 1;
     }
-    if (have_camera) {
-        scene.viewer.x = camera[0];
-        scene.viewer.z = camera[1];
-        scene.viewer.eye_height = camera[2];
-        scene.viewer.heading_deg = camera[3];
-        scene.viewer.pitch_deg = camera[4];
-    }
+    if (have_camera)
+        scene.viewer = camera;
     if (!width) {
         width = scene.desc.window_width;
         height = scene.desc.window_height;
@@ -310,55 +261,16 @@ int main(int argc, char **argv)
                benchmark / seconds);
         exit_code = 0;
     } else if (headless && path_file) {
-        FILE *f = fopen(path_file, "r");
-        if (!f) {
-            fprintf(stderr, "%s: error: cannot open: %s\n", path_file, strerror(errno));
-            goto done;
-        }
-        char line[512];
-        int number = 0, frames = 0;
         exit_code = 0;
-        while (fgets(line, sizeof line, f)) {
-            number++;
-            char *hash = strchr(line, '#');
-            if (hash)
-                *hash = '\0';
-            double v[5];
-            int used = 0;
-            if (sscanf(line, " %n", &used), line[used] == '\0' || line[used] == '\n')
-                continue;
-            if (sscanf(line, "%lf %lf %lf %lf %lf %n", &v[0], &v[1], &v[2], &v[3], &v[4], &used) != 5 ||
-                line[used] != '\0' || v[2] < 0.0 || fabs(v[4]) > 89.0) {
-                fprintf(stderr, "%s:%d: error: expected 'X Z EYE HEADING PITCH' (eye >= 0, |pitch| <= 89)\n",
-                        path_file, number);
-                exit_code = 1;
-                break;
-            }
-            if (frames == 1 && !strchr(output, '%')) {
-                fprintf(stderr, "%s:%d: error: a path of several frames needs an output pattern with %%d\n",
-                        path_file, number);
-                exit_code = 1;
-                break;
-            }
-            scene.viewer.x = v[0];
-            scene.viewer.z = v[1];
-            scene.viewer.eye_height = v[2];
-            scene.viewer.heading_deg = v[3];
-            scene.viewer.pitch_deg = v[4];
+        for (size_t f = 0; f < path_count && exit_code == 0; f++) {
+            scene.viewer = path_frames[f];
             scene_draw(&scene, width, height);
             char name[4096];
-            frame_name(output, frames, name, sizeof name);
+            frame_name(output, (int)f, name, sizeof name);
             if (write_frame(&gl, width, height, name, &diag) != CLOUD_OK) {
                 diag_write(stderr, &diag);
                 exit_code = 1;
-                break;
             }
-            frames++;
-        }
-        fclose(f);
-        if (exit_code == 0 && frames == 0) {
-            fprintf(stderr, "%s: error: the camera path holds no frame\n", path_file);
-            exit_code = 1;
         }
     } else if (headless) {
         int frame = 0, every = keys_text && strchr(output, '%') != NULL;
@@ -422,6 +334,7 @@ int main(int argc, char **argv)
     }
 done:
     free(steps);
+    free(path_frames);
     scene_free(&scene);
     context_close(ctx);
     return exit_code;

@@ -82,8 +82,9 @@ void terrain_free(Terrain *t)
 float terrain_height_at(const Terrain *t, float x, float z)
 {
     float u = x / t->spacing, v = z / t->spacing, hi = (float)(t->size - 1);
-    u = u < 0.0f ? 0.0f : (u > hi ? hi : u);
-    v = v < 0.0f ? 0.0f : (v > hi ? hi : v);
+    /* written so that a NaN clamps to 0 too: no float reaches the index unclamped */
+    u = !(u >= 0.0f) ? 0.0f : (u > hi ? hi : u);
+    v = !(v >= 0.0f) ? 0.0f : (v > hi ? hi : v);
     int i = (int)u, j = (int)v;
     if (i >= t->size - 1)
         i = t->size - 2;
