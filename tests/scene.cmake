@@ -59,3 +59,8 @@ if(CLOUD_SANITIZE)
 endif()
 set_tests_properties(cli.scene_window PROPERTIES LABELS "scene;cli" FIXTURES_REQUIRED scene_world
     ENVIRONMENT "${window_env}" SKIP_RETURN_CODE 77 TIMEOUT 60)
+
+# The command line's cameras, paths and keys (flight.h), checked without a scene.
+cloud_add_unit_test(test_flight unit/test_flight.c cloudscenelib)
+add_test(NAME unit.flight COMMAND test_flight)
+set_tests_properties(unit.flight PROPERTIES LABELS "scene;unit")

@@ -657,11 +657,13 @@ static CloudStatus read_png(const char *path, FILE *f, Image *image, Diagnostic 
     png.version = PNG_IMAGE_VERSION;
     if (!png_image_begin_read_from_stdio(&png, f))
         return diag_set(d, CLOUD_ERR_IO, path, 0, 0, "not a readable PNG file: %s", png.message);
-    if (png.width < 1 || png.height < 1 || png.width > IMAGE_MAX_SIZE || png.height > IMAGE_MAX_SIZE) {
+    if (png.width < 1 || png.height < 1 || png.width > IMAGE_MAX_SIZE || png.height > IMAGE_MAX_SIZE ||
+        (long long)png.width * (long long)png.height > CLOUD_IMAGE_MAX_PIXELS) {
+        /* Checked on the header, before a byte is decoded or allocated. */
         CloudStatus status = diag_set(d, CLOUD_ERR_LIMIT, path, 0, 0,
-                                      "PNG of %lu x %lu pixels (the limit is %d per side)",
+                                      "PNG of %lu x %lu pixels (the limit is %d per side and %ld pixels)",
                                       (unsigned long)png.width, (unsigned long)png.height,
-                                      IMAGE_MAX_SIZE);
+                                      IMAGE_MAX_SIZE, CLOUD_IMAGE_MAX_PIXELS);
         png_image_free(&png);
         return status;
     }
