@@ -143,8 +143,12 @@ cmp -s fifo.bytes tiny.txt || fail "-o FIFO did not write the grid into it"
 quick 1 "$cloudgen" tiny.cloud -o out.fifo   # nobody reads: an error, not a wait
 err_has "cannot write: a FIFO that nobody reads"
 [ -p out.fifo ] || fail "-o FIFO without a reader replaced the FIFO"
-quick 0 "$cloudgen" tiny.cloud -o /dev/null
-[ -c /dev/null ] || fail "-o /dev/null replaced /dev/null"
+# A character device of our own (the null device's numbers), not /dev/null itself: a
+# regression must not be able to damage the machine that runs the test.
+if mknod "$work/null" c 1 3 2>/dev/null; then
+    quick 0 "$cloudgen" tiny.cloud -o "$work/null"
+    [ -c "$work/null" ] || fail "-o DEVICE replaced the device"
+fi
 echo old >target.txt && ln -s target.txt link.txt
 quick 0 "$cloudgen" tiny.cloud -o link.txt
 [ -L link.txt ] || fail "-o LINK replaced the link"
