@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "cleanup.h"
+#include "cloud_limits.h"
 #include "cloud_desc.h"
 #include "diag.h"
 #include "generator.h"
@@ -34,6 +35,18 @@ static void print_usage(FILE *stream)
           "      --summary       print a short summary of the grid on standard error\n"
           "  -h, --help          show this help and exit\n"
           "  -V, --version       show the version and exit\n"
+          "\n",
+          stream);
+    fprintf(stream,
+            "Limits: a description of at most %d MiB and %d ellipsoids; a grid of\n"
+            "at most %d voxels per axis and %zu voxels in all (4 bytes each).\n",
+            CLOUD_DESC_MAX_FILE_BYTES >> 20, CLOUD_DESC_MAX_ELLIPSOIDS, CLOUD_DESC_MAX_EXTENT,
+            (size_t)GRID_MAX_VOXELS);
+    fputs("Files: an input named by path is read if it is a regular file or a FIFO; a\n"
+          "folder, a device or a socket is refused. Output goes to a temporary file that is\n"
+          "renamed into place when complete (its mode kept); a FIFO or a device is written\n"
+          "directly, a symbolic link's target is what gets replaced. Ctrl-C, SIGTERM and\n"
+          "SIGHUP remove the temporaries.\n"
           "\n"
           "Exit status: 0 on success, 1 on bad input or a failed write, 2 on a usage error.\n"
           "Example:\n"

@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "cleanup.h"
+#include "cloud_limits.h"
 #include "diag.h"
 #include "grid.h"
 #include "image.h"
@@ -76,6 +77,25 @@ static void print_usage(FILE *stream)
           "  -q, --quiet             no progress bar\n"
           "  -h, --help              show this help and exit\n"
           "  -V, --version           show the version and exit\n"
+          "\n",
+          stream);
+    fprintf(stream,
+            "Limits: pictures of at most %d pixels per side and %ld in all;\n"
+            "a density file of at most %d voxels per axis and %zu in all;\n"
+            "positions and lengths in world units within %g (a positive length at\n"
+            "least %g); a parameter file of at most %d KiB.\n",
+            CLOUD_IMAGE_MAX_SIDE, CLOUD_IMAGE_MAX_PIXELS, GRID_MAX_DIMENSION, (size_t)GRID_MAX_VOXELS,
+            CLOUD_WORLD_MAX, CLOUD_LENGTH_MIN, RENDER_PARAMS_MAX_FILE_BYTES >> 10);
+    fputs("Files from someone else: an output name in a parameter file must be a plain\n"
+          "name in the file's folder (-o and --out-dir name any place); a file that is\n"
+          "not of the expected format is reported without echoing its content. --out-dir\n"
+          "replaces a folder only when it is empty or holds a view set of the same name and\n"
+          "nothing its manifest does not name.\n"
+          "Files: an input named by path is read if it is a regular file or a FIFO; a\n"
+          "folder, a device or a socket is refused. Output goes to a temporary file that is\n"
+          "renamed into place when complete (its mode kept); a FIFO or a device is written\n"
+          "directly, a symbolic link's target is what gets replaced. Ctrl-C, SIGTERM and\n"
+          "SIGHUP remove the temporaries.\n"
           "\n"
           "Exit status: 0 on success, 1 on bad input or a failed write, 2 on a usage error.\n"
           "Example:\n"

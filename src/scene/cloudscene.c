@@ -12,6 +12,7 @@
 #include <time.h>
 
 #include "cleanup.h"
+#include "cloud_limits.h"
 #include "clock.h"
 #include "context.h"
 #include "flight.h"
@@ -47,9 +48,21 @@ static void print_usage(FILE *stream)
           "      --max-texture=N     tile pictures larger than N x N (default: the GL limit)\n"
           "  -h, --help              show this help and exit\n"
           "  -V, --version           show the version and exit\n"
-          "\n"
-          "Exit status: 0 on success, 1 on bad input or a failed write, 2 on a usage error.\n",
+          "\n",
           stream);
+    fprintf(stream,
+            "Limits: a view set's pictures of at most %d pixels per side and %ld in\n"
+            "all, each of the first one's size (checked on its header before decoding),\n"
+            "all of a scene's together at most %.0f MiB of texels; a scene of %d clouds;\n"
+            "a --path of %d MiB and %d frames; --keys of %d steps in all;\n"
+            "positions within %g world units.\n"
+            "Pictures lie beside their manifest (plain names only); a file that is not of\n"
+            "the expected format is reported without echoing its content.\n"
+            "\n"
+            "Exit status: 0 on success, 1 on bad input or a failed write, 2 on a usage error.\n",
+            CLOUD_IMAGE_MAX_SIDE, CLOUD_IMAGE_MAX_PIXELS, CLOUD_SCENE_MAX_TEXEL_BYTES / 1048576.0,
+            SCENE_MAX_CLOUDS, FLIGHT_PATH_MAX_BYTES >> 20, FLIGHT_PATH_MAX_FRAMES, FLIGHT_KEYS_MAX_TOTAL,
+            CLOUD_WORLD_MAX);
 }
 
 /* "frame%04d.png" with index → a name; a name without % stays as it is. */

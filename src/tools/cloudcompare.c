@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "cleanup.h"
+#include "cloud_limits.h"
 #include "diag.h"
 #include "image.h"
 #include "version.h"
@@ -35,8 +36,14 @@ static void print_usage(FILE *stream)
           "  -q, --quiet                print nothing unless a bound is exceeded\n"
           "  -h, --help                 show this help and exit\n"
           "  -V, --version              show the version and exit\n"
-          "\n"
-          "Exceeded bounds are named on standard error.\n"
+          "\n",
+          stream);
+    fprintf(stream,
+            "Limits: images of at most %d pixels per side and %ld in all, checked on\n"
+            "the file's header before anything is decoded. An image is read from a\n"
+            "regular file; a FIFO or a device is refused.\n\n",
+            CLOUD_IMAGE_MAX_SIDE, CLOUD_IMAGE_MAX_PIXELS);
+    fputs("Exceeded bounds are named on standard error.\n"
           "Exit status: 0 when within all bounds given, 1 when a bound is exceeded or an\n"
           "image cannot be read or written, 2 on a usage error.\n"
           "Example:\n"
