@@ -126,16 +126,20 @@ CloudStatus atomic_file_open(AtomicFile *f, const char *path, Diagnostic *d)
     if (path[n - 1] == '/')
         return diag_set(d, CLOUD_ERR_IO, path, 0, 0, "output name is a folder");
 
+    /* What the name finally is, links followed by the kernel: a FIFO or a device (also
+     * behind /dev/stdout's magic links, which name no path to rename onto) is written
+     * directly. */
     struct stat info;
+    if (stat(path, &info) == 0) {
+        if (S_ISFIFO(info.st_mode) || S_ISCHR(info.st_mode) || S_ISBLK(info.st_mode))
+            return open_direct(f, path, path, d);
+        if (S_ISSOCK(info.st_mode))
+            return diag_set(d, CLOUD_ERR_IO, path, 0, 0, "cannot write: it is a socket");
+    }
     int exists = 0;
     char *target = resolve_links(path, &info, &exists);
     if (!target)
         return diag_set(d, CLOUD_ERR_IO, path, 0, 0, "cannot write: %s", strerror(errno));
-    if (exists && (S_ISFIFO(info.st_mode) || S_ISCHR(info.st_mode) || S_ISBLK(info.st_mode))) {
-        CloudStatus status = open_direct(f, path, target, d);
-        free(target);
-        return status;
-    }
     if (exists && !S_ISREG(info.st_mode)) {
         free(target);
         return diag_set(d, CLOUD_ERR_IO, path, 0, 0, "cannot write: %s",

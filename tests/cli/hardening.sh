@@ -149,6 +149,16 @@ if mknod "$work/null" c 1 3 2>/dev/null; then
     quick 0 "$cloudgen" tiny.cloud -o "$work/null"
     [ -c "$work/null" ] || fail "-o DEVICE replaced the device"
 fi
+# /dev/stdout is a magic link to a pipe or a file: written through, never replaced
+[ "$("$cloudgen" tiny.cloud -o /dev/stdout | cmp - tiny.txt && echo same)" = same ] ||
+    fail "-o /dev/stdout into a pipe did not write the grid"
+"$cloudgen" tiny.cloud -o /dev/stdout >stdout.txt || fail "-o /dev/stdout into a file failed"
+cmp -s stdout.txt tiny.txt || fail "-o /dev/stdout into a file did not write the grid"
+[ -L /dev/stdout ] || fail "-o /dev/stdout replaced the link"
+if [ -c /dev/full ]; then
+    quick 1 "$cloudgen" tiny.cloud -o /dev/full
+    err_has "No space left on device"
+fi
 echo old >target.txt && ln -s target.txt link.txt
 quick 0 "$cloudgen" tiny.cloud -o link.txt
 [ -L link.txt ] || fail "-o LINK replaced the link"
