@@ -453,6 +453,9 @@ typedef struct ExrLayout {
     int present[4]; /* 1 when R, G, B, A are in the file */
 } ExrLayout;
 
+/* R, G, B, A, and the scratch plane that channels we do not read are decoded into. */
+enum { EXR_SCRATCH_PLANE = 4, EXR_PLANES = 5 };
+
 /* Decodes one chunk whose pixels start at (x0, y0) in file coordinates and copies the
  * part inside the display window into the image. */
 static exr_result_t read_exr_chunk(exr_const_context_t ctxt, const exr_chunk_info_t *cinfo, int x0,
@@ -465,7 +468,7 @@ static exr_result_t read_exr_chunk(exr_const_context_t ctxt, const exr_chunk_inf
     if (count > SIZE_MAX / sizeof(float))
         return EXR_ERR_OUT_OF_MEMORY;
     if (count > *plane_capacity) {
-        for (int c = 0; c < 4; c++) {
+        for (int c = 0; c < EXR_PLANES; c++) {
             float *grown = realloc(planes[c], count * sizeof(float));
             if (!grown)
                 return EXR_ERR_OUT_OF_MEMORY;
@@ -480,11 +483,11 @@ static exr_result_t read_exr_chunk(exr_const_context_t ctxt, const exr_chunk_inf
     for (int i = 0; i < decoder.channel_count; i++) {
         exr_coding_channel_info_t *ch = &decoder.channels[i];
         int slot = channel_slot(ch->channel_name);
-        if (slot < 0) {
-            ch->decode_to_ptr = NULL; /* skipped */
-            continue;
-        }
-        ch->decode_to_ptr = (uint8_t *)planes[slot];
+        /* A channel we do not use is decoded into a scratch plane, never skipped with a
+         * NULL target: OpenEXR 3.1's fast unpackers for 3 or 4 half channels write through
+         * every channel's pointer unchecked (a half RGB + float Z file crashed; fixed
+         * upstream in 3.4, Debian 12 has 3.1.5). */
+        ch->decode_to_ptr = (uint8_t *)planes[slot < 0 ? EXR_SCRATCH_PLANE : slot];
         ch->user_pixel_stride = (int32_t)sizeof(float);
         ch->user_line_stride = (int32_t)(sizeof(float) * (size_t)cinfo->width);
         ch->user_data_type = EXR_PIXEL_FLOAT;
@@ -548,7 +551,7 @@ static CloudStatus read_exr(const char *path, int fd, int64_t size, Image *image
     memset(&layout, 0, sizeof layout);
     exr_storage_t storage = EXR_STORAGE_LAST_TYPE;
     const exr_attr_chlist_t *channels = NULL;
-    float *planes[4] = {NULL, NULL, NULL, NULL};
+    float *planes[EXR_PLANES] = {NULL, NULL, NULL, NULL, NULL};
     size_t plane_capacity = 0;
     const char *what = "cannot read OpenEXR";
 
@@ -644,7 +647,7 @@ exr_error:
 done:
     if (status != CLOUD_OK)
         image_free(image);
-    for (int c = 0; c < 4; c++)
+    for (int c = 0; c < EXR_PLANES; c++)
         free(planes[c]);
     exr_finish(&ctxt);
     return status;
