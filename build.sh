@@ -61,7 +61,8 @@ demo() {
 
 fuzz_smoke() {
     build fuzz
-    for target in cloud_desc render_params density scene_file viewset_manifest; do
+    for target in cloud_desc render_params density scene_file viewset_manifest \
+                  image_png image_exr scene_load flight; do
         echo "==> fuzzing $target for ${fuzz_seconds} s"
         local scratch
         scratch=$(mktemp -d)

@@ -1,11 +1,19 @@
 # Fuzz targets. With CLOUD_FUZZ (clang), each becomes a libFuzzer binary fuzz_<name>;
 # in every build, replay_<name> runs the kept corpus fuzz/corpus/<name>/ under CTest.
-set(fuzz_targets cloud_desc render_params density scene_file viewset_manifest)
+set(fuzz_targets cloud_desc render_params density scene_file viewset_manifest
+    image_png image_exr scene_load flight)
 set(fuzz_libs_cloud_desc cloudparse)
 set(fuzz_libs_render_params cloudparse)
 set(fuzz_libs_density cloudcore)
 set(fuzz_libs_scene_file cloudparse)
 set(fuzz_libs_viewset_manifest cloudparse)
+# Past the parsers: the picture readers and a whole scene with its files (on disk, in a
+# per-process temporary folder; fuzz_files.h). scene_load needs no GL context.
+set(fuzz_libs_image_png cloudcore)
+set(fuzz_libs_image_exr cloudcore)
+set(fuzz_libs_scene_load cloudscenelib)
+# Moving the viewer: --keys, --camera and --path as parsed, scene_update and the weights.
+set(fuzz_libs_flight cloudscenelib)
 
 foreach(name ${fuzz_targets})
     if(CLOUD_FUZZ)
