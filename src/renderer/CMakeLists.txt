@@ -11,7 +11,8 @@ add_library(cloudrenderlib STATIC
     viewset.c
     sky.c
     lighttrace.c
-    full.c)
+    full.c
+    method.c)
 target_include_directories(cloudrenderlib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cloudrenderlib PUBLIC cloudparse cloudcore)
 cloud_target_defaults(cloudrenderlib)

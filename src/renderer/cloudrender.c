@@ -20,6 +20,7 @@
 #include "pathtrace.h"
 #include "render.h"
 #include "full.h"
+#include "method.h"
 #include "render_params.h"
 #include "viewset.h"
 #include "version.h"
@@ -210,21 +211,43 @@ static char *with_suffix(const char *path, const char *suffix)
     return out;
 }
 
-static CloudStatus write_pathtrace_extras(const PathTraceResult *r, const char *output, int order_images,
-                                          const char *error_image, Diagnostic *d)
+/* The method's further layers that the options ask for: --order-images writes each
+ * "orderN" layer beside the output, --error-image the "standard_error" layer. */
+static CloudStatus write_layers(const MethodOutput *r, const char *output, int order_images,
+                                const char *error_image, Diagnostic *d)
 {
-    static const char *names[PATHTRACE_ORDER_IMAGES] = {"order1", "order2", "order3", "order4plus"};
     CloudStatus status = CLOUD_OK;
-    for (int i = 0; order_images && i < PATHTRACE_ORDER_IMAGES && status == CLOUD_OK; i++) {
-        char *path = with_suffix(output, names[i]);
-        if (!path)
-            return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
-        status = image_write(&r->orders[i], path, 0.0, d);
-        free(path);
+    for (int i = 0; i < r->layer_count && status == CLOUD_OK; i++) {
+        const MethodLayer *layer = &r->layers[i];
+        if (order_images && strncmp(layer->name, "order", 5) == 0) {
+            char *path = with_suffix(output, layer->name);
+            if (!path)
+                return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
+            status = image_write(&layer->image, path, 0.0, d);
+            free(path);
+        } else if (error_image && strcmp(layer->name, "standard_error") == 0) {
+            status = image_write(&layer->image, error_image, 0.0, d);
+        }
     }
-    if (status == CLOUD_OK && error_image)
-        status = image_write(&r->standard_error, error_image, 0.0, d);
     return status;
+}
+
+/* "methods pathtrace and full": the methods that read an option, for messages. */
+static const char *methods_reading(unsigned flag)
+{
+    static char text[128];
+    const CloudMethod *m;
+    int n = 0, count = 0;
+    for (size_t i = 0; (m = cloud_method_at(i)) != NULL; i++)
+        count += (m->reads & flag) != 0;
+    snprintf(text, sizeof text, "method%s", count > 1 ? "s" : "");
+    for (size_t i = 0; (m = cloud_method_at(i)) != NULL; i++)
+        if (m->reads & flag) {
+            size_t used = strlen(text);
+            n++;
+            snprintf(text + used, sizeof text - used, "%s%s", n == 1 ? " " : n == count ? " and " : ", ", m->name);
+        }
+    return text;
 }
 
 static char *default_output(const char *params_path, const char *ext);
@@ -324,18 +347,16 @@ int main(int argc, char **argv)
     while ((c = getopt_long(argc, argv, "o:m:n:p:e:j:s:qhV", options, NULL)) != -1) {
         switch (c) {
         case 'o': output = optarg; break;
-        case 'm':
-            if (strcmp(optarg, "nishita") == 0) {
-                method = RENDER_METHOD_NISHITA;
-            } else if (strcmp(optarg, "pathtrace") == 0) {
-                method = RENDER_METHOD_PATHTRACE;
-            } else if (strcmp(optarg, "full") == 0) {
-                method = RENDER_METHOD_FULL;
-            } else {
-                fprintf(stderr, "cloudrender: unknown method '%s' (this version offers: nishita, pathtrace, full)\n", optarg);
+        case 'm': {
+            const CloudMethod *named = strcmp(optarg, "") ? cloud_method_find(optarg) : NULL;
+            if (!named || strcmp(named->name, optarg) != 0) {
+                fprintf(stderr, "cloudrender: unknown method '%s' (this version offers: %s)\n", optarg,
+                        cloud_method_names());
                 return 2;
             }
+            method = (int)named->id;
             break;
+        }
         case 'n':
             if (!parse_int(optarg, 0, 1000000, &order)) {
                 fprintf(stderr, "cloudrender: --order wants an integer from 0 to 1000000, not '%s'\n", optarg);
@@ -451,14 +472,16 @@ int main(int argc, char **argv)
     }
     int exit_code = 1;
     VoxelGrid grid = {0, 0, 0, NULL};
-    Image image = {0, 0, NULL};
+    MethodOutput rendered;
+    memset(&rendered, 0, sizeof rendered);
     char *outputs[2] = {NULL, NULL};
     if (method >= 0)
         params.method = (RenderMethod)method;
+    const CloudMethod *chosen = cloud_method_of(params.method);
     if (order >= 0)
         params.order = order;
-    else if (params.method == RENDER_METHOD_FULL && !(params.set & RENDER_SET_ORDER))
-        params.order = 0; /* full is for all orders unless asked otherwise */
+    else if (!(params.set & RENDER_SET_ORDER))
+        params.order = chosen->default_order; /* full: all orders unless asked otherwise */
     if (photons > 0)
         params.photons = photons;
     if (pattern_size > 0)
@@ -469,37 +492,32 @@ int main(int argc, char **argv)
         params.samples_per_pixel = spp;
     if (seed >= 0)
         params.seed = (uint32_t)seed;
-    if (params.method == RENDER_METHOD_NISHITA && (params.order < 1 || params.order > 3)) {
+    if (cloud_method_check_order(chosen, &params, &diag) != CLOUD_OK) {
         if (order >= 0) {
-            fprintf(stderr, "cloudrender: --order wants 1, 2 or 3 for method nishita, not %d\n", order);
+            fprintf(stderr, "cloudrender: --order wants %d to %d for method %s, not %d\n", chosen->order_min,
+                    chosen->order_max, chosen->name, order);
             exit_code = 2;
         } else {
-            fprintf(stderr, "%s: error: method nishita computes orders 1 to 3; the file asks for %d\n",
-                    params_path, params.order);
+            fprintf(stderr, "%s: error: method %s computes orders %d to %d; the file asks for %d\n", params_path,
+                    chosen->name, chosen->order_min, chosen->order_max, params.order);
         }
         goto finish;
     }
-    if (params.method != RENDER_METHOD_PATHTRACE && (order_images || error_image || spp > 0)) {
-        fprintf(stderr, "cloudrender: --spp, --order-images and --error-image are for method pathtrace\n");
-        exit_code = 2;
-        goto finish;
-    }
-    if (params.method == RENDER_METHOD_NISHITA && seed >= 0) {
-        fprintf(stderr, "cloudrender: --seed is for methods pathtrace and full (nishita draws no random numbers)\n");
-        exit_code = 2;
-        goto finish;
-    }
-    if (params.method != RENDER_METHOD_FULL && photons > 0) {
-        fprintf(stderr, "cloudrender: --photons is for method full\n");
+    /* An option for what the method does not read is a usage error, not silently ignored. */
+    const char *unread = !(chosen->reads & METHOD_READS_SAMPLES) && (order_images || error_image || spp > 0)
+                             ? "--spp, --order-images and --error-image are"
+                         : !(chosen->reads & METHOD_READS_SEED) && seed >= 0       ? "--seed is"
+                         : !(chosen->reads & METHOD_READS_PHOTONS) && photons > 0 ? "--photons is"
+                                                                                   : NULL;
+    if (unread) {
+        unsigned flag = unread[2] == 's' && unread[3] == 'p' ? METHOD_READS_SAMPLES
+                        : unread[2] == 's'                   ? METHOD_READS_SEED
+                                                             : METHOD_READS_PHOTONS;
+        fprintf(stderr, "cloudrender: %s for %s\n", unread, methods_reading(flag));
         exit_code = 2;
         goto finish;
     }
     if (views) {
-        if (params.method == RENDER_METHOD_PATHTRACE) {
-            fputs("cloudrender: view sets (--views) are made with method nishita or full\n", stderr);
-            exit_code = 2;
-            goto finish;
-        }
         exit_code = make_view_set(params_path, &params, views, out_dir, above, ground, threads, quiet, stats);
         goto finish;
     }
@@ -524,48 +542,33 @@ int main(int argc, char **argv)
     Progress progress = {!quiet && isatty(STDERR_FILENO), -1};
     RenderOptions render_options = {threads, progress.enabled ? show_progress : NULL, &progress};
     RenderStats render_stats;
-    PathTraceResult traced;
-    memset(&traced, 0, sizeof traced);
-    if (params.method == RENDER_METHOD_PATHTRACE) {
-        if (render_pathtrace(&grid, &params, &render_options, &traced, &render_stats, &diag) != CLOUD_OK) {
-            diag_write(stderr, &diag);
-            goto finish;
-        }
-        image = traced.image;
-        memset(&traced.image, 0, sizeof traced.image);
-        if (!quiet)
-            fprintf(stderr, "pathtrace: %d paths per pixel, %.3g paths/s, relative standard error %.2f %% "
-                            "over the cloud's pixels\n",
-                    params.samples_per_pixel, traced.samples_per_second, 100.0 * traced.relative_standard_error);
-    } else if ((params.method == RENDER_METHOD_FULL
-                    ? render_full(&grid, &params, &render_options, &image, &render_stats, &diag)
-                    : render_nishita(&grid, &params, &render_options, &image, &render_stats, &diag)) != CLOUD_OK) {
+    memset(&render_stats, 0, sizeof render_stats);
+    if (cloud_method_render_one(chosen, &grid, &params, &render_options, &rendered, &render_stats, &diag) !=
+        CLOUD_OK) {
         if (!diag.path[0])
             snprintf(diag.path, sizeof diag.path, "%s", params_path);
         diag_write(stderr, &diag);
         goto finish;
     }
+    if (!quiet && rendered.summary[0])
+        fprintf(stderr, "%s\n", rendered.summary);
     if (stats)
         print_stats(&render_stats, &params, &grid);
     for (int i = 0; i < 2 && outputs[i]; i++) {
-        if (image_write(&image, outputs[i], params.exposure_ev, &diag) != CLOUD_OK) {
+        if (image_write(&rendered.image, outputs[i], params.exposure_ev, &diag) != CLOUD_OK) {
             diag_write(stderr, &diag);
-            pathtrace_result_free(&traced);
             goto finish;
         }
     }
-    if (params.method == RENDER_METHOD_PATHTRACE &&
-        write_pathtrace_extras(&traced, outputs[0], order_images, error_image, &diag) != CLOUD_OK) {
+    if (write_layers(&rendered, outputs[0], order_images, error_image, &diag) != CLOUD_OK) {
         diag_write(stderr, &diag);
-        pathtrace_result_free(&traced);
         goto finish;
     }
-    pathtrace_result_free(&traced);
     exit_code = 0;
 finish:
     free(outputs[0]);
     free(outputs[1]);
-    image_free(&image);
+    method_output_free(&rendered);
     grid_free(&grid);
     render_params_free(&params);
     return exit_code;

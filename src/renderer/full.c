@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "camera.h"
+#include "method.h"
 #include "clock.h"
 #include "lighttrace.h"
 #include "phase.h"
@@ -173,3 +174,40 @@ CloudStatus render_full(const VoxelGrid *grid, const RenderParams *params, const
     full_scene_destroy(scene);
     return status;
 }
+
+/* ---- the method table's entry (method.h) ------------------------------------------ */
+
+static CloudStatus full_prepare(const VoxelGrid *grid, const RenderParams *params, const RenderParams *cameras,
+                                int count, const RenderOptions *options, void **out, Diagnostic *d)
+{
+    FullScene *scene = NULL;
+    CloudStatus status = full_scene_create(grid, params, cameras, count, options, &scene, d);
+    *out = scene;
+    return status;
+}
+
+static CloudStatus full_render(void *scene, int camera, const RenderOptions *options, MethodOutput *out,
+                               RenderStats *stats, Diagnostic *d)
+{
+    memset(out, 0, sizeof *out);
+    if (stats)
+        memset(stats, 0, sizeof *stats);
+    return full_scene_render(scene, camera, options, &out->image, stats, d);
+}
+
+static void full_destroy(void *scene)
+{
+    full_scene_destroy(scene);
+}
+
+const CloudMethod method_full = {
+    .name = "full",
+    .id = RENDER_METHOD_FULL,
+    .order_min = 0,
+    .order_max = 0,
+    .default_order = 0,
+    .reads = METHOD_READS_SEED | METHOD_READS_PHOTONS | METHOD_READS_SKY,
+    .prepare = full_prepare,
+    .render = full_render,
+    .destroy = full_destroy,
+};

@@ -9,6 +9,7 @@
 
 #include "clock.h"
 #include "camera.h"
+#include "method.h"
 #include "phase.h"
 #include "random.h"
 #include "sky.h"
@@ -259,3 +260,73 @@ CloudStatus render_pathtrace(const VoxelGrid *grid, const RenderParams *params,
     }
     return CLOUD_OK;
 }
+
+/* ---- the method table's entry (method.h) ------------------------------------------ */
+
+typedef struct PathTraceMethod {
+    const VoxelGrid *grid;
+    RenderParams params;          /* physics; its strings not owned (NULL) */
+    const RenderParams *cameras;
+} PathTraceMethod;
+
+static CloudStatus pathtrace_prepare(const VoxelGrid *grid, const RenderParams *params, const RenderParams *cameras,
+                                     int count, const RenderOptions *options, void **out, Diagnostic *d)
+{
+    (void)options;
+    *out = NULL;
+    for (int i = 0; i < count; i++) { /* refuse a bad camera before any work */
+        Camera camera;
+        CloudStatus status = camera_init(&camera, &cameras[i], d);
+        if (status != CLOUD_OK)
+            return status;
+    }
+    PathTraceMethod *m = calloc(1, sizeof *m);
+    if (!m)
+        return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
+    m->grid = grid;
+    m->params = *params;
+    m->params.data_file = m->params.data_path = m->params.output = NULL;
+    m->cameras = cameras;
+    *out = m;
+    return CLOUD_OK;
+}
+
+static CloudStatus pathtrace_render(void *scene, int camera, const RenderOptions *options, MethodOutput *out,
+                                    RenderStats *stats, Diagnostic *d)
+{
+    static const char *const order_names[PATHTRACE_ORDER_IMAGES] = {"order1", "order2", "order3", "order4plus"};
+    PathTraceMethod *m = scene;
+    memset(out, 0, sizeof *out);
+    RenderParams view = m->params;
+    method_take_camera(&view, &m->cameras[camera]);
+    PathTraceResult traced;
+    CloudStatus status = render_pathtrace(m->grid, &view, options, &traced, stats, d);
+    if (status != CLOUD_OK)
+        return status;
+    out->image = traced.image;
+    for (int i = 0; i < PATHTRACE_ORDER_IMAGES; i++)
+        out->layers[out->layer_count++] = (MethodLayer){order_names[i], traced.orders[i]};
+    out->layers[out->layer_count++] = (MethodLayer){"standard_error", traced.standard_error};
+    snprintf(out->summary, sizeof out->summary,
+             "pathtrace: %d paths per pixel, %.3g paths/s, relative standard error %.2f %% over the cloud's "
+             "pixels",
+             view.samples_per_pixel, traced.samples_per_second, 100.0 * traced.relative_standard_error);
+    return CLOUD_OK;
+}
+
+static void pathtrace_destroy(void *scene)
+{
+    free(scene);
+}
+
+const CloudMethod method_pathtrace = {
+    .name = "pathtrace",
+    .id = RENDER_METHOD_PATHTRACE,
+    .order_min = 0,
+    .order_max = 0,
+    .default_order = 3,
+    .reads = METHOD_READS_SAMPLES | METHOD_READS_SEED | METHOD_READS_SKY,
+    .prepare = pathtrace_prepare,
+    .render = pathtrace_render,
+    .destroy = pathtrace_destroy,
+};

@@ -9,6 +9,7 @@
 
 #include "clock.h"
 #include "camera.h"
+#include "method.h"
 #include "pattern.h"
 #include "scatter.h"
 #include "phase.h"
@@ -377,3 +378,64 @@ CloudStatus render_nishita(const VoxelGrid *grid, const RenderParams *params,
     nishita_scene_destroy(scene);
     return status;
 }
+
+/* ---- the method table's entry (method.h) ------------------------------------------ */
+
+typedef struct NishitaMethod {
+    NishitaScene *scene;
+    const RenderParams *cameras;
+} NishitaMethod;
+
+static CloudStatus nishita_prepare(const VoxelGrid *grid, const RenderParams *params, const RenderParams *cameras,
+                                   int count, const RenderOptions *options, void **out, Diagnostic *d)
+{
+    *out = NULL;
+    for (int i = 0; i < count; i++) { /* refuse a bad camera before any work */
+        Camera camera;
+        CloudStatus status = camera_init(&camera, &cameras[i], d);
+        if (status != CLOUD_OK)
+            return status;
+    }
+    NishitaMethod *m = calloc(1, sizeof *m);
+    if (!m)
+        return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
+    m->cameras = cameras;
+    int saved_threads = render_threads_begin(options);
+    CloudStatus status = nishita_scene_create(grid, params, &m->scene, d);
+    render_threads_end(saved_threads);
+    if (status != CLOUD_OK) {
+        free(m);
+        return status;
+    }
+    *out = m;
+    return CLOUD_OK;
+}
+
+static CloudStatus nishita_render(void *scene, int camera, const RenderOptions *options, MethodOutput *out,
+                                  RenderStats *stats, Diagnostic *d)
+{
+    NishitaMethod *m = scene;
+    memset(out, 0, sizeof *out);
+    return nishita_scene_render(m->scene, &m->cameras[camera], options, &out->image, stats, d);
+}
+
+static void nishita_destroy(void *scene)
+{
+    NishitaMethod *m = scene;
+    if (!m)
+        return;
+    nishita_scene_destroy(m->scene);
+    free(m);
+}
+
+const CloudMethod method_nishita = {
+    .name = "nishita",
+    .id = RENDER_METHOD_NISHITA,
+    .order_min = 1,
+    .order_max = 3,
+    .default_order = 3,
+    .reads = METHOD_READS_PATTERN,
+    .prepare = nishita_prepare,
+    .render = nishita_render,
+    .destroy = nishita_destroy,
+};

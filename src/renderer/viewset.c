@@ -18,6 +18,7 @@
 #include "camera.h"
 #include "clock.h"
 #include "full.h"
+#include "method.h"
 #include "sunlight.h"
 
 #define PI 3.14159265358979323846
@@ -341,9 +342,9 @@ CloudStatus viewset_render(const VoxelGrid *grid, const RenderParams *params,
     if (options->views < 1 || options->views > VIEWSET_MAX_VIEWS)
         return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "a view set needs 1 to %d views, not %d",
                         VIEWSET_MAX_VIEWS, options->views);
-    if (params->method == RENDER_METHOD_PATHTRACE)
-        return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "view sets are made with method nishita or full, not %s",
-                        render_method_name(params->method));
+    const CloudMethod *method = cloud_method_of(params->method);
+    if (!method)
+        return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "no method %d", (int)params->method);
     vec3s light = direction_to_unit(params->light_vector);
     if (!(light.raw[1] < -1e-3f))
         return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0,
@@ -421,8 +422,7 @@ CloudStatus viewset_render(const VoxelGrid *grid, const RenderParams *params,
     SetWriter w = {temp_dir, duplicate(options->name), params->exposure_ev};
     ViewSetManifest m;
     memset(&m, 0, sizeof m);
-    NishitaScene *scene = NULL;
-    FullScene *full = NULL;
+    void *scene = NULL; /* the method's, prepared for every camera of the set */
     Image image = {0, 0, NULL};
     CloudStatus status = w.name ? CLOUD_OK : diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
     m.cloud_file = duplicate(params->data_file ? params->data_file : "-"); /* "-": not from a file */
@@ -446,16 +446,17 @@ CloudStatus viewset_render(const VoxelGrid *grid, const RenderParams *params,
                                         : viewset_vertical_view(params, i == options->views);
     double t = clock_seconds();
     if (status == CLOUD_OK)
-        status = params->method == RENDER_METHOD_FULL
-                     ? full_scene_create(grid, params, cameras, camera_count, render_options, &full, d)
-                     : nishita_scene_create(grid, params, &scene, d);
+        status = method->prepare(grid, params, cameras, camera_count, render_options, &scene, d);
     stats->seconds_sunlight = clock_seconds() - t;
     t = clock_seconds();
     int digits = options->views > 100 ? 3 : 2;
     for (int i = 0; i < camera_count && status == CLOUD_OK; i++) {
         const RenderParams *view = &cameras[i];
-        status = full ? full_scene_render(full, i, render_options, &image, NULL, d)
-                      : nishita_scene_render(scene, view, render_options, &image, NULL, d);
+        MethodOutput rendered;
+        status = method->render(scene, i, render_options, &rendered, NULL, d);
+        image = rendered.image; /* the picture; further layers are not part of a set */
+        rendered.image.rgba = NULL;
+        method_output_free(&rendered);
         char suffix[16];
         ViewPicture *pic = i < options->views ? &m.views[i] : i == options->views ? &m.below : &m.above;
         if (i < options->views)
@@ -533,8 +534,8 @@ CloudStatus viewset_render(const VoxelGrid *grid, const RenderParams *params,
     if (status != CLOUD_OK)
         remove_folder(temp_dir);
     cleanup_forget(cleanup);
-    nishita_scene_destroy(scene);
-    full_scene_destroy(full);
+    if (scene)
+        method->destroy(scene);
     free(cameras);
     viewset_manifest_free(&m);
     free(w.name);

@@ -128,7 +128,7 @@ done <"$work/help.txt"
     done
     err_has "--order wants"
     expect 2 "$cloudrender" --order 4 "$work/base.render"
-    err_has "--order wants 1, 2 or 3 for method nishita"
+    err_has "--order wants 1 to 3 for method nishita"
     for opt in "--spp 4" "--order-images" "--error-image $work/e.exr"; do
         # shellcheck disable=SC2086
         expect 2 "$cloudrender" $opt "$work/base.render"

@@ -160,9 +160,11 @@ leftovers=$(find "$work" -name '*.tmp-*' -o -name '*.old-*')
         expect 2 "$cloudrender" base.render --views 3 --ground "$bad"
     done
     err_has "--ground wants a height"
-    expect 2 "$cloudrender" base.render --views 3 --method pathtrace
-    err_has "view sets (--views) are made with method nishita or full"
     [ "$(listing .)" = "base.render tiny.txt " ] || fail "usage errors left files: $(listing .)"
+    # every method of the table bakes a set (pathtrace too, since the method table)
+    expect 0 "$cloudrender" base.render --views 2 --method pathtrace --spp 2 --out-dir pt --quiet
+    [ -e pt/base.views ] && [ -e pt/base_view01.exr ] || fail "a pathtrace view set is missing files"
+    rm -rf pt
     exit "$failures"
 )
 failures=$((failures + $?))

@@ -18,6 +18,7 @@
 
 #include "check.h"
 #include "full.h"
+#include "pathtrace.h"
 #include "render_fixture.h"
 #include "render.h"
 #include "viewset.h"
@@ -291,6 +292,41 @@ static void test_full_view_set(void)
     image_free(&view1);
     image_free(&below);
     image_free(&thesis);
+    grid_free(&g);
+    remove_tree(tmp);
+    free(out);
+    free(tmp);
+}
+
+/* Method pathtrace bakes a set through the method table like the others (issue 13): each
+ * pixel's stream is seeded from (seed, pixel), so picture 0 is the single render, bit for
+ * bit, and the other pictures differ. */
+static void test_pathtrace_view_set(void)
+{
+    char *tmp = make_temp_folder();
+    char *out = join(tmp, "blob-pt");
+    VoxelGrid g = blob_grid(24);
+    RenderParams p = camera_params(200.0, 15.0, 70.0, 24, 32.0);
+    p.method = RENDER_METHOD_PATHTRACE;
+    p.order = 0;
+    p.samples_per_pixel = 8;
+    Diagnostic d;
+    CloudStatus s = make_set(&g, &p, 2, 1, out, "blob", &d);
+    if (s != CLOUD_OK)
+        fprintf(stderr, "viewset_render (pathtrace): %s\n", d.message);
+    CHECK(s == CLOUD_OK);
+    PathTraceResult single;
+    CHECK(render_pathtrace(&g, &p, NULL, &single, NULL, &d) == CLOUD_OK);
+    Image view0 = read_image(out, "blob_view00.exr"), view1 = read_image(out, "blob_view01.exr");
+    Image above = read_image(out, "blob_above.exr");
+    CHECK(view0.rgba && single.image.rgba && same_pixels(&view0, &single.image));
+    CHECK(view1.rgba && !same_pixels(&view0, &view1));
+    CHECK(above.rgba && !same_pixels(&view0, &above));
+    CHECK(count_entries(out, ".png") == 5 && count_entries(out, ".exr") == 5);
+    pathtrace_result_free(&single);
+    image_free(&view0);
+    image_free(&view1);
+    image_free(&above);
     grid_free(&g);
     remove_tree(tmp);
     free(out);
@@ -1038,7 +1074,6 @@ static void test_refused(void)
         {3, {0, 1, 0}, RENDER_METHOD_NISHITA,
          "the light vector <0, 1, 0> is parallel to the ground or points up: a view set needs the "
          "cloud's shadow on the ground"},
-        {3, {1, -2, 1}, RENDER_METHOD_PATHTRACE, "view sets are made with method nishita or full, not pathtrace"},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         set3(p.light_vector, cases[i].light[0], cases[i].light[1], cases[i].light[2]);
@@ -1168,6 +1203,7 @@ int main(void)
     test_describe_offset();
     test_view0_is_single_render();
     test_full_view_set();
+    test_pathtrace_view_set();
     test_symmetric_cloud();
     test_sphere_shadow();
     test_cameras();

@@ -1,0 +1,90 @@
+/* method.h — the method table: every way of rendering a cloud behind one interface.
+ *
+ * A method prepares once for a set of cameras (what no camera changes: phase table,
+ * sunlight, method full's traced light) and then renders one camera at a time into an
+ * output with named layers. cloudrender, view sets and the bench loop over cameras for
+ * any method through this table, so a new method is one file that defines its
+ * CloudMethod plus one line in method.c's table (docs/internals.md, "Adding a method").
+ *
+ * Cameras are the camera fields of RenderParams (observer, view direction, up vector,
+ * picture plane, pixel distance, resolution); everything physical comes from the params
+ * given to prepare. The cameras array must outlive the prepared scene.
+ */
+#ifndef CLOUD_METHOD_H
+#define CLOUD_METHOD_H
+
+#include "diag.h"
+#include "grid.h"
+#include "image.h"
+#include "render.h"
+#include "render_params.h"
+
+/* Which optional parameters a method reads (the others it ignores or refuses). */
+enum {
+    METHOD_READS_PATTERN = 1u << 0, /* pattern size */
+    METHOD_READS_SAMPLES = 1u << 1, /* samples per pixel */
+    METHOD_READS_SEED = 1u << 2,
+    METHOD_READS_PHOTONS = 1u << 3,
+    METHOD_READS_SKY = 1u << 4
+};
+
+enum { METHOD_MAX_LAYERS = 8 };
+
+typedef struct MethodLayer {
+    const char *name; /* static: "order1", "standard_error", ... */
+    Image image;
+} MethodLayer;
+
+/* What rendering one camera gives: the picture (radiance and alpha), any further layers,
+ * and a line a program may print about it ("" when the method has nothing to say). */
+typedef struct MethodOutput {
+    Image image;
+    MethodLayer layers[METHOD_MAX_LAYERS];
+    int layer_count;
+    char summary[256];
+} MethodOutput;
+
+typedef struct CloudMethod {
+    const char *name;         /* as the parameter file and --method say it */
+    RenderMethod id;
+    int order_min, order_max; /* the scattering orders it computes; order_max 0: any */
+    int default_order;        /* when neither the file nor the command line says */
+    unsigned reads;           /* METHOD_READS_* */
+    /* Everything that no camera changes, for `count` cameras. */
+    CloudStatus (*prepare)(const VoxelGrid *grid, const RenderParams *params, const RenderParams *cameras,
+                           int count, const RenderOptions *options, void **scene, Diagnostic *d);
+    /* Camera number `camera` of those given to prepare; stats may be NULL. */
+    CloudStatus (*render)(void *scene, int camera, const RenderOptions *options, MethodOutput *out,
+                          RenderStats *stats, Diagnostic *d);
+    void (*destroy)(void *scene);
+} CloudMethod;
+
+/* The methods, by name ("nishita", "pathtrace", "full"; any letter case) or by id; NULL
+ * when there is none. */
+const CloudMethod *cloud_method_find(const char *name);
+const CloudMethod *cloud_method_of(RenderMethod id);
+
+/* The table in order, for listing: NULL past the end. */
+const CloudMethod *cloud_method_at(size_t index);
+
+/* "nishita, pathtrace, full": for messages. */
+const char *cloud_method_names(void);
+
+/* Whether params->order lies within what the method computes (a value error otherwise). */
+CloudStatus cloud_method_check_order(const CloudMethod *method, const RenderParams *params, Diagnostic *d);
+
+/* One picture of params' own camera: prepare, render, destroy. */
+CloudStatus cloud_method_render_one(const CloudMethod *method, const VoxelGrid *grid,
+                                    const RenderParams *params, const RenderOptions *options,
+                                    MethodOutput *out, RenderStats *stats, Diagnostic *d);
+
+/* Frees the picture and the layers; out may be empty. */
+void method_output_free(MethodOutput *out);
+
+/* Copies the camera fields of `camera` into `into` (the rest of `into` stays). */
+void method_take_camera(RenderParams *into, const RenderParams *camera);
+
+/* The methods' own entries (render.c, pathtrace.c, full.c). */
+extern const CloudMethod method_nishita, method_pathtrace, method_full;
+
+#endif
