@@ -207,10 +207,16 @@ done
 bomb=$src/tests/data/bomb_16000.png
 cp -r set bomb-set && cp "$bomb" bomb-set/base_view01.png
 sed 's|set/base.views|bomb-set/base.views|' base.scene >bomb.scene
-(ulimit -v 400000; quick 1 "$cloudscene" bomb.scene --headless -o f.png
- err_has "base_view01.png: error: PNG of 16000 x 16000 pixels (the limit is 16384 per side and 67108864 pixels)")
-(ulimit -v 400000; quick 1 "$cloudcompare" "$bomb" "$bomb"
- err_has "bomb_16000.png: error: PNG of 16000 x 16000 pixels")
+# Under 400 MB: a decoded 16000² picture would take 1 GB (8 bit) or 4 GB (float).
+if bash -c 'ulimit -v 400000 && exec "$0" --version' "$cloudscene" >/dev/null 2>&1; then
+    limited=(bash -c 'ulimit -v 400000 && exec "$0" "$@"')
+else # sanitizers reserve terabytes of address space: cap each allocation instead
+    limited=(env "ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}max_allocation_size_mb=400")
+fi
+quick 1 "${limited[@]}" "$cloudscene" bomb.scene --headless -o f.png
+err_has "base_view01.png: error: PNG of 16000 x 16000 pixels (the limit is 16384 per side and 67108864 pixels)"
+quick 1 "${limited[@]}" "$cloudcompare" "$bomb" "$bomb"
+err_has "bomb_16000.png: error: PNG of 16000 x 16000 pixels"
 # a picture of a set must have the first one's size, checked before it is decoded
 cp -r set odd-set && cp set/base_shadow.png odd-set/base_view01.png
 sed 's|set/base.views|odd-set/base.views|' base.scene >odd.scene
