@@ -20,6 +20,7 @@
 #include "generator.h"
 #include "pathtrace.h"
 #include "full.h"
+#include "method.h"
 #include "render.h"
 #include "viewset.h"
 
@@ -109,30 +110,19 @@ static Result run(const char *cloud_path, int n, int pixels, Run how, int repeat
         Result best;
         best.best_total = 1e30;
         for (int r = 0; r < repeat; r++) {
-            Image img;
             Diagnostic d;
             RenderStats stats;
-            if (how.method == RENDER_METHOD_FULL) {
-                p.method = RENDER_METHOD_FULL;
-                p.order = 0;
-                p.photons = how.photons;
-                if (render_full(&grid, &p, NULL, &img, &stats, &d) != CLOUD_OK)
-                    fail(&d);
-                image_free(&img);
-            } else if (how.method == RENDER_METHOD_PATHTRACE) {
-                PathTraceResult traced;
-                p.samples_per_pixel = pathtrace_spp;
-                p.order = pathtrace_order;
-                if (render_pathtrace(&grid, &p, NULL, &traced, &stats, &d) != CLOUD_OK)
-                    fail(&d);
-                best.relative_standard_error = traced.relative_standard_error;
-                best.paths_per_second = traced.samples_per_second;
-                pathtrace_result_free(&traced);
-            } else {
-                if (render_nishita(&grid, &p, NULL, &img, &stats, &d) != CLOUD_OK)
-                    fail(&d);
-                image_free(&img);
-            }
+            const CloudMethod *method = cloud_method_of(how.method);
+            p.method = how.method;
+            p.order = how.method == RENDER_METHOD_PATHTRACE ? pathtrace_order : method->default_order;
+            p.photons = how.photons > 0 ? how.photons : p.photons;
+            p.samples_per_pixel = pathtrace_spp > 0 ? pathtrace_spp : p.samples_per_pixel;
+            MethodOutput out;
+            if (cloud_method_render_one(method, &grid, &p, NULL, &out, &stats, &d) != CLOUD_OK)
+                fail(&d);
+            best.relative_standard_error = method_output_figure(&out, "relative_standard_error", 0.0);
+            best.paths_per_second = method_output_figure(&out, "paths_per_second", 0.0);
+            method_output_free(&out);
             if (stats.total_seconds < best.best_total) {
                 best.stats = stats;
                 best.best_total = stats.total_seconds;
@@ -279,13 +269,14 @@ int main(int argc, char **argv)
         snprintf(out_dir, sizeof out_dir, "%s/set", folder);
         ViewSetOptions options = {8, 0, 0.0, out_dir, "bench"};
         ViewSetStats vs;
+        memset(&vs, 0, sizeof vs);
         Diagnostic d;
         if (with_full) {
             p.method = RENDER_METHOD_FULL;
             p.order = 0;
         }
         vs.seconds_total = 1e30;
-        for (int r = 0; r < repeat; r++) { /* the best of --repeat sets, each replacing the last */
+        for (int k = 0; k < repeat; k++) { /* the best of --repeat sets, each replacing the last */
             ViewSetStats this_run;
             if (viewset_render(&grid, &p, &options, NULL, &this_run, &d) != CLOUD_OK)
                 fail(&d);

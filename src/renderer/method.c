@@ -75,6 +75,14 @@ void method_output_free(MethodOutput *out)
     out->summary[0] = '\0';
 }
 
+double method_output_figure(const MethodOutput *out, const char *name, double otherwise)
+{
+    for (int i = 0; i < out->figure_count; i++)
+        if (strcmp(out->figures[i].name, name) == 0)
+            return out->figures[i].value;
+    return otherwise;
+}
+
 void method_take_camera(RenderParams *into, const RenderParams *camera)
 {
     memcpy(into->observer, camera->observer, sizeof into->observer);

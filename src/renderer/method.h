@@ -28,7 +28,13 @@ enum {
     METHOD_READS_SKY = 1u << 4
 };
 
-enum { METHOD_MAX_LAYERS = 8 };
+enum { METHOD_MAX_LAYERS = 8, METHOD_MAX_FIGURES = 4 };
+
+/* A number a method measured while rendering ("paths_per_second", ...). */
+typedef struct MethodFigure {
+    const char *name; /* static */
+    double value;
+} MethodFigure;
 
 typedef struct MethodLayer {
     const char *name; /* static: "order1", "standard_error", ... */
@@ -36,13 +42,19 @@ typedef struct MethodLayer {
 } MethodLayer;
 
 /* What rendering one camera gives: the picture (radiance and alpha), any further layers,
- * and a line a program may print about it ("" when the method has nothing to say). */
+ * figures it measured, and a line a program may print about it ("" when the method has
+ * nothing to say). */
 typedef struct MethodOutput {
     Image image;
     MethodLayer layers[METHOD_MAX_LAYERS];
     int layer_count;
+    MethodFigure figures[METHOD_MAX_FIGURES];
+    int figure_count;
     char summary[256];
 } MethodOutput;
+
+/* The figure of that name, or `otherwise` when the method gave none. */
+double method_output_figure(const MethodOutput *out, const char *name, double otherwise);
 
 typedef struct CloudMethod {
     const char *name;         /* as the parameter file and --method say it */

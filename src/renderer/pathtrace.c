@@ -301,12 +301,16 @@ static CloudStatus pathtrace_render(void *scene, int camera, const RenderOptions
     method_take_camera(&view, &m->cameras[camera]);
     PathTraceResult traced;
     CloudStatus status = render_pathtrace(m->grid, &view, options, &traced, stats, d);
+    /* (the sun tracer is made per camera: a set of pathtrace pictures is for ground
+     * truth, where the paths, not the set-up, take the time) */
     if (status != CLOUD_OK)
         return status;
     out->image = traced.image;
     for (int i = 0; i < PATHTRACE_ORDER_IMAGES; i++)
         out->layers[out->layer_count++] = (MethodLayer){order_names[i], traced.orders[i]};
     out->layers[out->layer_count++] = (MethodLayer){"standard_error", traced.standard_error};
+    out->figures[out->figure_count++] = (MethodFigure){"relative_standard_error", traced.relative_standard_error};
+    out->figures[out->figure_count++] = (MethodFigure){"paths_per_second", traced.samples_per_second};
     snprintf(out->summary, sizeof out->summary,
              "pathtrace: %d paths per pixel, %.3g paths/s, relative standard error %.2f %% over the cloud's "
              "pixels",
