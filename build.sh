@@ -13,7 +13,8 @@ set -euo pipefail
 cd "$(dirname "$0")"
 
 packages=(build-essential cmake ninja-build pkg-config libcglm-dev help2man
-          clang libclang-rt-14-dev libglfw3-dev libgl-dev libosmesa6-dev xvfb xauth xdotool libopenexr-dev libpng-dev)
+          clang libclang-rt-14-dev libglfw3-dev libgl-dev libosmesa6-dev xvfb xauth xdotool libopenexr-dev libpng-dev
+          libopenvdb-dev libopenvdb-tools libboost-dev)
 fuzz_seconds=${FUZZ_SECONDS:-20}
 
 install_missing() {
@@ -62,7 +63,7 @@ demo() {
 fuzz_smoke() {
     build fuzz
     for target in cloud_desc render_params density scene_file viewset_manifest \
-                  image_png image_exr scene_load flight; do
+                  image_png image_exr scene_load flight vdb; do
         echo "==> fuzzing $target for ${fuzz_seconds} s"
         local scratch
         scratch=$(mktemp -d)

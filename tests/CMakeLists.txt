@@ -40,3 +40,16 @@ foreach(example ${example_clouds})
         COMMAND cloudgen ${example} -o ${CMAKE_CURRENT_BINARY_DIR}/${stem}.txt)
     set_tests_properties(cli.example.${stem} PROPERTIES LABELS "cli")
 endforeach()
+
+# OpenVDB files (vdb.h): round trips, vdb_tool's sphere, refusals.
+if(CLOUD_VDB)
+    add_executable(make_vdb vdb/make_vdb.cpp)
+    target_include_directories(make_vdb PRIVATE ${OPENVDB_INCLUDE_DIR} ${BOOST_INCLUDE_DIR})
+    target_link_libraries(make_vdb PRIVATE ${OPENVDB_LIBRARY} ${TBB_LIBRARY} ${IMATH_LIBRARY})
+    cloud_add_unit_test(vdb_check vdb/vdb_check.c cloudcore)
+    add_test(NAME cli.vdb
+        COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/vdb/vdb.sh $<TARGET_FILE:cloudgen>
+                $<TARGET_FILE:cloudrender> $<TARGET_FILE:make_vdb> $<TARGET_FILE:vdb_check>
+                ${PROJECT_SOURCE_DIR})
+    set_tests_properties(cli.vdb PROPERTIES LABELS "cli" TIMEOUT 120)
+endif()

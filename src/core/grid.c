@@ -10,6 +10,7 @@
 
 #include "atomic_file.h"
 #include "input_file.h"
+#include "vdb.h"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -459,6 +460,30 @@ CloudStatus grid_load_text(const char *path, VoxelGrid *out, Diagnostic *d)
     CloudStatus status = input_file_open(&in, path, "density file", d);
     if (status != CLOUD_OK)
         return status;
+    status = grid_read_text(in.stream, in.shown, in.size, out, d);
+    input_file_close(&in);
+    return status;
+}
+
+CloudStatus grid_load(const char *path, VoxelGrid *out, Diagnostic *d)
+{
+    out->nx = out->ny = out->nz = 0;
+    out->density = NULL;
+    InputFile in;
+    CloudStatus status = input_file_open(&in, path, "density file", d);
+    if (status != CLOUD_OK)
+        return status;
+    unsigned char magic[4] = {0};
+    size_t got = 0;
+    if (in.size >= 0) { /* a regular file: look at its first bytes, then start over */
+        got = fread(magic, 1, sizeof magic, in.stream);
+        rewind(in.stream);
+    }
+    if (vdb_has_magic(magic, got)) {
+        input_file_close(&in);
+        VdbPlacement placement;
+        return vdb_load_density(path, out, &placement, d);
+    }
     status = grid_read_text(in.stream, in.shown, in.size, out, d);
     input_file_close(&in);
     return status;

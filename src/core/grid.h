@@ -58,6 +58,11 @@ CloudStatus grid_read_text(FILE *stream, const char *shown_path, long long size_
 /* Opens `path` ("-": standard input) and reads it with grid_read_text. */
 CloudStatus grid_load_text(const char *path, VoxelGrid *out, Diagnostic *d);
 
+/* Reads a grid in whichever format the file's content is: an OpenVDB file (its magic
+ * number; vdb.h) or the text form. Standard input and FIFOs are read as text. This is
+ * what the programs call: a new volume format is one reader and one line here. */
+CloudStatus grid_load(const char *path, VoxelGrid *out, Diagnostic *d);
+
 typedef struct GridSummary {
     size_t voxel_count;
     size_t occupied_count;   /* voxels with ρ > 0 */

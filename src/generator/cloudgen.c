@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 #include "cleanup.h"
 #include "cloud_limits.h"
@@ -16,6 +17,7 @@
 #include "diag.h"
 #include "generator.h"
 #include "grid.h"
+#include "vdb.h"
 #include "version.h"
 
 static void print_usage(FILE *stream)
@@ -28,7 +30,8 @@ static void print_usage(FILE *stream)
           "\n"
           "Options:\n"
           "  -o, --output=FILE   write the grid to FILE ('-' for standard output); the file\n"
-          "                      appears only when the whole grid was written\n"
+          "                      appears only when the whole grid was written; a name\n"
+          "                      ending in .vdb gets an OpenVDB fog volume (grid 'density')\n"
           "  -s, --seed=N        noise seed (0..4294967295), overriding the file's\n"
           "  -j, --threads=N     worker threads (default: all cores); the output does not\n"
           "                      depend on it\n"
@@ -149,8 +152,14 @@ int main(int argc, char **argv)
     GeneratorOptions gen = {.threads = (int)threads};
     VoxelGrid grid;
     int exit_code = 0;
+    /* -o NAME.vdb: an OpenVDB fog volume, voxel size 1 (world units are voxels) and
+     * voxel (0,0,0) at the description's minimal coordinates; anything else: text. */
+    size_t out_length = strlen(output);
+    int as_vdb = out_length > 4 && strcasecmp(output + out_length - 4, ".vdb") == 0;
+    VdbPlacement placement = {"density", 1.0, {(double)desc.min[0], (double)desc.min[1], (double)desc.min[2]}};
     if (generator_build_grid(&desc, &gen, &grid, &diag) != CLOUD_OK ||
-        grid_save_text(&grid, output, &diag) != CLOUD_OK) {
+        (as_vdb ? vdb_save_density(&grid, output, &placement, &diag)
+                : grid_save_text(&grid, output, &diag)) != CLOUD_OK) {
         diag_write(stderr, &diag);
         exit_code = 1;
     } else if (summary) {

@@ -87,7 +87,10 @@ static void print_usage(FILE *stream)
             "least %g); a parameter file of at most %d KiB.\n",
             CLOUD_IMAGE_MAX_SIDE, CLOUD_IMAGE_MAX_PIXELS, GRID_MAX_DIMENSION, (size_t)GRID_MAX_VOXELS,
             CLOUD_WORLD_MAX, CLOUD_LENGTH_MIN, RENDER_PARAMS_MAX_FILE_BYTES >> 10);
-    fputs("Files from someone else: an output name in a parameter file must be a plain\n"
+    fputs("The density file the parameter file names is read by its content: the text\n"
+          "form of cloudgen, or an OpenVDB file (.vdb: the float grid 'density', or the\n"
+          "first float grid; cubic voxels on the axes; densities in [0, 1]).\n"
+          "Files from someone else: an output name in a parameter file must be a plain\n"
           "name in the file's folder (-o and --out-dir name any place); a file that is\n"
           "not of the expected format is reported without echoing its content. --out-dir\n"
           "replaces a folder only when it is empty or holds a view set of the same name and\n"
@@ -263,7 +266,7 @@ static int make_view_set(const char *params_path, const RenderParams *params, in
     VoxelGrid grid = {0, 0, 0, NULL};
     if (!name || !folder) {
         fputs("cloudrender: out of memory\n", stderr);
-    } else if (grid_load_text(params->data_path, &grid, &diag) != CLOUD_OK) {
+    } else if (grid_load(params->data_path, &grid, &diag) != CLOUD_OK) {
         diag_write(stderr, &diag);
         if (diag.status == CLOUD_ERR_IO && strstr(diag.message, "cannot open"))
             fprintf(stderr, "note: density grids are made by cloudgen: cloudgen NAME.cloud -o %s\n", params->data_path);
@@ -533,7 +536,7 @@ int main(int argc, char **argv)
         outputs[0] = default_output(params_path, ".exr");
         outputs[1] = default_output(params_path, ".png");
     }
-    if (grid_load_text(params.data_path, &grid, &diag) != CLOUD_OK) {
+    if (grid_load(params.data_path, &grid, &diag) != CLOUD_OK) {
         diag_write(stderr, &diag);
         if (diag.status == CLOUD_ERR_IO && strstr(diag.message, "cannot open"))
             fprintf(stderr, "note: density grids are made by cloudgen: cloudgen NAME.cloud -o %s\n", params.data_path);
