@@ -1,7 +1,7 @@
 # Fuzz targets. With CLOUD_FUZZ (clang), each becomes a libFuzzer binary fuzz_<name>;
 # in every build, replay_<name> runs the kept corpus fuzz/corpus/<name>/ under CTest.
 set(fuzz_targets cloud_desc render_params density scene_file viewset_manifest
-    image_png image_exr scene_load flight)
+    image_png image_exr scene_load flight vdb)
 set(fuzz_libs_cloud_desc cloudparse)
 set(fuzz_libs_render_params cloudparse)
 set(fuzz_libs_density cloudcore)
@@ -14,6 +14,8 @@ set(fuzz_libs_image_exr cloudcore)
 set(fuzz_libs_scene_load cloudscenelib)
 # Moving the viewer: --keys, --camera and --path as parsed, scene_update and the weights.
 set(fuzz_libs_flight cloudscenelib)
+# The density loader by content: text or OpenVDB (read in a child process, vdb.cpp).
+set(fuzz_libs_vdb cloudcore)
 
 foreach(name ${fuzz_targets})
     if(CLOUD_FUZZ)
