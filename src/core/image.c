@@ -34,7 +34,7 @@
 
 enum { IMAGE_MAX_SIZE = CLOUD_IMAGE_MAX_SIDE };
 
-static const double PI = 3.14159265358979323846;
+#include "cloud_math.h"
 
 /* ---------------------------------------------------------------------------------- */
 /* Images */
@@ -105,7 +105,7 @@ static double srgb_decode(double s)
 
 double image_tonemap(double radiance, double exposure_ev)
 {
-    double x = PI * radiance * exp2(exposure_ev);
+    double x = CLOUD_PI * radiance * exp2(exposure_ev);
     if (!(x > 0.0)) /* zero, negative, NaN */
         return 0.0;
     double v = -expm1(-x); /* 1 − e^−x, exact for small x */
@@ -131,7 +131,7 @@ static double radiance_from_code(int c)
 {
     double s = c >= 255 ? 254.75 / 255.0 : (double)c / 255.0;
     double v = srgb_decode(s);
-    return -log1p(-v) / PI;
+    return -log1p(-v) / CLOUD_PI;
 }
 
 /* ---------------------------------------------------------------------------------- */

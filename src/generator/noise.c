@@ -3,6 +3,8 @@
 
 #include <math.h>
 #include <stdlib.h>
+
+#include "cloud_math.h"
 #include <string.h>
 
 enum { MAX_OCTAVES = 12 };
@@ -67,7 +69,7 @@ static double lattice_smoothed(const NoiseField *f, int octave, int ix, int iy, 
 
 double noise_cosine_interpolate(double a, double b, double x)
 {
-    double ft = x * 3.14159265358979323846;
+    double ft = x * CLOUD_PI;
     double t = (1.0 - cos(ft)) * 0.5;
     return a * (1.0 - t) + b * t;
 }

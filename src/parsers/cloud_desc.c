@@ -46,15 +46,6 @@ typedef struct Parser {
 
 static const char axis_name[3] = {'x', 'y', 'z'};
 
-/* "<subject> must be <rule>, not <value as written>" at tok. */
-static CloudStatus bad_value(Parser *p, const Token *tok, const char *subject, const char *rule)
-{
-    char text[LEXER_FOUND_MAX + 4];
-    token_text(&p->lx, tok, text, sizeof text);
-    return lexer_error_at(&p->lx, CLOUD_ERR_VALUE, tok->offset, "%s must be %s, not %s", subject,
-                          rule, text);
-}
-
 /* The integer corner of the grid: min or max, with the thesis' integer rule. */
 static CloudStatus grid_corner(Parser *p, const Triple *t, const char *which, int corner[3])
 {
@@ -63,12 +54,12 @@ static CloudStatus grid_corner(Parser *p, const Triple *t, const char *which, in
         if (v != floor(v)) {
             char subject[64];
             snprintf(subject, sizeof subject, "%s coordinates", which);
-            return bad_value(p, &t->part[i], subject, "integers");
+            return lexer_bad_value(&p->lx, &t->part[i], subject, "integers");
         }
         if (fabs(v) > COORD_LIMIT) {
             char subject[64];
             snprintf(subject, sizeof subject, "the %s %c coordinate", which, axis_name[i]);
-            return bad_value(p, &t->part[i], subject, "between -1000000000 and 1000000000");
+            return lexer_bad_value(&p->lx, &t->part[i], subject, "between -1000000000 and 1000000000");
         }
         corner[i] = (int)v;
     }
@@ -180,28 +171,28 @@ static CloudStatus noise_setting(Parser *p)
     case ITEM_FACTOR:
         status = lexer_expect_number(&p->lx, "the noise factor", &tok);
         if (status == CLOUD_OK && !(tok.number >= 0))
-            status = bad_value(p, &tok, "noise factor", "0 or more");
+            status = lexer_bad_value(&p->lx, &tok, "noise factor", "0 or more");
         if (status == CLOUD_OK)
             noise->factor_percent = tok.number;
         break;
     case ITEM_SEED:
         status = lexer_expect_integer(&p->lx, "the noise seed", &tok);
         if (status == CLOUD_OK && !(tok.number >= 0 && tok.number <= 4294967295.0))
-            status = bad_value(p, &tok, "noise seed", "between 0 and 4294967295");
+            status = lexer_bad_value(&p->lx, &tok, "noise seed", "between 0 and 4294967295");
         if (status == CLOUD_OK)
             noise->seed = (uint32_t)tok.number;
         break;
     case ITEM_OCTAVES:
         status = lexer_expect_integer(&p->lx, "the noise octaves", &tok);
         if (status == CLOUD_OK && !(tok.number >= OCTAVES_MIN && tok.number <= OCTAVES_MAX))
-            status = bad_value(p, &tok, "noise octaves", "between 1 and 12");
+            status = lexer_bad_value(&p->lx, &tok, "noise octaves", "between 1 and 12");
         if (status == CLOUD_OK)
             noise->octaves = (int)tok.number;
         break;
     case ITEM_SCALE:
         status = lexer_expect_number(&p->lx, "the noise scale", &tok);
         if (status == CLOUD_OK && !(tok.number > 0))
-            status = bad_value(p, &tok, "noise scale", "positive");
+            status = lexer_bad_value(&p->lx, &tok, "noise scale", "positive");
         if (status == CLOUD_OK)
             noise->scale_voxels = tok.number;
         break;
@@ -243,7 +234,7 @@ static CloudStatus semiaxis(Parser *p, Ellipsoid *e)
         if (!(t.v[i] > 0)) {
             char subject[32];
             snprintf(subject, sizeof subject, "the %c semi-axis", axis_name[i]);
-            return bad_value(p, &t.part[i], subject, "positive");
+            return lexer_bad_value(&p->lx, &t.part[i], subject, "positive");
         }
         e->semiaxis[i] = t.v[i];
     }
@@ -262,7 +253,7 @@ static CloudStatus density(Parser *p, const char *keyword, const char *context, 
                                                                : "the border density",
                                      &tok);
     if (status == CLOUD_OK && !(tok.number >= 0 && tok.number <= 1))
-        status = bad_value(p, &tok, keyword, "between 0 and 1");
+        status = lexer_bad_value(&p->lx, &tok, keyword, "between 0 and 1");
     if (status == CLOUD_OK)
         *out = tok.number;
     return status;
@@ -290,7 +281,7 @@ static CloudStatus ellipsoid_noise(Parser *p, Ellipsoid *e)
     lexer_consume(&p->lx);
     status = lexer_expect_number(&p->lx, "the noise factor", &tok);
     if (status == CLOUD_OK && !(tok.number >= 0))
-        status = bad_value(p, &tok, "noise factor", "0 or more");
+        status = lexer_bad_value(&p->lx, &tok, "noise factor", "0 or more");
     if (status == CLOUD_OK)
         e->noise_factor_percent = tok.number;
     return status;

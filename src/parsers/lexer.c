@@ -528,6 +528,13 @@ CloudStatus lexer_expect_triple(Lexer *lx, const char *context, Triple *out)
     return CLOUD_OK;
 }
 
+CloudStatus lexer_bad_value(Lexer *lx, const Token *tok, const char *subject, const char *rule)
+{
+    char text[LEXER_FOUND_MAX + 4];
+    token_text(lx, tok, text, sizeof text);
+    return lexer_error_at(lx, CLOUD_ERR_VALUE, tok->offset, "%s must be %s, not %s", subject, rule, text);
+}
+
 CloudStatus lexer_check_world_triple(Lexer *lx, const Triple *t, const char *what)
 {
     for (int a = 0; a < 3; a++)

@@ -139,6 +139,10 @@ CloudStatus lexer_expect_triple(Lexer *lx, const char *context, Triple *out);
 /* Whether a triple is (0,0,0). */
 int triple_is_zero(const Triple *t);
 
+/* "<subject> must be <rule>, not <the token as written>", a value error at tok: every
+ * parser's message for a value out of its range. */
+CloudStatus lexer_bad_value(Lexer *lx, const Token *tok, const char *subject, const char *rule);
+
 /* A position (or size) in world units: each component within ±CLOUD_WORLD_MAX
  * (cloud_limits.h), else a value error at the first that is not. */
 CloudStatus lexer_check_world_triple(Lexer *lx, const Triple *t, const char *what);

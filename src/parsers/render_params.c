@@ -42,15 +42,6 @@ static const char *const extension_keyword[EXTENSION_COUNT] = {
     "order",      "pattern size", "samples",   "seed",       "exposure", "output",
     "sky",        "sun colour", "photons"};
 
-/* "<subject> must be <rule>, not <value as written>" at tok. */
-static CloudStatus bad_value(Parser *p, const Token *tok, const char *subject, const char *rule)
-{
-    char text[LEXER_FOUND_MAX + 4];
-    token_text(&p->lx, tok, text, sizeof text);
-    return lexer_error_at(&p->lx, CLOUD_ERR_VALUE, tok->offset, "%s must be %s, not %s", subject,
-                          rule, text);
-}
-
 /* An integer in lo..hi for `what`. */
 static CloudStatus integer_in(Parser *p, const char *what, double lo, double hi, double *out)
 {
@@ -62,7 +53,7 @@ static CloudStatus integer_in(Parser *p, const char *what, double lo, double hi,
         return status;
     if (!(tok.number >= lo && tok.number <= hi)) {
         snprintf(rule, sizeof rule, "between %.0f and %.0f", lo, hi);
-        return bad_value(p, &tok, what, rule);
+        return lexer_bad_value(&p->lx, &tok, what, rule);
     }
     *out = tok.number;
     return CLOUD_OK;
@@ -84,7 +75,7 @@ static CloudStatus number_in(Parser *p, const char *what, Bound lo_kind, double 
     int ok = (lo_kind == BOUND_NONE || (lo_kind == BOUND_OPEN ? v > lo : v >= lo)) &&
              (hi_kind == BOUND_NONE || (hi_kind == BOUND_OPEN ? v < hi : v <= hi));
     if (!ok)
-        return bad_value(p, &tok, what, rule);
+        return lexer_bad_value(&p->lx, &tok, what, rule);
     *out = v;
     return CLOUD_OK;
 }
@@ -157,7 +148,7 @@ static CloudStatus colour(Parser *p, const char *context, const char *what, doub
         return status;
     for (int a = 0; a < 3; a++)
         if (!(t.v[a] >= 0.0))
-            return bad_value(p, &t.part[a], what, "0 or more in each component");
+            return lexer_bad_value(&p->lx, &t.part[a], what, "0 or more in each component");
     memcpy(out, t.v, sizeof t.v);
     return CLOUD_OK;
 }
@@ -381,7 +372,7 @@ static CloudStatus extension(Parser *p, const Token *first)
         if (status == CLOUD_OK)
             status = integer_in(p, keyword, 1, RENDER_MAX_PATTERN_SIZE, &v);
         if (status == CLOUD_OK && (long)v % 2 == 0)
-            status = bad_value(p, &tok, keyword, "odd");
+            status = lexer_bad_value(&p->lx, &tok, keyword, "odd");
         r->pattern_size = (int)v;
         break;
     }

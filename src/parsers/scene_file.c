@@ -40,15 +40,6 @@ typedef struct Parser {
     int option_line[OPTION_COUNT]; /* where each option was given; 0 = not yet */
 } Parser;
 
-/* "<subject> must be <rule>, not <value as written>" at tok. */
-static CloudStatus bad_value(Parser *p, const Token *tok, const char *subject, const char *rule)
-{
-    char text[LEXER_FOUND_MAX + 4];
-    token_text(&p->lx, tok, text, sizeof text);
-    return lexer_error_at(&p->lx, CLOUD_ERR_VALUE, tok->offset, "%s must be %s, not %s", subject,
-                          rule, text);
-}
-
 /* An integer in lo..hi for `what`: anything but a number is a syntax error; a number
  * written with a fraction or an exponent, or out of range, is a value error. */
 static CloudStatus integer_in(Parser *p, const char *what, double lo, double hi, double *out)
@@ -63,7 +54,7 @@ static CloudStatus integer_in(Parser *p, const char *what, double lo, double hi,
     lexer_consume(&p->lx);
     if (!tok.is_integer || !(tok.number >= lo && tok.number <= hi)) {
         snprintf(rule, sizeof rule, "an integer between %.0f and %.0f", lo, hi);
-        return bad_value(p, &tok, what, rule);
+        return lexer_bad_value(&p->lx, &tok, what, rule);
     }
     *out = tok.number;
     return CLOUD_OK;
@@ -85,7 +76,7 @@ static CloudStatus number_in(Parser *p, const char *what, Bound lo_kind, double 
     int ok = (lo_kind == BOUND_NONE || (lo_kind == BOUND_OPEN ? v > lo : v >= lo)) &&
              (hi_kind == BOUND_NONE || (hi_kind == BOUND_OPEN ? v < hi : v <= hi));
     if (!ok)
-        return bad_value(p, &tok, what, rule);
+        return lexer_bad_value(&p->lx, &tok, what, rule);
     *out = v;
     return CLOUD_OK;
 }
@@ -99,7 +90,7 @@ static CloudStatus colour(Parser *p, const char *context, const char *what, doub
         return status;
     for (int a = 0; a < 3; a++)
         if (!(t.v[a] >= 0.0 && t.v[a] <= 1.0))
-            return bad_value(p, &t.part[a], what, "between 0 and 1");
+            return lexer_bad_value(&p->lx, &t.part[a], what, "between 0 and 1");
     memcpy(out, t.v, sizeof t.v);
     return CLOUD_OK;
 }
@@ -194,7 +185,7 @@ static CloudStatus observer(Parser *p)
     if (status != CLOUD_OK)
         return status;
     if (!(t.v[1] >= 0.0))
-        return bad_value(p, &t.part[1], "the observer's eye height", "0 or more");
+        return lexer_bad_value(&p->lx, &t.part[1], "the observer's eye height", "0 or more");
     memcpy(s->observer, t.v, sizeof t.v);
     status = lexer_accept_word(&p->lx, "heading", &matched);
     if (status == CLOUD_OK && matched)

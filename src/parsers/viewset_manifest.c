@@ -21,13 +21,6 @@ typedef struct Parser {
     size_t *view_offset; /* where each `view` stands, for messages about its place in the set */
 } Parser;
 
-static CloudStatus bad_value(Parser *p, const Token *tok, const char *subject, const char *rule)
-{
-    char text[LEXER_FOUND_MAX + 4];
-    token_text(&p->lx, tok, text, sizeof text);
-    return lexer_error_at(&p->lx, CLOUD_ERR_VALUE, tok->offset, "%s must be %s, not %s", subject, rule, text);
-}
-
 /* keyword number, with lo < v (or ≤ when closed) and v < hi (or ≤). */
 static CloudStatus keyword_number(Parser *p, const char *keyword, const char *context, double lo,
                                   int lo_closed, double hi, int hi_closed, const char *rule, double *out)
@@ -43,7 +36,7 @@ static CloudStatus keyword_number(Parser *p, const char *keyword, const char *co
         return status;
     double v = tok.number;
     if (!((lo_closed ? v >= lo : v > lo) && (hi_closed ? v <= hi : v < hi)))
-        return bad_value(p, &tok, keyword, rule);
+        return lexer_bad_value(&p->lx, &tok, keyword, rule);
     *out = v;
     return CLOUD_OK;
 }
@@ -101,7 +94,7 @@ static CloudStatus placement(Parser *p, ViewPicture *v, const char *what)
         Token tok;
         status = lexer_expect_number(&p->lx, a == 0 ? "the offset along the picture's right" : "the offset along the picture's up", &tok);
         if (status == CLOUD_OK && !(fabs(tok.number) <= CLOUD_WORLD_MAX))
-            return bad_value(p, &tok, "the offset", COORDINATE_RULE);
+            return lexer_bad_value(&p->lx, &tok, "the offset", COORDINATE_RULE);
         v->offset[a] = tok.number;
     }
     return status;
@@ -130,7 +123,7 @@ static CloudStatus cloud(Parser *p)
         return status;
     for (int a = 0; a < 3; a++) {
         if (!(t.v[a] >= 1 && t.v[a] <= 65536 && t.v[a] == floor(t.v[a])))
-            return bad_value(p, &t.part[a], "the grid size", "a whole number of voxels from 1 to 65536");
+            return lexer_bad_value(&p->lx, &t.part[a], "the grid size", "a whole number of voxels from 1 to 65536");
         p->m.grid_size[a] = (int)t.v[a];
     }
     return CLOUD_OK;
@@ -175,7 +168,7 @@ static CloudStatus shadow(Parser *p)
         if (status != CLOUD_OK)
             break;
         if (!(tok.number - ranges[a][0] >= CLOUD_LENGTH_MIN && tok.number <= CLOUD_WORLD_MAX))
-            return bad_value(p, &tok, "the end of the range", "greater than its start, and at most 1e9");
+            return lexer_bad_value(&p->lx, &tok, "the end of the range", "greater than its start, and at most 1e9");
         ranges[a][1] = tok.number;
     }
     return status;

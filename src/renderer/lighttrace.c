@@ -12,7 +12,7 @@
 #include <omp.h>
 #endif
 
-#define PI 3.14159265358979323846
+#include "cloud_math.h"
 enum {
     BATCH = 512,            /* photons per random stream */
     MAX_EVENTS = 1000000    /* a guard; albedo-1 photons end by leaving the grid */
@@ -62,7 +62,7 @@ static double mean_sky_radiance(const SkyModel *sky)
     for (int i = 0; i < nc; i++) {
         double c = (i + 0.5) / nc, s = sqrt(1.0 - c * c);
         for (int j = 0; j < nphi; j++) {
-            double phi = 2.0 * PI * (j + 0.5) / nphi;
+            double phi = 2.0 * CLOUD_PI * (j + 0.5) / nphi;
             double rgb[3];
             sky_radiance(sky, (vec3s){{(float)(s * cos(phi)), (float)c, (float)(s * sin(phi))}}, rgb);
             sum += (rgb[0] + rgb[1] + rgb[2]) / 3.0;
@@ -164,9 +164,9 @@ static bool emitter_init(Emitter *e, const LightTraceInput *in)
     double sun_power = (double)e->covered_count;
     double sky_total = 0.0;
     if (in->sky && in->sky->kind != SKY_NONE) {
-        double disc = PI * (double)e->radius * e->radius;
-        e->sky_power[0] = disc * 2.0 * PI * mean_sky_radiance(in->sky);
-        e->sky_power[1] = disc * 2.0 * PI * (in->sky->ground[0] + in->sky->ground[1] + in->sky->ground[2]) / 3.0;
+        double disc = CLOUD_PI * (double)e->radius * e->radius;
+        e->sky_power[0] = disc * 2.0 * CLOUD_PI * mean_sky_radiance(in->sky);
+        e->sky_power[1] = disc * 2.0 * CLOUD_PI * (in->sky->ground[0] + in->sky->ground[1] + in->sky->ground[2]) / 3.0;
         sky_total = e->sky_power[0] + e->sky_power[1];
     }
     /* Photons shared in proportion to the light each source brings, but neither gets less
@@ -262,7 +262,7 @@ static long long walk_photon(const Tracer *t, Random *rng, Tally *tally, vec3s x
             break;
         float turn;
         float cos_theta = phase_sample(in->phase, random_uniform(rng), &turn);
-        d = phase_turn(d, cos_theta, (float)(2.0 * PI * random_uniform(rng)));
+        d = phase_turn(d, cos_theta, (float)(2.0 * CLOUD_PI * random_uniform(rng)));
         float scale = turn * in->albedo;
         if (!(scale > 0.0f))
             break;
@@ -307,19 +307,19 @@ static long long trace_batch(const Tracer *t, long long batch, Tally *tally)
             double up_share = e->sky_power[0] / (e->sky_power[0] + e->sky_power[1]);
             int up = random_uniform(&rng) < up_share;
             double c = random_uniform(&rng), s = sqrt(fmax(0.0, 1.0 - c * c));
-            double phi = 2.0 * PI * random_uniform(&rng);
+            double phi = 2.0 * CLOUD_PI * random_uniform(&rng);
             vec3s from = {{(float)(s * cos(phi)), (float)(up ? c : -c), (float)(s * sin(phi))}};
             double rgb[3];
             sky_radiance(in->sky, from, rgb);
-            double pdf = (up ? up_share : 1.0 - up_share) / (2.0 * PI);
+            double pdf = (up ? up_share : 1.0 - up_share) / (2.0 * CLOUD_PI);
             vec3s d = glms_vec3_negate(from);
             vec3s a, b;
             basis_across(d, &a, &b);
-            double r = e->radius * sqrt(random_uniform(&rng)), angle = 2.0 * PI * random_uniform(&rng);
+            double r = e->radius * sqrt(random_uniform(&rng)), angle = 2.0 * CLOUD_PI * random_uniform(&rng);
             vec3s start = glms_vec3_add(e->centre, glms_vec3_add(glms_vec3_scale(a, (float)(r * cos(angle))),
                                                                  glms_vec3_scale(b, (float)(r * sin(angle)))));
             start = glms_vec3_add(start, glms_vec3_scale(from, e->radius));
-            double scale = PI * (double)e->radius * e->radius / (pdf * (double)e->sky_photons);
+            double scale = CLOUD_PI * (double)e->radius * e->radius / (pdf * (double)e->sky_photons);
             float weight[3] = {(float)(rgb[0] * scale), (float)(rgb[1] * scale), (float)(rgb[2] * scale)};
             if (!(pdf > 0.0) || (weight[0] == 0.0f && weight[1] == 0.0f && weight[2] == 0.0f))
                 continue;

@@ -17,7 +17,7 @@
 #include "volume.h"
 
 
-#define PI 3.14159265358979323846
+#include "cloud_math.h"
 enum { MAX_EVENTS = 1000000 }; /* a guard; albedo-1 paths end by leaving the grid */
 
 typedef struct TraceContext {
@@ -108,7 +108,7 @@ static void trace_path(const TraceContext *cx, Random *rng, vec3s o, vec3s dir, 
             /* The extra direction, towards the sun's lobe, for event k+1. */
             float unused;
             float c = phase_sample(cx->phase, random_uniform(rng), &unused);
-            vec3s w = phase_turn(cx->to_sun, c, (float)(2.0 * PI * random_uniform(rng)));
+            vec3s w = phase_turn(cx->to_sun, c, (float)(2.0 * CLOUD_PI * random_uniform(rng)));
             float t2;
             double target2 = -log(1.0 - random_uniform(rng));
             if (volume_free_path(cx->volume, x, w, target2, &t2, NULL)) {
@@ -123,7 +123,7 @@ static void trace_path(const TraceContext *cx, Random *rng, vec3s o, vec3s dir, 
         /* The path goes on, its direction drawn from the phase function about it. */
         float weight;
         float cos_theta = phase_sample(cx->phase, random_uniform(rng), &weight);
-        vec3s next = phase_turn(dir, cos_theta, (float)(2.0 * PI * random_uniform(rng)));
+        vec3s next = phase_turn(dir, cos_theta, (float)(2.0 * CLOUD_PI * random_uniform(rng)));
         throughput *= weight;
         float q_path = pdf_path(cx, dir, next), q_sun = pdf_sun(cx, next);
         mis_path = q_path / (q_path + q_sun);

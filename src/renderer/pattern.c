@@ -8,7 +8,7 @@
 
 #include "volume.h"
 
-#define PI 3.14159265358979323846
+#include "cloud_math.h"
 
 enum {
     DIRECTIONS_BASE = 32768, /* leg-1 directions for N = 11, scaled with N² */
@@ -24,7 +24,7 @@ vec3s pattern_sphere_direction(int i, int n)
     /* A spherical Fibonacci set of n/8 points folded into the first octant and mirrored
      * into all eight: the quadrature keeps the mirror symmetries of the grid's axes, so a
      * mirror-symmetric scene gets a mirror-symmetric pattern. n should be a multiple of 8. */
-    const double golden_angle = PI * (3.0 - sqrt(5.0));
+    const double golden_angle = CLOUD_PI * (3.0 - sqrt(5.0));
     int per_octant = n / 8 > 0 ? n / 8 : 1;
     int base = i % per_octant, octant = i / per_octant;
     double z = 1.0 - (2.0 * base + 1.0) / per_octant;
@@ -88,7 +88,7 @@ static double *kernel_table(double sigma, int m, Diagnostic *d)
             for (int x = -1; x <= 1; x++)
                 if (abs(x) <= m && abs(y) <= m && abs(z) <= m)
                     g[G_INDEX(x, y, z)] = near[(x + 1) + 3 * ((y + 1) + 3 * (z + 1))] *
-                                          (4.0 * PI / DIRECTIONS_NEAR);
+                                          (4.0 * CLOUD_PI / DIRECTIONS_NEAR);
     /* Beyond: 4³ sub-points per voxel. */
     for (int z = -m; z <= m; z++)
         for (int y = -m; y <= m; y++)
@@ -239,7 +239,7 @@ CloudStatus pattern_basis_init(PatternBasis *b, const PhaseTable *phase, vec3s l
         if (voxel_walk_begin(&walk, &one, centre, glms_vec3_negate(omega), 0.0f, FLT_MAX))
             r_exit = walk.t_end;
         b->self_dir[i] = omega;
-        b->self_transmitted[i] = (float)(4.0 * PI / DIRECTIONS_SELF * transmitted_length(sigma_p, 0.0, r_exit));
+        b->self_transmitted[i] = (float)(4.0 * CLOUD_PI / DIRECTIONS_SELF * transmitted_length(sigma_p, 0.0, r_exit));
         b->self_light_average[i] = average_lookup(b->average, glms_vec3_dot(light, omega));
     }
     return CLOUD_OK;
@@ -277,7 +277,7 @@ CloudStatus pattern_compute_for_eye(ReferencePattern *p, const PatternBasis *b, 
     directions -= directions % 8;
     if (directions < DIRECTIONS_BASE)
         directions = DIRECTIONS_BASE;
-    const double weight = 4.0 * PI / directions;
+    const double weight = 4.0 * CLOUD_PI / directions;
     RenderVolume box = centred_box(size);
     const vec3s centre = {{0.0f, 0.0f, 0.0f}};
 #pragma omp parallel for schedule(static, 1)

@@ -3,7 +3,7 @@
 
 #include <math.h>
 
-#define PI 3.14159265358979323846
+#include "cloud_math.h"
 
 double phase_exact(double cos_theta, double g, double mie_weight)
 {
@@ -11,7 +11,7 @@ double phase_exact(double cos_theta, double g, double mie_weight)
     double mie = 3.0 * (1.0 - g * g) / (2.0 * (2.0 + g * g)) * (1.0 + c2) /
                  pow(1.0 + g * g - 2.0 * g * cos_theta, 1.5);
     double rayleigh = 0.75 * (1.0 + c2);
-    return (mie_weight * mie + (1.0 - mie_weight) * rayleigh) / (4.0 * PI);
+    return (mie_weight * mie + (1.0 - mie_weight) * rayleigh) / (4.0 * CLOUD_PI);
 }
 
 void phase_table_init(PhaseTable *table, double g, double mie_weight)
@@ -19,7 +19,7 @@ void phase_table_init(PhaseTable *table, double g, double mie_weight)
     table->g = g;
     table->mie_weight = mie_weight;
     const int n = PHASE_TABLE_SIZE;
-    const double step = PI / (n - 1);
+    const double step = CLOUD_PI / (n - 1);
     double values[PHASE_TABLE_SIZE];
     for (int i = 0; i < n; i++)
         values[i] = phase_exact(cos(i * step), g, mie_weight);
@@ -34,7 +34,7 @@ void phase_table_init(PhaseTable *table, double g, double mie_weight)
         double at0 = -a * cos(t0) + slope * sin(t0);
         integral += at1 - at0;
     }
-    integral *= 2.0 * PI;
+    integral *= 2.0 * CLOUD_PI;
     for (int i = 0; i < n; i++)
         table->value[i] = (float)(values[i] / integral);
     /* The table in cos θ: ∫ p dΩ = 2π ∫ p dμ, exact for the piecewise-linear function. */
@@ -44,7 +44,7 @@ void phase_table_init(PhaseTable *table, double g, double mie_weight)
         by_cos[i] = phase_exact(-1.0 + 2.0 * i / (m - 1), g, mie_weight);
     for (int i = 0; i + 1 < m; i++)
         cos_integral += 0.5 * (by_cos[i] + by_cos[i + 1]) * (2.0 / (m - 1));
-    cos_integral *= 2.0 * PI;
+    cos_integral *= 2.0 * CLOUD_PI;
     for (int i = 0; i < m; i++)
         table->by_cos[i] = (float)(by_cos[i] / cos_integral);
     /* The sampler's intervals carry the same mass as the table's, integrated exactly. */
@@ -55,7 +55,7 @@ void phase_table_init(PhaseTable *table, double g, double mie_weight)
         double slope = (b - a) / step;
         double at1 = -(a + slope * (t1 - t0)) * cos(t1) + slope * sin(t1);
         double at0 = -a * cos(t0) + slope * sin(t0);
-        mass += 2.0 * PI * (at1 - at0);
+        mass += 2.0 * CLOUD_PI * (at1 - at0);
         table->cdf[i + 1] = mass;
     }
     for (int i = 1; i < n; i++)
@@ -86,20 +86,20 @@ float phase_sample(const PhaseTable *table, double u, float *weight)
         else
             hi = mid;
     }
-    const double step = PI / (PHASE_TABLE_SIZE - 1);
+    const double step = CLOUD_PI / (PHASE_TABLE_SIZE - 1);
     double mass = table->cdf[hi] - table->cdf[lo];
     double f = mass > 0.0 ? (u - table->cdf[lo]) / mass : 0.5;
     double theta = (lo + f) * step;
     /* pdf over the sphere: mass/step per radian of θ, spread over 2π sinθ */
     double s = sin(theta);
-    double pdf = mass / step / (2.0 * PI * (s > 1e-12 ? s : 1e-12));
+    double pdf = mass / step / (2.0 * CLOUD_PI * (s > 1e-12 ? s : 1e-12));
     *weight = (float)((double)phase_lookup_angle(table, (float)theta) / pdf);
     return (float)cos(theta);
 }
 
 float phase_lookup_angle(const PhaseTable *table, float theta)
 {
-    const float scale = (float)(PHASE_TABLE_SIZE - 1) / (float)PI;
+    const float scale = (float)(PHASE_TABLE_SIZE - 1) / (float)CLOUD_PI;
     float x = theta * scale;
     if (!(x > 0.0f))
         return table->value[0];
@@ -116,14 +116,14 @@ float phase_sample_pdf(const PhaseTable *table, float cos_theta)
         cos_theta = 1.0f;
     if (cos_theta < -1.0f)
         cos_theta = -1.0f;
-    const double step = PI / (PHASE_TABLE_SIZE - 1);
+    const double step = CLOUD_PI / (PHASE_TABLE_SIZE - 1);
     double theta = acos((double)cos_theta);
     int i = (int)(theta / step);
     if (i > PHASE_TABLE_SIZE - 2)
         i = PHASE_TABLE_SIZE - 2;
     double mass = table->cdf[i + 1] - table->cdf[i];
     double s = sin(theta);
-    return (float)(mass / step / (2.0 * PI * (s > 1e-12 ? s : 1e-12)));
+    return (float)(mass / step / (2.0 * CLOUD_PI * (s > 1e-12 ? s : 1e-12)));
 }
 
 vec3s phase_turn(vec3s dir, float cos_theta, float phi)

@@ -4,7 +4,7 @@
 #include <math.h>
 #include <string.h>
 
-#define PI 3.14159265358979323846
+#include "cloud_math.h"
 
 static double perez(const double c[5], double cos_theta, double gamma)
 {
@@ -24,11 +24,11 @@ void sky_model_init(SkyModel *s, const RenderParams *p, vec3s to_sun)
         return;
     const double t = p->sky_turbidity;
     double ts = acos(fmax(-1.0, fmin(1.0, (double)to_sun.raw[1])));
-    ts = ts > 0.5 * PI ? 0.5 * PI : ts; /* the model knows no sun below the horizon */
+    ts = ts > 0.5 * CLOUD_PI ? 0.5 * CLOUD_PI : ts; /* the model knows no sun below the horizon */
     s->sun_zenith = ts;
     s->scale = p->sky_scale;
     /* zenith luminance (kcd/m²) and chromaticity, Preetham et al. 1999, appendix A.2 */
-    double chi = (4.0 / 9.0 - t / 120.0) * (PI - 2.0 * ts);
+    double chi = (4.0 / 9.0 - t / 120.0) * (CLOUD_PI - 2.0 * ts);
     s->zenith[0] = (4.0453 * t - 4.9710) * tan(chi) - 0.2155 * t + 2.4192;
     double t3 = ts * ts * ts, t2 = ts * ts;
     s->zenith[1] = t * t * (0.00166 * t3 - 0.00375 * t2 + 0.00209 * ts) +

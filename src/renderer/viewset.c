@@ -20,8 +20,9 @@
 #include "full.h"
 #include "method.h"
 #include "sunlight.h"
+#include "text_file.h"
 
-#define PI 3.14159265358979323846
+#include "cloud_math.h"
 enum { SHADOW_MAX_SIDE = 4096 };
 
 static void rotate_about_y(double v[3], double c, double s)
@@ -36,7 +37,7 @@ RenderParams viewset_rotated_view(const RenderParams *base, double rotation_deg)
     RenderParams view = *base;
     if (rotation_deg == 0.0)
         return view; /* exactly the file's own camera */
-    double c = cos(rotation_deg * PI / 180.0), s = sin(rotation_deg * PI / 180.0);
+    double c = cos(rotation_deg * CLOUD_PI / 180.0), s = sin(rotation_deg * CLOUD_PI / 180.0);
     double offset[3];
     for (int a = 0; a < 3; a++)
         offset[a] = base->observer[a] - base->cloud_position[a];
@@ -84,13 +85,13 @@ void viewset_describe(const RenderParams *view, ViewPicture *out)
     for (int a = 0; a < 3; a++)
         depth -= offset[a] * view->view_direction[a] / dir_len;
     double horizontal = sqrt(offset[0] * offset[0] + offset[2] * offset[2]);
-    double azimuth = horizontal > 1e-9 ? atan2(offset[0], offset[2]) * 180.0 / PI : 0.0;
+    double azimuth = horizontal > 1e-9 ? atan2(offset[0], offset[2]) * 180.0 / CLOUD_PI : 0.0;
     if (azimuth < 0.0)
         azimuth += 360.0;
     if (azimuth >= 360.0)
         azimuth -= 360.0;
     out->azimuth_deg = azimuth;
-    out->elevation_deg = atan2(offset[1], horizontal) * 180.0 / PI;
+    out->elevation_deg = atan2(offset[1], horizontal) * 180.0 / CLOUD_PI;
     out->distance = sqrt(horizontal * horizontal + offset[1] * offset[1]);
     /* The picture plane's extent, scaled from its distance to the cloud centre's depth. */
     double scale = (depth > 0.0 ? depth : out->distance) / view->picture_plane_distance;
@@ -173,18 +174,6 @@ CloudStatus shadow_render(const RenderVolume *volume, vec3s light, double ground
 
 /* ---- writing the set --------------------------------------------------------------- */
 
-static char *join2(const char *folder, const char *name)
-{
-    size_t a = strlen(folder), b = strlen(name);
-    char *s = malloc(a + b + 2);
-    if (s) {
-        memcpy(s, folder, a);
-        s[a] = '/';
-        memcpy(s + a + 1, name, b + 1);
-    }
-    return s;
-}
-
 /* Removes the plain files of a folder and the folder (the sets we write have no subfolders). */
 static void remove_folder(const char *folder)
 {
@@ -194,7 +183,7 @@ static void remove_folder(const char *folder)
         while ((e = readdir(dir)) != NULL) {
             if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
                 continue;
-            char *path = join2(folder, e->d_name);
+            char *path = path_join(folder, e->d_name);
             if (path) {
                 unlink(path);
                 free(path);
@@ -241,7 +230,7 @@ static int named_by_set(const ViewSetManifest *m, const char *manifest_name, con
 static int is_previous_set(const char *folder, const char *manifest_name, char *stray, size_t stray_size)
 {
     stray[0] = '\0';
-    char *manifest_path = join2(folder, manifest_name);
+    char *manifest_path = path_join(folder, manifest_name);
     ViewSetManifest m;
     Diagnostic ignored;
     memset(&m, 0, sizeof m);
@@ -256,7 +245,7 @@ static int is_previous_set(const char *folder, const char *manifest_name, char *
     while (ours && (e = readdir(dir)) != NULL) {
         if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
             continue;
-        char *path = join2(folder, e->d_name);
+        char *path = path_join(folder, e->d_name);
         struct stat info;
         if (!path || lstat(path, &info) != 0 || !S_ISREG(info.st_mode) ||
             !named_by_set(&m, manifest_name, e->d_name)) {
@@ -305,7 +294,7 @@ static CloudStatus write_picture(SetWriter *w, const Image *image, const char *s
     }
     snprintf(png, n, "%s_%s.png", w->name, suffix);
     snprintf(exr, n, "%s_%s.exr", w->name, suffix);
-    char *png_path = join2(w->temp_dir, png), *exr_path = join2(w->temp_dir, exr);
+    char *png_path = path_join(w->temp_dir, png), *exr_path = path_join(w->temp_dir, exr);
     CloudStatus status = !png_path || !exr_path ? diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory") : CLOUD_OK;
     if (status == CLOUD_OK)
         status = linear ? image_write_png_linear(image, png_path, d) : image_write_png(image, png_path, w->exposure_ev, d);
@@ -492,7 +481,7 @@ CloudStatus viewset_render(const VoxelGrid *grid, const RenderParams *params,
     }
     stats->seconds_shadow = clock_seconds() - t;
     if (status == CLOUD_OK) {
-        char *manifest_path = join2(temp_dir, manifest_name);
+        char *manifest_path = path_join(temp_dir, manifest_name);
         AtomicFile file;
         status = manifest_path ? atomic_file_open(&file, manifest_path, d)
                                : diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");

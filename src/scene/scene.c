@@ -13,7 +13,7 @@
 #define GL_CLAMP_TO_EDGE 0x812F
 #endif
 
-#define PI 3.14159265358979323846
+#include "cloud_math.h"
 enum { SHADOW_TEXTURE_MAX = 1024, SKY_TEXTURE_ROWS = 64 };
 /* The part of the ground's light that comes from the sky, which a cloud's shadow leaves. */
 #define SKY_SHARE 0.4f
@@ -211,8 +211,8 @@ void scene_cloud_weights(const Scene *s, size_t cloud, int *k0, int *k1, double 
     scene_eye(s, eye);
     double dx = eye[0] - p[0], dy = eye[1] - p[1], dz = eye[2] - p[2];
     double horizontal = sqrt(dx * dx + dz * dz);
-    double azimuth = wrap360(atan2(dx, dz) * 180.0 / PI);
-    double elevation = atan2(dy, horizontal) * 180.0 / PI;
+    double azimuth = wrap360(atan2(dx, dz) * 180.0 / CLOUD_PI);
+    double elevation = atan2(dy, horizontal) * 180.0 / CLOUD_PI;
     /* the two views whose azimuths bracket the viewer's (views go round in azimuth order) */
     size_t n = c->m.view_count;
     *k0 = *k1 = 0;
@@ -404,7 +404,7 @@ CloudStatus scene_gl_init(Scene *s, const GLApi *gl, int max_texture, Diagnostic
 void scene_update(Scene *s, const int held[KEY_COUNT], double dt)
 {
     Viewer *v = &s->viewer;
-    double h = v->heading_deg * PI / 180.0, extent = terrain_extent(&s->terrain);
+    double h = v->heading_deg * CLOUD_PI / 180.0, extent = terrain_extent(&s->terrain);
     double move = ((held[KEY_FORWARD] ? 1 : 0) - (held[KEY_BACKWARD] ? 1 : 0)) * SCENE_MOVE_PER_S * dt;
     v->x += sin(h) * move;
     v->z += cos(h) * move;
@@ -414,7 +414,7 @@ void scene_update(Scene *s, const int held[KEY_COUNT], double dt)
     double orbit = ((held[KEY_ORBIT_LEFT] ? 1 : 0) - (held[KEY_ORBIT_RIGHT] ? 1 : 0)) * SCENE_ORBIT_DEG_PER_S * dt;
     if (orbit != 0.0) {
         /* about the terrain's centre, the view turning with the position */
-        double cx = 0.5 * extent, cz = 0.5 * extent, a = orbit * PI / 180.0;
+        double cx = 0.5 * extent, cz = 0.5 * extent, a = orbit * CLOUD_PI / 180.0;
         double ox = v->x - cx, oz = v->z - cz;
         v->x = cx + cos(a) * ox + sin(a) * oz;
         v->z = cz - sin(a) * ox + cos(a) * oz;
@@ -574,7 +574,7 @@ static void sky_vertex(const GLApi *gl, const float eye[3], float x, float y, fl
 {
     float dx = x - eye[0], dy = y - eye[1], dz = z - eye[2];
     float elevation = atan2f(dy, sqrtf(dx * dx + dz * dz));
-    float t = elevation <= 0.0f ? 0.0f : elevation / (float)(0.5 * PI);
+    float t = elevation <= 0.0f ? 0.0f : elevation / (float)(0.5 * CLOUD_PI);
     gl->TexCoord2f(0.5f, t > 1.0f ? 1.0f : t);
     gl->Vertex3f(x, y, z);
 }
@@ -667,7 +667,7 @@ void scene_draw(Scene *s, int width, int height)
     float far = 4.0f * extent + 4000.0f;
     mat4 projection, view;
     glm_perspective(glm_rad(60.0f), (float)width / (float)height, 1.0f, far, projection);
-    double h = s->viewer.heading_deg * PI / 180.0, p = s->viewer.pitch_deg * PI / 180.0;
+    double h = s->viewer.heading_deg * CLOUD_PI / 180.0, p = s->viewer.pitch_deg * CLOUD_PI / 180.0;
     vec3 e = {eye[0], eye[1], eye[2]};
     vec3 target = {eye[0] + (float)(sin(h) * cos(p)), eye[1] + (float)sin(p), eye[2] + (float)(cos(h) * cos(p))};
     vec3 up = {0.0f, 1.0f, 0.0f};
