@@ -215,8 +215,11 @@ static bool fly(const Tracer *t, Random *rng, Tally *tally, bool from_event, vec
         int voxel[3] = {walk.cell[0], walk.cell[1], walk.cell[2]}; /* the one the next step yields */
         if (!voxel_walk_next(&walk, &index, &t0, &t1))
             return false;
-        /* the walk is memory-bound: ask for the next voxel's density while this one is done */
+        /* the walk is memory-bound: ask for the next voxel's density while this one is done
+         * (a GCC/Clang builtin; other compilers skip the hint) */
+#if defined(__GNUC__)
         __builtin_prefetch(density + walk.index);
+#endif
         float sigma = density[index] * vol->sigma_per_density;
         if (!(sigma > 0.0f) || !(t1 > t0))
             continue;

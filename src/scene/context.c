@@ -25,11 +25,12 @@ struct SceneContext {
     int f12_was_down;
 };
 
-static GetProcAddress osmesa_get_proc;
-
-static GLProc osmesa_proc(const char *name)
+/* The loader's user data is OSMesa's own GetProcAddress, found at run time. */
+static GLProc osmesa_proc(void *user, const char *name)
 {
-    return osmesa_get_proc(name);
+    GetProcAddress get_proc;
+    memcpy(&get_proc, user, sizeof get_proc);
+    return get_proc(name);
 }
 
 static void *symbol(void *library, const char *name)
@@ -60,6 +61,7 @@ CloudStatus context_open_headless(int width, int height, SceneContext **out, GLA
     memcpy(&make_current, &p, sizeof p);
     p = symbol(ctx->osmesa_library, "OSMesaDestroyContext");
     memcpy(&ctx->osmesa_destroy, &p, sizeof p);
+    GetProcAddress osmesa_get_proc;
     p = symbol(ctx->osmesa_library, "OSMesaGetProcAddress");
     memcpy(&osmesa_get_proc, &p, sizeof p);
     if (!create || !make_current || !ctx->osmesa_destroy || !osmesa_get_proc) {
@@ -73,7 +75,7 @@ CloudStatus context_open_headless(int width, int height, SceneContext **out, GLA
         context_close(ctx);
         return diag_set(d, CLOUD_ERR_IO, NULL, 0, 0, "cannot make an OSMesa context of %d x %d", width, height);
     }
-    CloudStatus status = gl_api_load(gl, osmesa_proc, d);
+    CloudStatus status = gl_api_load(gl, osmesa_proc, &osmesa_get_proc, d);
     if (status != CLOUD_OK) {
         context_close(ctx);
         return status;
@@ -82,8 +84,9 @@ CloudStatus context_open_headless(int width, int height, SceneContext **out, GLA
     return CLOUD_OK;
 }
 
-static GLProc glfw_proc(const char *name)
+static GLProc glfw_proc(void *user, const char *name)
 {
+    (void)user;
     return (GLProc)glfwGetProcAddress(name);
 }
 
@@ -111,7 +114,7 @@ CloudStatus context_open_window(int width, int height, const char *title, SceneC
         return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
     }
     ctx->window = window;
-    CloudStatus status = gl_api_load(gl, glfw_proc, d);
+    CloudStatus status = gl_api_load(gl, glfw_proc, NULL, d);
     if (status != CLOUD_OK) {
         context_close(ctx);
         return status;

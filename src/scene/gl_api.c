@@ -3,12 +3,12 @@
 
 #include <string.h>
 
-CloudStatus gl_api_load(GLApi *gl, GLGetProc get_proc, Diagnostic *d)
+CloudStatus gl_api_load(GLApi *gl, GLGetProc get_proc, void *user, Diagnostic *d)
 {
     memset(gl, 0, sizeof *gl);
     GLProc p;
 #define GL_API_LOAD(ret, name, args)                                                            \
-    p = get_proc("gl" #name);                                                                   \
+    p = get_proc(user, "gl" #name);                                                             \
     if (!p)                                                                                     \
         return diag_set(d, CLOUD_ERR_IO, NULL, 0, 0, "the OpenGL function gl%s is missing", #name); \
     memcpy(&gl->name, &p, sizeof p);

@@ -67,9 +67,11 @@ typedef struct GLApi {
 } GLApi;
 
 typedef void (*GLProc)(void);
-typedef GLProc (*GLGetProc)(const char *name);
+typedef GLProc (*GLGetProc)(void *user, const char *name);
 
-/* Fills the table through get_proc ("glViewport", ...); fails naming the first missing one. */
-CloudStatus gl_api_load(GLApi *gl, GLGetProc get_proc, Diagnostic *d);
+/* Fills the table through get_proc(user, "glViewport"), ...; fails naming the first
+ * missing one. `user` is the loader's own (OSMesa's GetProcAddress, which it found at
+ * run time), so no loader needs a global. */
+CloudStatus gl_api_load(GLApi *gl, GLGetProc get_proc, void *user, Diagnostic *d);
 
 #endif
