@@ -167,6 +167,10 @@ static CloudStatus window(Parser *p)
     status = integer_in(p, "window height", WINDOW_MIN, WINDOW_MAX, &height);
     if (status != CLOUD_OK)
         return status;
+    if (width * height > (double)CLOUD_IMAGE_MAX_PIXELS)
+        return lexer_error_at(&p->lx, CLOUD_ERR_LIMIT, x.offset,
+                              "a window of %.0f x %.0f pixels is more than the limit of %ld", width, height,
+                              CLOUD_IMAGE_MAX_PIXELS);
     p->scene.window_width = (int)width;
     p->scene.window_height = (int)height;
     return CLOUD_OK;

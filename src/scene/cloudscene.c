@@ -128,9 +128,12 @@ int main(int argc, char **argv)
         case 'o': output = optarg; break;
         case 's': {
             char x;
-            if (sscanf(optarg, "%d%c%d", &width, &x, &height) != 3 || (x != 'x' && x != 'X') || width < 16 ||
-                height < 16 || width > 16384 || height > 16384) {
-                fprintf(stderr, "cloudscene: --size wants WIDTHxHEIGHT, each 16 to 16384, not '%s'\n", optarg);
+            int used = 0;
+            if (sscanf(optarg, "%d%c%d%n", &width, &x, &height, &used) != 3 || optarg[used] != '\0' ||
+                (x != 'x' && x != 'X') || width < 16 || height < 16 || width > CLOUD_IMAGE_MAX_SIDE ||
+                height > CLOUD_IMAGE_MAX_SIDE || (long)width * height > CLOUD_IMAGE_MAX_PIXELS) {
+                fprintf(stderr, "cloudscene: --size wants WIDTHxHEIGHT, each 16 to %d and %ld pixels in all, "
+                                "not '%s'\n", CLOUD_IMAGE_MAX_SIDE, CLOUD_IMAGE_MAX_PIXELS, optarg);
                 return 2;
             }
             break;

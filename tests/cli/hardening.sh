@@ -82,6 +82,11 @@ quick 1 "$cloudscene" base.scene --headless -o 'f%d.png' --path steep.path
 err_has "steep.path:1:1: error: the pitch must be between -89 and 89 degrees"
 quick 2 "$cloudscene" base.scene --headless -o f.png --keys 'up:99999999999999999999'
 quick 2 "$cloudscene" base.scene --headless -o f.png --step nan
+quick 2 "$cloudscene" base.scene --headless -o f.png --size 16384x16384   # 268 Mpx: beyond the cap
+err_has "--size wants WIDTHxHEIGHT"
+sed 's/window 64x36/window 16384x16384/' base.scene >huge_window.scene
+quick 1 "$cloudscene" huge_window.scene --headless -o f.png
+err_has "huge_window.scene:4:13: error: a window of 16384 x 16384 pixels is more than the limit of 67108864"
 
 # --- 2. an up vector along the view: an error, not a picture of one colour ---------------
 (cat base.render; echo "up vector <0, 0, 5>") >up.render
