@@ -8,7 +8,10 @@ add_library(cloudcore STATIC
     cleanup.c
     input_file.c
     grid.c
-    image.c)
+    image.c
+    image_exr.c
+    image_png.c
+    image_compare.c)
 target_include_directories(cloudcore PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cloudcore PUBLIC PkgConfig::CGLM ${MATH_LIBRARY})
 # image.h exposes neither library's types: private (CMake still links them into
