@@ -26,22 +26,13 @@ static void release(AtomicFile *f)
     f->cleanup = 0;
 }
 
-static char *duplicate(const char *s)
-{
-    size_t n = strlen(s) + 1;
-    char *copy = malloc(n);
-    if (copy)
-        memcpy(copy, s, n);
-    return copy;
-}
-
 /* Follows symbolic links from `path` to the name that is finally written (which need not
  * exist yet: a dangling link names the file to create). Returns an owned path, or NULL
  * with errno set (ELOOP for a cycle). *info is that name's lstat, *exists whether it has
  * one. */
 static char *resolve_links(const char *path, struct stat *info, int *exists)
 {
-    char *current = duplicate(path);
+    char *current = strdup(path);
     for (int depth = 0; current; depth++) {
         if (lstat(current, info) != 0) {
             if (errno != ENOENT) {
@@ -68,7 +59,7 @@ static char *resolve_links(const char *path, struct stat *info, int *exists)
         target[n] = '\0';
         char *next;
         if (target[0] == '/') {
-            next = duplicate(target);
+            next = strdup(target);
         } else {
             char *folder = path_dirname(current);
             next = folder ? path_join(folder, target) : NULL;
@@ -99,7 +90,7 @@ static CloudStatus open_direct(AtomicFile *f, const char *path, const char *targ
         close(fd);
         return diag_set(d, CLOUD_ERR_IO, path, 0, 0, "cannot write: %s", strerror(err));
     }
-    f->final_path = duplicate(path);
+    f->final_path = strdup(path);
     if (!f->final_path) {
         fclose(f->stream);
         f->stream = NULL;
