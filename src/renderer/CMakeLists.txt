@@ -9,6 +9,7 @@ add_library(cloudrenderlib STATIC
     render.c
     pathtrace.c
     viewset.c
+    viewset_folder.c
     sky.c
     lighttrace.c
     full.c

@@ -2,7 +2,6 @@
  * and writing the whole set atomically (see viewset.h). */
 #include "viewset.h"
 
-#include <dirent.h>
 #include <errno.h>
 #include <float.h>
 #include <math.h>
@@ -14,13 +13,13 @@
 #include <unistd.h>
 
 #include "atomic_file.h"
-#include "cleanup.h"
 #include "camera.h"
 #include "clock.h"
 #include "full.h"
 #include "method.h"
 #include "sunlight.h"
 #include "text_file.h"
+#include "viewset_folder.h"
 
 #include "cloud_math.h"
 enum { SHADOW_MAX_SIDE = 4096 };
@@ -174,108 +173,8 @@ CloudStatus shadow_render(const RenderVolume *volume, vec3s light, double ground
 
 /* ---- writing the set --------------------------------------------------------------- */
 
-/* Removes the plain files of a folder and the folder (the sets we write have no subfolders). */
-static void remove_folder(const char *folder)
-{
-    DIR *dir = opendir(folder);
-    if (dir) {
-        struct dirent *e;
-        while ((e = readdir(dir)) != NULL) {
-            if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
-                continue;
-            char *path = path_join(folder, e->d_name);
-            if (path) {
-                unlink(path);
-                free(path);
-            }
-        }
-        closedir(dir);
-    }
-    rmdir(folder);
-}
-
-/* Whether `name` is the manifest, a picture it names, or that picture's EXR twin. */
-static int named_by_set(const ViewSetManifest *m, const char *manifest_name, const char *name)
-{
-    if (strcmp(name, manifest_name) == 0)
-        return 1;
-    const char *pictures[VIEWSET_MAX_VIEWS + 3];
-    size_t n = 0;
-    for (size_t i = 0; i < m->view_count && n < VIEWSET_MAX_VIEWS; i++)
-        pictures[n++] = m->views[i].file;
-    pictures[n++] = m->below.file;
-    if (m->has_above)
-        pictures[n++] = m->above.file;
-    pictures[n++] = m->shadow_file;
-    size_t length = strlen(name);
-    for (size_t i = 0; i < n; i++) {
-        const char *p = pictures[i];
-        size_t pl = p ? strlen(p) : 0;
-        if (!p)
-            continue;
-        if (strcmp(p, name) == 0)
-            return 1;
-        /* NAME_x.png is written with NAME_x.exr beside it */
-        if (pl == length && pl > 4 && strcmp(p + pl - 4, ".png") == 0 && strncmp(p, name, pl - 4) == 0 &&
-            strcmp(name + pl - 4, ".exr") == 0)
-            return 1;
-    }
-    return 0;
-}
-
-/* Whether `folder` may be replaced: its NAME.views parses, and every entry in it is a
- * plain file that manifest names (itself, its pictures, their EXR twins). Anything else
- * in the folder is the user's, so the folder is not ours to delete: *stray gets its name
- * (or stays "" when the manifest is missing or unreadable). */
-static int is_previous_set(const char *folder, const char *manifest_name, char *stray, size_t stray_size)
-{
-    stray[0] = '\0';
-    char *manifest_path = path_join(folder, manifest_name);
-    ViewSetManifest m;
-    Diagnostic ignored;
-    memset(&m, 0, sizeof m);
-    if (!manifest_path || viewset_manifest_load(manifest_path, &m, &ignored) != CLOUD_OK) {
-        free(manifest_path);
-        return 0;
-    }
-    free(manifest_path);
-    DIR *dir = opendir(folder);
-    int ours = dir != NULL;
-    struct dirent *e;
-    while (ours && (e = readdir(dir)) != NULL) {
-        if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
-            continue;
-        char *path = path_join(folder, e->d_name);
-        struct stat info;
-        if (!path || lstat(path, &info) != 0 || !S_ISREG(info.st_mode) ||
-            !named_by_set(&m, manifest_name, e->d_name)) {
-            snprintf(stray, stray_size, "%s", e->d_name);
-            ours = 0;
-        }
-        free(path);
-    }
-    if (dir)
-        closedir(dir);
-    viewset_manifest_free(&m);
-    return ours;
-}
-
-static int folder_is_empty(const char *folder)
-{
-    DIR *dir = opendir(folder);
-    if (!dir)
-        return 0;
-    int empty = 1;
-    struct dirent *e;
-    while ((e = readdir(dir)) != NULL)
-        if (strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0)
-            empty = 0;
-    closedir(dir);
-    return empty;
-}
-
 typedef struct SetWriter {
-    char *temp_dir;
+    const char *temp_dir;
     char *name;
     double exposure_ev;
 } SetWriter;
@@ -351,62 +250,14 @@ CloudStatus viewset_render(const VoxelGrid *grid, const RenderParams *params,
     if (distance_to_cloud(params) <= 0.0)
         return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "the observer stands at the cloud's centre: a view set needs a distance");
 
-    /* The target folder: new, empty, or a previous view set of the same name. */
-    char *dir = duplicate(options->out_dir);
-    if (!dir)
-        return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
-    size_t dl = strlen(dir);
-    while (dl > 1 && dir[dl - 1] == '/') /* "out/" names the folder "out" */
-        dir[--dl] = '\0';
-    size_t manifest_len = strlen(options->name) + 7;
-    char *manifest_name = malloc(manifest_len);
-    if (!manifest_name) {
-        free(dir);
-        return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
-    }
-    snprintf(manifest_name, manifest_len, "%s.views", options->name);
-    struct stat info;
-    int exists = lstat(dir, &info) == 0;
-    if (exists && S_ISLNK(info.st_mode)) {
-        /* moving a link aside and emptying it would empty the folder it points to */
-        diag_set(d, CLOUD_ERR_IO, dir, 0, 0, "is a symbolic link: give the folder itself as --out-dir");
-        free(manifest_name);
-        free(dir);
-        return CLOUD_ERR_IO;
-    }
-    char stray[256] = "";
-    if (exists && (!S_ISDIR(info.st_mode) ||
-                   !(folder_is_empty(dir) || is_previous_set(dir, manifest_name, stray, sizeof stray)))) {
-        if (stray[0])
-            diag_set(d, CLOUD_ERR_IO, dir, 0, 0,
-                     "holds '%s', which the view set '%s' there does not name: not replacing the folder",
-                     stray, manifest_name);
-        else
-            diag_set(d, CLOUD_ERR_IO, dir, 0, 0,
-                     "exists and is not an empty folder or a view set named '%s' with a readable "
-                     "manifest: not replacing it",
-                     options->name);
-        free(manifest_name);
-        free(dir);
-        return CLOUD_ERR_IO;
-    }
-    char *temp_dir = malloc(dl + 16);
-    if (!temp_dir) {
-        free(manifest_name);
-        free(dir);
-        return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
-    }
-    snprintf(temp_dir, dl + 16, "%s.tmp-XXXXXX", dir);
-    if (!mkdtemp(temp_dir)) {
-        int err = errno;
-        diag_set(d, CLOUD_ERR_IO, dir, 0, 0, "cannot create the view set's folder: %s", strerror(err));
-        free(temp_dir);
-        free(manifest_name);
-        free(dir);
-        return CLOUD_ERR_IO;
-    }
-    chmod(temp_dir, 0755);
-    int cleanup = cleanup_register(temp_dir, 1); /* a signal removes the half-made set */
+    /* The target folder: new, empty, or a previous view set of the same name; the set is
+     * made in a temporary folder beside it (viewset_folder.h). */
+    SetFolder folder;
+    CloudStatus opened = set_folder_begin(&folder, options->out_dir, options->name, d);
+    if (opened != CLOUD_OK)
+        return opened;
+    const char *temp_dir = folder.temp_dir;
+    const char *manifest_name = folder.manifest_name;
 
     SetWriter w = {temp_dir, duplicate(options->name), params->exposure_ev};
     ViewSetManifest m;
@@ -494,43 +345,15 @@ CloudStatus viewset_render(const VoxelGrid *grid, const RenderParams *params,
         }
         free(manifest_path);
     }
-    /* Into place: the previous set (if any) aside, the new one in, the old one removed. */
-    if (status == CLOUD_OK) {
-        char *old = NULL;
-        if (exists) {
-            old = malloc(dl + 16);
-            if (old) {
-                snprintf(old, dl + 16, "%s.old-XXXXXX", dir);
-                if (!mkdtemp(old) || rmdir(old) != 0 || rename(dir, old) != 0) {
-                    status = diag_set(d, CLOUD_ERR_IO, dir, 0, 0, "cannot move the previous view set aside: %s",
-                                      strerror(errno));
-                    free(old);
-                    old = NULL;
-                }
-            } else {
-                status = diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
-            }
-        }
-        if (status == CLOUD_OK && rename(temp_dir, dir) != 0) {
-            status = diag_set(d, CLOUD_ERR_IO, dir, 0, 0, "cannot move the view set into place: %s", strerror(errno));
-            if (old)
-                rename(old, dir); /* put the previous set back */
-        } else if (old) {
-            remove_folder(old);
-        }
-        free(old);
-    }
-    if (status != CLOUD_OK)
-        remove_folder(temp_dir);
-    cleanup_forget(cleanup);
+    if (status == CLOUD_OK)
+        status = set_folder_commit(&folder, d);
+    else
+        set_folder_abort(&folder);
     if (scene)
         method->destroy(scene);
     free(cameras);
     viewset_manifest_free(&m);
     free(w.name);
-    free(temp_dir);
-    free(manifest_name);
-    free(dir);
     stats->seconds_total = clock_seconds() - start;
     return status;
 }
