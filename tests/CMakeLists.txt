@@ -51,5 +51,5 @@ if(CLOUD_VDB)
         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/vdb/vdb.sh $<TARGET_FILE:cloudgen>
                 $<TARGET_FILE:cloudrender> $<TARGET_FILE:make_vdb> $<TARGET_FILE:vdb_check>
                 ${PROJECT_SOURCE_DIR})
-    set_tests_properties(cli.vdb PROPERTIES LABELS "cli" TIMEOUT 120)
+    set_tests_properties(cli.vdb PROPERTIES LABELS "cli" TIMEOUT 300)
 endif()

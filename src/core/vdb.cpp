@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
@@ -14,6 +15,7 @@
 #include <csignal>
 
 #include <fcntl.h>
+#include <poll.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -46,6 +48,8 @@ std::once_flag initialized;
 [[maybe_unused]] const double VDB_READ_BYTES_BASE = 1024.0 * 1048576.0;
 [[maybe_unused]] const double VDB_READ_BYTES_PER_FILE_BYTE = 64.0;
 const rlim_t VDB_READ_SECONDS = 10;
+const double VDB_READ_WALL_SECONDS = 10.0;       // and per MiB of the file:
+const double VDB_READ_WALL_SECONDS_PER_MB = 0.5;
 
 // The dense grid's whole index box, which zeros (inactive in a VDB) would otherwise lose.
 const char *const BOX_MIN_KEY = "cloudtools_box_min";
@@ -213,10 +217,27 @@ bool write_all(int fd, const void *data, size_t size)
     return true;
 }
 
-bool read_all(int fd, void *data, size_t size)
+double now_seconds()
+{
+    timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+// Reads size bytes unless the deadline (now_seconds) passes first.
+bool read_all(int fd, void *data, size_t size, double deadline)
 {
     char *p = static_cast<char *>(data);
     while (size > 0) {
+        double left = deadline - now_seconds();
+        if (left <= 0.0)
+            return false;
+        pollfd ready = {fd, POLLIN, 0};
+        int polled = poll(&ready, 1, (int)(left * 1000.0) + 1);
+        if (polled < 0 && errno == EINTR)
+            continue;
+        if (polled <= 0)
+            return false;
         ssize_t n = read(fd, p, size);
         if (n < 0 && errno == EINTR)
             continue;
@@ -293,25 +314,32 @@ extern "C" CloudStatus vdb_load_density(const char *path, VoxelGrid *out, VdbPla
         _exit(sent ? 0 : 1);
     }
     close(fds[1]);
+    // A wall-clock bound as well as the child's CPU cap: it holds where the address-space
+    // cap cannot be set (under AddressSanitizer) and whatever the child waits on.
+    double deadline = now_seconds() + VDB_READ_WALL_SECONDS + VDB_READ_WALL_SECONDS_PER_MB * (double)file_size / 1048576.0;
     LoadReply reply;
-    bool got = read_all(fds[0], &reply, sizeof reply);
+    bool got = read_all(fds[0], &reply, sizeof reply, deadline);
     if (got && reply.status == CLOUD_OK) {
         status = grid_init(out, reply.nx, reply.ny, reply.nz, d);
-        if (status == CLOUD_OK && !read_all(fds[0], out->density, sizeof(float) * grid_voxel_count(out))) {
+        if (status == CLOUD_OK &&
+            !read_all(fds[0], out->density, sizeof(float) * grid_voxel_count(out), deadline)) {
             grid_free(out);
             got = false;
         }
     }
     close(fds[0]);
+    bool late = !got && now_seconds() >= deadline;
+    if (late)
+        kill(child, SIGKILL);
     int wstatus = 0;
     while (waitpid(child, &wstatus, 0) < 0 && errno == EINTR) {
     }
     if (!got) {
         grid_free(out);
+        if (late || (WIFSIGNALED(wstatus) && WTERMSIG(wstatus) == SIGXCPU))
+            return diag_set(d, CLOUD_ERR_VALUE, path, 0, 0, "not a readable OpenVDB file (its reader ran out of time)");
         if (WIFSIGNALED(wstatus))
-            return diag_set(d, CLOUD_ERR_VALUE, path, 0, 0,
-                            "not a readable OpenVDB file (its reader %s on it)",
-                            WTERMSIG(wstatus) == SIGXCPU ? "ran out of time" : "crashed");
+            return diag_set(d, CLOUD_ERR_VALUE, path, 0, 0, "not a readable OpenVDB file (its reader crashed on it)");
         return diag_set(d, CLOUD_ERR_VALUE, path, 0, 0, "not a readable OpenVDB file");
     }
     if (reply.status != CLOUD_OK) {
