@@ -104,6 +104,113 @@ static CloudStatus write_frame(const GLApi *gl, int width, int height, const cha
     return status;
 }
 
+/* --benchmark: N frames turning half a degree each, timed; prints frames per second. */
+static int run_benchmark(Scene *scene, const GLApi *gl, int width, int height, int frames)
+{
+    scene_draw(scene, width, height); /* warm up: textures, the shadow */
+    gl->Finish();
+    double t0 = clock_seconds();
+    for (int f = 0; f < frames; f++) {
+        scene->viewer.heading_deg += 0.5;
+        scene_draw(scene, width, height);
+        gl->Finish();
+    }
+    double seconds = clock_seconds() - t0;
+    printf("%d frames of %d x %d in %.3f s: %.1f frames per second\n", frames, width, height, seconds,
+           frames / seconds);
+    return 0;
+}
+
+/* --path: one frame per viewer of the (already checked) path. */
+static int run_path(Scene *scene, const GLApi *gl, int width, int height, const Viewer *frames, size_t count,
+                    const char *output)
+{
+    Diagnostic diag;
+    for (size_t f = 0; f < count; f++) {
+        scene->viewer = frames[f];
+        scene_draw(scene, width, height);
+        char name[4096];
+        frame_name(output, (int)f, name, sizeof name);
+        if (write_frame(gl, width, height, name, &diag) != CLOUD_OK) {
+            diag_write(stderr, &diag);
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/* --keys (or no option: one frame of the scene's viewer): the key steps replayed at a
+ * fixed time step, a frame after each with a %d pattern, else one at the end. */
+static int run_keys(Scene *scene, const GLApi *gl, int width, int height, const KeyStep *steps, size_t count,
+                    double step, const char *output, int have_keys)
+{
+    Diagnostic diag;
+    int frame = 0, every = have_keys && strchr(output, '%') != NULL;
+    for (size_t i = 0; i < count; i++)
+        for (int r = 0; r < steps[i].steps; r++) {
+            int held[KEY_COUNT] = {0};
+            if (steps[i].key >= 0)
+                held[steps[i].key] = 1;
+            scene_update(scene, held, step);
+            if (every) {
+                char name[4096];
+                scene_draw(scene, width, height);
+                frame_name(output, frame++, name, sizeof name);
+                if (write_frame(gl, width, height, name, &diag) != CLOUD_OK) {
+                    diag_write(stderr, &diag);
+                    return 1;
+                }
+            }
+        }
+    if (!every) {
+        char name[4096];
+        scene_draw(scene, width, height);
+        frame_name(output, 0, name, sizeof name);
+        if (write_frame(gl, width, height, name, &diag) != CLOUD_OK) {
+            diag_write(stderr, &diag);
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/* The window: keys move the viewer by the frame's time, F12 writes --screenshot, the
+ * title shows where the viewer is and the frame time. */
+static int run_window(Scene *scene, const GLApi *gl, SceneContext *ctx, const char *screenshot)
+{
+    Diagnostic diag;
+    double last = context_time(ctx), shown = last;
+    int quit = 0, frames = 0;
+    while (!quit) {
+        int held[KEY_COUNT], shot;
+        context_poll(ctx, held, &quit, &shot);
+        double now = context_time(ctx), dt = now - last;
+        last = now;
+        scene_update(scene, held, dt > 0.25 ? 0.25 : dt);
+        int w, h;
+        context_size(ctx, &w, &h);
+        scene_draw(scene, w, h);
+        if (shot && screenshot) {
+            if (write_frame(gl, w, h, screenshot, &diag) != CLOUD_OK)
+                diag_write(stderr, &diag);
+            else
+                fprintf(stderr, "cloudscene: wrote %s\n", screenshot);
+        }
+        context_swap(ctx);
+        frames++;
+        if (now - shown > 0.5) {
+            char title[160];
+            snprintf(title, sizeof title, "cloudscene: x %.0f z %.0f eye %.0f heading %.0f pitch %.0f, %.1f ms a frame",
+                     scene->viewer.x, scene->viewer.z, scene->viewer.eye_height, scene->viewer.heading_deg,
+                     scene->viewer.pitch_deg, 1000.0 * (now - shown) / frames);
+            context_set_title(ctx, title);
+            shown = now;
+            frames = 0;
+        }
+    }
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     static const struct option options[] = {
@@ -263,91 +370,14 @@ int main(int argc, char **argv)
         diag_write(stderr, &diag);
         goto done;
     }
-    if (headless && benchmark) {
-        scene_draw(&scene, width, height); /* warm up: textures, the shadow */
-        gl.Finish();
-        double t0 = clock_seconds();
-        for (int f = 0; f < benchmark; f++) {
-            scene.viewer.heading_deg += 0.5;
-            scene_draw(&scene, width, height);
-            gl.Finish();
-        }
-        double seconds = clock_seconds() - t0;
-        printf("%d frames of %d x %d in %.3f s: %.1f frames per second\n", benchmark, width, height, seconds,
-               benchmark / seconds);
-        exit_code = 0;
-    } else if (headless && path_file) {
-        exit_code = 0;
-        for (size_t f = 0; f < path_count && exit_code == 0; f++) {
-            scene.viewer = path_frames[f];
-            scene_draw(&scene, width, height);
-            char name[4096];
-            frame_name(output, (int)f, name, sizeof name);
-            if (write_frame(&gl, width, height, name, &diag) != CLOUD_OK) {
-                diag_write(stderr, &diag);
-                exit_code = 1;
-            }
-        }
-    } else if (headless) {
-        int frame = 0, every = keys_text && strchr(output, '%') != NULL;
-        exit_code = 0;
-        for (size_t i = 0; i < step_count && exit_code == 0; i++)
-            for (int r = 0; r < steps[i].steps && exit_code == 0; r++) {
-                int held[KEY_COUNT] = {0};
-                if (steps[i].key >= 0)
-                    held[steps[i].key] = 1;
-                scene_update(&scene, held, step);
-                if (every) {
-                    char name[4096];
-                    scene_draw(&scene, width, height);
-                    frame_name(output, frame++, name, sizeof name);
-                    if (write_frame(&gl, width, height, name, &diag) != CLOUD_OK) {
-                        diag_write(stderr, &diag);
-                        exit_code = 1;
-                    }
-                }
-            }
-        if (!every && exit_code == 0) {
-            char name[4096];
-            scene_draw(&scene, width, height);
-            frame_name(output, 0, name, sizeof name);
-            if (write_frame(&gl, width, height, name, &diag) != CLOUD_OK) {
-                diag_write(stderr, &diag);
-                exit_code = 1;
-            }
-        }
-    } else {
-        double last = context_time(ctx), shown = last;
-        int quit = 0, frames = 0;
-        exit_code = 0;
-        while (!quit) {
-            int held[KEY_COUNT], shot;
-            context_poll(ctx, held, &quit, &shot);
-            double now = context_time(ctx), dt = now - last;
-            last = now;
-            scene_update(&scene, held, dt > 0.25 ? 0.25 : dt);
-            int w, h;
-            context_size(ctx, &w, &h);
-            scene_draw(&scene, w, h);
-            if (shot && screenshot) {
-                if (write_frame(&gl, w, h, screenshot, &diag) != CLOUD_OK)
-                    diag_write(stderr, &diag);
-                else
-                    fprintf(stderr, "cloudscene: wrote %s\n", screenshot);
-            }
-            context_swap(ctx);
-            frames++;
-            if (now - shown > 0.5) {
-                char title[160];
-                snprintf(title, sizeof title, "cloudscene: x %.0f z %.0f eye %.0f heading %.0f pitch %.0f, %.1f ms a frame",
-                         scene.viewer.x, scene.viewer.z, scene.viewer.eye_height, scene.viewer.heading_deg,
-                         scene.viewer.pitch_deg, 1000.0 * (now - shown) / frames);
-                context_set_title(ctx, title);
-                shown = now;
-                frames = 0;
-            }
-        }
-    }
+    if (headless && benchmark)
+        exit_code = run_benchmark(&scene, &gl, width, height, benchmark);
+    else if (headless && path_file)
+        exit_code = run_path(&scene, &gl, width, height, path_frames, path_count, output);
+    else if (headless)
+        exit_code = run_keys(&scene, &gl, width, height, steps, step_count, step, output, keys_text != NULL);
+    else
+        exit_code = run_window(&scene, &gl, ctx, screenshot);
 done:
     free(steps);
     free(path_frames);
