@@ -313,6 +313,71 @@ static char *default_output(const char *params_path, const char *ext)
     return out;
 }
 
+/* One picture of the parameter file's camera: its output names (-o, the file's own
+ * `output`, or NAME.exr and NAME.png here), the grid, the method, the files. */
+static int render_picture(const char *params_path, const RenderParams *params, const CloudMethod *chosen,
+                          const char *output, int threads, int quiet, int stats, int order_images,
+                          const char *error_image)
+{
+    Diagnostic diag;
+    diag_clear(&diag);
+    int exit_code = 1;
+    VoxelGrid grid = {0, 0, 0, NULL};
+    MethodOutput rendered;
+    memset(&rendered, 0, sizeof rendered);
+    char *outputs[2] = {NULL, NULL};
+    if (output) {
+        outputs[0] = strdup(output);
+    } else if (params->output) {
+        if (!has_extension(params->output, ".exr") && !has_extension(params->output, ".png")) {
+            fprintf(stderr, "%s: error: the output name must end in .exr or .png: '%s'\n", params_path, params->output);
+            goto finish;
+        }
+        outputs[0] = strdup(params->output);
+    } else {
+        outputs[0] = default_output(params_path, ".exr");
+        outputs[1] = default_output(params_path, ".png");
+    }
+    if (grid_load(params->data_path, &grid, &diag) != CLOUD_OK) {
+        diag_write(stderr, &diag);
+        if (diag.status == CLOUD_ERR_IO && strstr(diag.message, "cannot open"))
+            fprintf(stderr, "note: density grids are made by cloudgen: cloudgen NAME.cloud -o %s\n", params->data_path);
+        goto finish;
+    }
+    Progress progress = {!quiet && isatty(STDERR_FILENO), -1};
+    RenderOptions render_options = {threads, progress.enabled ? show_progress : NULL, &progress};
+    RenderStats render_stats;
+    memset(&render_stats, 0, sizeof render_stats);
+    if (cloud_method_render_one(chosen, &grid, params, &render_options, &rendered, &render_stats, &diag) !=
+        CLOUD_OK) {
+        if (!diag.path[0])
+            snprintf(diag.path, sizeof diag.path, "%s", params_path);
+        diag_write(stderr, &diag);
+        goto finish;
+    }
+    if (!quiet && rendered.summary[0])
+        fprintf(stderr, "%s\n", rendered.summary);
+    if (stats)
+        print_stats(&render_stats, params, &grid);
+    for (int i = 0; i < 2 && outputs[i]; i++) {
+        if (image_write(&rendered.image, outputs[i], params->exposure_ev, &diag) != CLOUD_OK) {
+            diag_write(stderr, &diag);
+            goto finish;
+        }
+    }
+    if (write_layers(&rendered, outputs[0], order_images, error_image, &diag) != CLOUD_OK) {
+        diag_write(stderr, &diag);
+        goto finish;
+    }
+    exit_code = 0;
+finish:
+    free(outputs[0]);
+    free(outputs[1]);
+    method_output_free(&rendered);
+    grid_free(&grid);
+    return exit_code;
+}
+
 int main(int argc, char **argv)
 {
     static const struct option options[] = {
@@ -474,10 +539,6 @@ int main(int argc, char **argv)
         return 1;
     }
     int exit_code = 1;
-    VoxelGrid grid = {0, 0, 0, NULL};
-    MethodOutput rendered;
-    memset(&rendered, 0, sizeof rendered);
-    char *outputs[2] = {NULL, NULL};
     if (method >= 0)
         params.method = (RenderMethod)method;
     const CloudMethod *chosen = cloud_method_of(params.method);
@@ -524,55 +585,9 @@ int main(int argc, char **argv)
         exit_code = make_view_set(params_path, &params, views, out_dir, above, ground, threads, quiet, stats);
         goto finish;
     }
-    if (output) {
-        outputs[0] = strdup(output);
-    } else if (params.output) {
-        if (!has_extension(params.output, ".exr") && !has_extension(params.output, ".png")) {
-            fprintf(stderr, "%s: error: the output name must end in .exr or .png: '%s'\n", params_path, params.output);
-            goto finish;
-        }
-        outputs[0] = strdup(params.output);
-    } else {
-        outputs[0] = default_output(params_path, ".exr");
-        outputs[1] = default_output(params_path, ".png");
-    }
-    if (grid_load(params.data_path, &grid, &diag) != CLOUD_OK) {
-        diag_write(stderr, &diag);
-        if (diag.status == CLOUD_ERR_IO && strstr(diag.message, "cannot open"))
-            fprintf(stderr, "note: density grids are made by cloudgen: cloudgen NAME.cloud -o %s\n", params.data_path);
-        goto finish;
-    }
-    Progress progress = {!quiet && isatty(STDERR_FILENO), -1};
-    RenderOptions render_options = {threads, progress.enabled ? show_progress : NULL, &progress};
-    RenderStats render_stats;
-    memset(&render_stats, 0, sizeof render_stats);
-    if (cloud_method_render_one(chosen, &grid, &params, &render_options, &rendered, &render_stats, &diag) !=
-        CLOUD_OK) {
-        if (!diag.path[0])
-            snprintf(diag.path, sizeof diag.path, "%s", params_path);
-        diag_write(stderr, &diag);
-        goto finish;
-    }
-    if (!quiet && rendered.summary[0])
-        fprintf(stderr, "%s\n", rendered.summary);
-    if (stats)
-        print_stats(&render_stats, &params, &grid);
-    for (int i = 0; i < 2 && outputs[i]; i++) {
-        if (image_write(&rendered.image, outputs[i], params.exposure_ev, &diag) != CLOUD_OK) {
-            diag_write(stderr, &diag);
-            goto finish;
-        }
-    }
-    if (write_layers(&rendered, outputs[0], order_images, error_image, &diag) != CLOUD_OK) {
-        diag_write(stderr, &diag);
-        goto finish;
-    }
-    exit_code = 0;
+    exit_code = render_picture(params_path, &params, chosen, output, threads, quiet, stats, order_images,
+                               error_image);
 finish:
-    free(outputs[0]);
-    free(outputs[1]);
-    method_output_free(&rendered);
-    grid_free(&grid);
     render_params_free(&params);
     return exit_code;
 }
