@@ -47,8 +47,8 @@ std::once_flag initialized;
 #endif
 [[maybe_unused]] const double VDB_READ_BYTES_BASE = 1024.0 * 1048576.0;
 [[maybe_unused]] const double VDB_READ_BYTES_PER_FILE_BYTE = 64.0;
-const rlim_t VDB_READ_SECONDS = 10;
-const double VDB_READ_WALL_SECONDS = 10.0;       // and per MiB of the file:
+const rlim_t VDB_READ_SECONDS = 15;
+const double VDB_READ_WALL_SECONDS = 25.0;       // and per MiB of the file:
 const double VDB_READ_WALL_SECONDS_PER_MB = 0.5;
 
 // The dense grid's whole index box, which zeros (inactive in a VDB) would otherwise lose.

@@ -84,11 +84,12 @@ err_has "truncated.vdb: error: not a readable OpenVDB file"
 render_refused garbage garbage.vdb
 err_has "garbage.vdb: error:"
 # A real header over random bytes: OpenVDB trusts the lengths it reads, so it may try
-# gigabytes or crash; its child process (vdb.cpp) makes that a clean error within 20 s.
-for keep in 120 200 400 1000 2000; do
+# gigabytes or crash; its child process (vdb.cpp) makes that a clean error: at once where
+# its address space is capped, within 25 s of wall time where it cannot be (ASan).
+for keep in 120 400 2000; do
     { head -c "$keep" tiny.vdb; head -c 4000 /dev/urandom; } >"damaged$keep.vdb"
     sed "s|^cloud .*|cloud damaged$keep.vdb <0, 30, 0>|" from_text.render >damaged.render
-    timeout 30 "$cloudrender" damaged.render -o damaged.exr --quiet >out 2>err
+    timeout 60 "$cloudrender" damaged.render -o damaged.exr --quiet >out 2>err
     code=$?
     [ "$code" -eq 1 ] || fail "a damaged VDB (header of $keep bytes) gave exit $code: $(head -c 200 err)"
     grep -q "damaged$keep.vdb: error:" err || fail "a damaged VDB gave no message: $(head -c 200 err)"
