@@ -68,13 +68,21 @@ fuzz_smoke() {
         local scratch
         scratch=$(mktemp -d)
         # New inputs go to a scratch folder; the kept corpus in fuzz/corpus is only read.
+        # The fuzzer's own exit status is the verdict: libFuzzer stops with a non-zero one on
+        # a crash, leak or timeout of the target. (The vdb target reads each input in a child
+        # process; when OpenVDB crashes there, the child leaves a crash-* file although the
+        # target handled it as it should, so files alone do not decide.)
+        local code=0
         build/fuzz/fuzz/fuzz_"$target" -max_total_time="$fuzz_seconds" -max_len=4096 \
             -print_final_stats=1 -artifact_prefix="$scratch/" "$scratch" "fuzz/corpus/$target" \
-            2>&1 | tail -n 4
-        if ls "$scratch"/crash-* "$scratch"/leak-* "$scratch"/timeout-* >/dev/null 2>&1; then
-            echo "fuzzer found a problem in $target: $(ls "$scratch"/crash-* "$scratch"/leak-* "$scratch"/timeout-* 2>/dev/null)"
+            >"$scratch.log" 2>&1 || code=$?
+        tail -n 4 "$scratch.log"
+        if [ "$code" -ne 0 ]; then
+            echo "fuzzer found a problem in $target (exit $code): $(ls "$scratch"/crash-* "$scratch"/leak-* "$scratch"/timeout-* 2>/dev/null | tail -n 1)"
+            grep -m 5 -E "ERROR|SUMMARY" "$scratch.log"
             exit 1
         fi
+        rm -f "$scratch.log"
         rm -rf "$scratch"
     done
 }
