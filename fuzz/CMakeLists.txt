@@ -25,7 +25,9 @@ foreach(name ${fuzz_targets})
         target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
         cloud_target_defaults(fuzz_${name})
     endif()
-    if(BUILD_TESTING)
+    # The sanitizer build reads OpenVDB in-process (vdb.cpp), where the kept inputs that
+    # crash OpenVDB itself would crash the replay: their containment is replayed elsewhere.
+    if(BUILD_TESTING AND NOT (name STREQUAL "vdb" AND CLOUD_SANITIZE))
         add_executable(replay_${name} replay.c fuzz_${name}.c)
         target_link_libraries(replay_${name} PRIVATE ${fuzz_libs_${name}})
         cloud_target_defaults(replay_${name})

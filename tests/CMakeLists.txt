@@ -50,6 +50,6 @@ if(CLOUD_VDB)
     add_test(NAME cli.vdb
         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/vdb/vdb.sh $<TARGET_FILE:cloudgen>
                 $<TARGET_FILE:cloudrender> $<TARGET_FILE:make_vdb> $<TARGET_FILE:vdb_check>
-                ${PROJECT_SOURCE_DIR})
+                ${PROJECT_SOURCE_DIR} $<IF:$<BOOL:${CLOUD_SANITIZE}>,in-process,child>)
     set_tests_properties(cli.vdb PROPERTIES LABELS "cli" TIMEOUT 300)
 endif()

@@ -38,6 +38,7 @@ if(CLOUD_VDB)
     if(CLOUD_SANITIZE)
         target_compile_options(cloudvdb PRIVATE -fsanitize=address,undefined -fno-sanitize-recover=all
             -fno-omit-frame-pointer)
+        target_compile_definitions(cloudvdb PRIVATE CLOUD_VDB_IN_PROCESS) # see vdb.cpp
     endif()
     target_link_libraries(cloudcore PUBLIC cloudvdb)
 else()

@@ -24,6 +24,7 @@
 #include <openvdb/io/Stream.h>
 #include <openvdb/tools/Dense.h>
 #include <openvdb/util/logging.h>
+#include <tbb/global_control.h>
 
 extern "C" {
 #include "atomic_file.h"
@@ -271,6 +272,16 @@ extern "C" CloudStatus vdb_load_density(const char *path, VoxelGrid *out, VdbPla
     input_file_close(&in);
     if (file_size < 0)
         return diag_set(d, CLOUD_ERR_IO, path, 0, 0, "cannot read: an OpenVDB file must be a regular file");
+#if defined(CLOUD_VDB_IN_PROCESS)
+    // The sanitizer build (cmake -DCLOUD_SANITIZE=ON) reads in this process: GCC 12's
+    // AddressSanitizer runtime was seen to deadlock in a forked child (a lock of its
+    // allocator held across fork), and that build is for finding our own bugs. Hostile
+    // files are contained in every other build.
+    status = load_here(path, out, placement, d);
+    if (status != CLOUD_OK)
+        grid_free(out);
+    return status;
+#endif
     int fds[2];
     if (pipe(fds) != 0)
         return diag_set(d, CLOUD_ERR_IO, path, 0, 0, "cannot read: %s", std::strerror(errno));
@@ -305,6 +316,10 @@ extern "C" CloudStatus vdb_load_density(const char *path, VoxelGrid *out, VdbPla
         LoadReply reply;
         std::memset(&reply, 0, sizeof reply);
         VoxelGrid grid;
+        // One thread: TBB's workers spin while they wait, which on a busy machine (and
+        // under the sanitizers) made a small file's read take tens of seconds; the copy
+        // into the dense grid is memory-bound anyway.
+        tbb::global_control one_thread(tbb::global_control::max_allowed_parallelism, 1);
         reply.status = load_here(path, &grid, &reply.placement, &reply.diag);
         reply.nx = grid.nx;
         reply.ny = grid.ny;

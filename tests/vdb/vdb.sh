@@ -3,13 +3,16 @@
 # picture bit for bit; a fog volume that no code of ours wrote (vdb_tool's sphere) renders,
 # and its grid is the sphere vdb_tool promises; transforms we cannot place, grids that are
 # not float, densities outside [0,1] and damaged files are refused with a message.
-# Usage: vdb.sh CLOUDGEN CLOUDRENDER MAKE_VDB VDB_CHECK SOURCE_DIR
+# Usage: vdb.sh CLOUDGEN CLOUDRENDER MAKE_VDB VDB_CHECK SOURCE_DIR [child|in-process]
+# (in-process: the sanitizer build, which reads OpenVDB files without the child process;
+# the damaged-header checks, which only the child makes safe, are skipped there)
 set -u
 cloudgen=$1
 cloudrender=$2
 make_vdb=$3
 vdb_check=$4
 src=$5
+reader=${6:-child}
 . "$src/tests/cli/lib.sh"   # work, fail, expect, err_has, finish
 cd "$work" || exit 1
 cat >tiny.cloud <<'EOT'
@@ -86,7 +89,8 @@ err_has "garbage.vdb: error:"
 # A real header over random bytes: OpenVDB trusts the lengths it reads, so it may try
 # gigabytes or crash; its child process (vdb.cpp) makes that a clean error: at once where
 # its address space is capped, within 25 s of wall time where it cannot be (ASan).
-for keep in 120 400 2000; do
+[ "$reader" = child ] || keep_list=""
+for keep in ${keep_list-120 400 2000}; do
     { head -c "$keep" tiny.vdb; head -c 4000 /dev/urandom; } >"damaged$keep.vdb"
     sed "s|^cloud .*|cloud damaged$keep.vdb <0, 30, 0>|" from_text.render >damaged.render
     timeout 60 "$cloudrender" damaged.render -o damaged.exr --quiet >out 2>err
