@@ -95,11 +95,6 @@ extern "C" int vdb_has_magic(const unsigned char *bytes, size_t length)
     return length >= 4 && bytes[0] == 0x20 && bytes[1] == 0x42 && bytes[2] == 0x44 && bytes[3] == 0x56;
 }
 
-extern "C" int vdb_available(void)
-{
-    return 1;
-}
-
 // Reads the grid in this process (the child of vdb_load_density).
 static CloudStatus load_here(const char *path, VoxelGrid *out, VdbPlacement *placement, Diagnostic *d)
 {

@@ -36,9 +36,6 @@ typedef struct VdbPlacement {
 /* Whether the first bytes are an OpenVDB file's magic number (" BDV"). */
 int vdb_has_magic(const unsigned char *bytes, size_t length);
 
-/* Whether this build reads and writes OpenVDB files. */
-int vdb_available(void);
-
 CloudStatus vdb_load_density(const char *path, VoxelGrid *out, VdbPlacement *placement, Diagnostic *d);
 
 CloudStatus vdb_save_density(const VoxelGrid *grid, const char *path, const VdbPlacement *placement,

@@ -9,11 +9,6 @@ int vdb_has_magic(const unsigned char *bytes, size_t length)
     return length >= 4 && memcmp(bytes, " BDV", 4) == 0;
 }
 
-int vdb_available(void)
-{
-    return 0;
-}
-
 CloudStatus vdb_load_density(const char *path, VoxelGrid *out, VdbPlacement *placement, Diagnostic *d)
 {
     out->nx = out->ny = out->nz = 0;

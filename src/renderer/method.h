@@ -24,8 +24,7 @@ enum {
     METHOD_READS_PATTERN = 1u << 0, /* pattern size */
     METHOD_READS_SAMPLES = 1u << 1, /* samples per pixel */
     METHOD_READS_SEED = 1u << 2,
-    METHOD_READS_PHOTONS = 1u << 3,
-    METHOD_READS_SKY = 1u << 4
+    METHOD_READS_PHOTONS = 1u << 3
 };
 
 enum { METHOD_MAX_LAYERS = 8, METHOD_MAX_FIGURES = 4 };
