@@ -3,6 +3,8 @@ add_library(cloudrenderlib STATIC
     phase.c
     volume.c
     camera.c
+    light.c
+    physics.c
     sunlight.c
     pattern.c
     scatter.c

@@ -2,6 +2,7 @@
 #include "camera.h"
 
 #include <math.h>
+#include <string.h>
 
 vec3s direction_to_unit(const double v[3])
 {
@@ -21,7 +22,20 @@ static vec3s to_vec3(const double v[3])
     return r;
 }
 
-CloudStatus camera_init(Camera *c, const RenderParams *params, Diagnostic *d)
+CameraSpec camera_spec_of(const RenderParams *params)
+{
+    CameraSpec spec;
+    memcpy(spec.observer, params->observer, sizeof spec.observer);
+    memcpy(spec.view_direction, params->view_direction, sizeof spec.view_direction);
+    memcpy(spec.up_vector, params->up_vector, sizeof spec.up_vector);
+    spec.picture_plane_distance = params->picture_plane_distance;
+    spec.pixel_distance = params->pixel_distance;
+    spec.width = params->width;
+    spec.height = params->height;
+    return spec;
+}
+
+CloudStatus camera_init(Camera *c, const CameraSpec *params, Diagnostic *d)
 {
     vec3s dir = direction_to_unit(params->view_direction);
     if (glms_vec3_norm(dir) == 0.0f)

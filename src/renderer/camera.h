@@ -13,6 +13,20 @@
 #include "diag.h"
 #include "render_params.h"
 
+/* A camera as a value: what SPEC §5's camera items say, without the rest of the
+ * parameters. View sets make many of them; methods render one each. */
+typedef struct CameraSpec {
+    double observer[3];
+    double view_direction[3];      /* not normalised */
+    double up_vector[3];           /* not normalised; zero: the default */
+    double picture_plane_distance; /* > 0 */
+    double pixel_distance;         /* > 0 */
+    int width, height;
+} CameraSpec;
+
+/* The camera items of a parameter file. */
+CameraSpec camera_spec_of(const RenderParams *params);
+
 typedef struct Camera {
     vec3s origin, forward, right, up;
     float focal;   /* picture plane distance */
@@ -20,7 +34,7 @@ typedef struct Camera {
     int width, height;
 } Camera;
 
-CloudStatus camera_init(Camera *camera, const RenderParams *params, Diagnostic *d);
+CloudStatus camera_init(Camera *camera, const CameraSpec *spec, Diagnostic *d);
 
 /* A direction given in double as a unit float vector: normalised in double first, so
  * components of any finite size (1e20, 1e-30) give the right direction; (0,0,0) for zero. */

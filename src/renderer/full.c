@@ -15,27 +15,19 @@
 
 
 struct FullScene {
-    RenderParams physics;     /* no owned strings */
-    RenderParams *views;
+    const CloudPhysics *physics; /* not owned */
+    CameraSpec *views;
     int view_count;
-    RenderVolume volume;
     SunTracer sun_tracer;
-    PhaseTable phase;
-    vec3s light;
-    SkyModel sky;
     ScatteredLight scattered;
     int traced;               /* 0 when nothing beyond order 1 of sunlight is wanted */
     RenderStats prepared;
 };
 
-CloudStatus full_scene_create(const VoxelGrid *grid, const RenderParams *params, const RenderParams *views,
-                              int view_count, const RenderOptions *options, FullScene **out, Diagnostic *d)
+CloudStatus full_scene_create(const CloudPhysics *physics, const CameraSpec *views, int view_count,
+                              const RenderOptions *options, FullScene **out, Diagnostic *d)
 {
     *out = NULL;
-    if (params->order < 0)
-        return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "the highest order must be 0 (all) or more, not %d", params->order);
-    if (params->photons < 1)
-        return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "method full needs at least one photon, not %lld", params->photons);
     if (view_count < 1)
         return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "method full needs a view to trace its light for");
     for (int i = 0; i < view_count; i++) {
@@ -45,7 +37,7 @@ CloudStatus full_scene_create(const VoxelGrid *grid, const RenderParams *params,
             return status;
     }
     FullScene *scene = calloc(1, sizeof *scene);
-    RenderParams *copy = calloc((size_t)view_count, sizeof *copy);
+    CameraSpec *copy = calloc((size_t)view_count, sizeof *copy);
     vec3s *eyes = calloc((size_t)view_count, sizeof *eyes);
     if (!scene || !copy || !eyes) {
         free(scene);
@@ -53,45 +45,39 @@ CloudStatus full_scene_create(const VoxelGrid *grid, const RenderParams *params,
         free(eyes);
         return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
     }
-    scene->physics = *params;
-    scene->physics.data_file = scene->physics.data_path = scene->physics.output = NULL;
+    scene->physics = physics;
     for (int i = 0; i < view_count; i++) {
         copy[i] = views[i];
-        copy[i].data_file = copy[i].data_path = copy[i].output = NULL;
         for (int a = 0; a < 3; a++)
             eyes[i].raw[a] = (float)views[i].observer[a];
     }
     scene->views = copy;
     scene->view_count = view_count;
     int saved_threads = render_threads_begin(options);
-    double t = clock_seconds();
-    volume_init(&scene->volume, grid, params->cloud_position, params->extinction_per_km, params->voxel_size_m);
-    scene->light = direction_to_unit(params->light_vector);
-    phase_table_init(&scene->phase, params->asymmetry, params->mie_weight);
-    sky_model_init(&scene->sky, params, glms_vec3_negate(scene->light));
-    scene->prepared.bytes[STAGE_PHASE] = sizeof scene->phase;
-    scene->prepared.seconds[STAGE_PHASE] = clock_seconds() - t;
+    const RenderVolume *volume = &physics->medium;
+    const Light *sky = physics_sky(physics);
+    scene->prepared.bytes[STAGE_PHASE] = sizeof physics->phase;
+    scene->prepared.seconds[STAGE_PHASE] = physics->setup_seconds;
 
-    CloudStatus status = sun_tracer_init(&scene->sun_tracer, &scene->volume, scene->light, d);
-    int has_sky = params->sky != SKY_NONE;
-    scene->traced = has_sky || params->order != 1;
+    CloudStatus status = sun_tracer_init(&scene->sun_tracer, volume, physics_sun(physics)->travel, d);
+    int has_sky = sky != NULL;
+    scene->traced = has_sky || physics->order != 1;
     if (status == CLOUD_OK && scene->traced) {
-        t = clock_seconds();
+        double t = clock_seconds();
         /* the smallest cell whose sums fit each thread's share of memory */
         size_t per_cell = (size_t)view_count * (has_sky ? 4u : 1u) * sizeof(float);
         int cell = 1;
         for (;; cell++) {
             size_t cells = 1;
             for (int a = 0; a < 3; a++) {
-                int extent = scene->volume.hi[a] - scene->volume.lo[a];
+                int extent = volume->hi[a] - volume->lo[a];
                 cells *= (size_t)((extent + cell - 1) / cell > 0 ? (extent + cell - 1) / cell : 1);
             }
             if (2 * cells * per_cell <= FULL_SUMS_BYTES || cells == 1) /* two lanes */
                 break;
         }
-        LightTraceInput in = {&scene->volume, &scene->phase, scene->light, has_sky ? &scene->sky : NULL,
-                              (float)params->albedo, params->order, eyes, view_count, params->photons,
-                              params->seed, cell};
+        LightTraceInput in = {volume, &physics->phase, physics_sun(physics), sky, physics->albedo, physics->order,
+                              eyes, view_count, physics->photons, physics->seed, cell};
         status = light_trace(&in, &scene->scattered, d);
         size_t cells = (size_t)scene->scattered.cells[0] * (size_t)scene->scattered.cells[1] * (size_t)scene->scattered.cells[2];
         scene->prepared.bytes[STAGE_SCATTERING] = cells * per_cell + cells * sizeof(unsigned);
@@ -139,17 +125,15 @@ CloudStatus full_scene_render(FullScene *scene, int view, const RenderOptions *o
     CloudStatus status = CLOUD_OK;
     int saved_threads = render_threads_begin(options);
     if (scene->traced)
-        status = scattered_light_voxels(&scene->scattered, &scene->volume, view, &sun, &sky, d);
+        status = scattered_light_voxels(&scene->scattered, &scene->physics->medium, view, &sun, &sky, d);
     render_threads_end(saved_threads);
     stats->seconds[STAGE_SCATTERING] += clock_seconds() - start;
     if (status != CLOUD_OK)
         return status;
     double t = clock_seconds();
-    const RenderParams *p = &scene->physics;
-    RaycastInput input = {.volume = &scene->volume, .sun = &scene->sun_tracer, .phase = &scene->phase,
-                          .light = scene->light, .albedo = (float)p->albedo,
-                          .sun_colour = {(float)p->sun_colour[0], (float)p->sun_colour[1], (float)p->sun_colour[2]},
-                          .multiple = sun, .multiple_rgb = sky};
+    const CloudPhysics *physics = scene->physics;
+    RaycastInput input = {.volume = &physics->medium, .sun = physics_sun(physics), .shadow = &scene->sun_tracer,
+                          .phase = &physics->phase, .albedo = physics->albedo, .multiple = sun, .multiple_rgb = sky};
     status = raycast_image(&input, &scene->views[view], options, out, d);
     free(sun);
     free(sky);
@@ -166,8 +150,13 @@ CloudStatus render_full(const VoxelGrid *grid, const RenderParams *params, const
     out->rgba = NULL;
     if (stats)
         memset(stats, 0, sizeof *stats);
+    CloudPhysics physics;
+    CloudStatus status = cloud_method_setup(&method_full, grid, params, &physics, d);
+    if (status != CLOUD_OK)
+        return status;
+    CameraSpec view = camera_spec_of(params);
     FullScene *scene;
-    CloudStatus status = full_scene_create(grid, params, params, 1, options, &scene, d);
+    status = full_scene_create(&physics, &view, 1, options, &scene, d);
     if (status != CLOUD_OK)
         return status;
     status = full_scene_render(scene, 0, options, out, stats, d);
@@ -177,11 +166,11 @@ CloudStatus render_full(const VoxelGrid *grid, const RenderParams *params, const
 
 /* ---- the method table's entry (method.h) ------------------------------------------ */
 
-static CloudStatus full_prepare(const VoxelGrid *grid, const RenderParams *params, const RenderParams *cameras,
-                                int count, const RenderOptions *options, void **out, Diagnostic *d)
+static CloudStatus full_prepare(const CloudPhysics *physics, const CameraSpec *cameras, int count,
+                                const RenderOptions *options, void **out, Diagnostic *d)
 {
     FullScene *scene = NULL;
-    CloudStatus status = full_scene_create(grid, params, cameras, count, options, &scene, d);
+    CloudStatus status = full_scene_create(physics, cameras, count, options, &scene, d);
     *out = scene;
     return status;
 }
@@ -206,7 +195,7 @@ const CloudMethod method_full = {
     .order_min = 0,
     .order_max = 0,
     .default_order = 0,
-    .reads = METHOD_READS_SEED | METHOD_READS_PHOTONS,
+    .reads = METHOD_READS_SEED | METHOD_READS_PHOTONS | METHOD_READS_SKY,
     .prepare = full_prepare,
     .render = full_render,
     .destroy = full_destroy,

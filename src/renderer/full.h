@@ -28,10 +28,10 @@
 
 typedef struct FullScene FullScene;
 
-/* Traces the light for `views` (their observers; everything physical from params:
- * light, extinction, phase, albedo, sky, order, photons, seed). */
-CloudStatus full_scene_create(const VoxelGrid *grid, const RenderParams *params, const RenderParams *views,
-                              int view_count, const RenderOptions *options, FullScene **out, Diagnostic *d);
+/* Traces the light of physics (which must outlive the scene) for the observers of
+ * `views` (copied). */
+CloudStatus full_scene_create(const CloudPhysics *physics, const CameraSpec *views, int view_count,
+                              const RenderOptions *options, FullScene **out, Diagnostic *d);
 
 /* Renders view number `view` of those the scene was made for. stats (may be NULL) hold
  * the scene's light tracing in STAGE_SCATTERING. */

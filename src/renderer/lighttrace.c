@@ -28,7 +28,6 @@ typedef struct Emitter {
     float *covered_depth;   /* for each, how far along L from the plane no voxel of the cloud
                                lies: photons start their walk there; owned */
     long long covered_count;
-    double sky_power[2];    /* πR²·2π·mean radiance (mean of R, G, B) of the sky above, the ground below */
     long long sun_photons, sky_photons;
 } Emitter;
 
@@ -51,24 +50,6 @@ static void basis_across(vec3s d, vec3s *a, vec3s *b)
     vec3s helper = fabsf(d.raw[1]) < 0.9f ? (vec3s){{0.0f, 1.0f, 0.0f}} : (vec3s){{1.0f, 0.0f, 0.0f}};
     *a = glms_vec3_normalize(glms_vec3_cross(d, helper));
     *b = glms_vec3_cross(d, *a);
-}
-
-/* Mean radiance (mean of R, G, B) of the upper hemisphere, by a midpoint rule in cos θ
- * and azimuth: fine enough to share photons out, which is all it is used for. */
-static double mean_sky_radiance(const SkyModel *sky)
-{
-    double sum = 0.0;
-    const int nc = 32, nphi = 64;
-    for (int i = 0; i < nc; i++) {
-        double c = (i + 0.5) / nc, s = sqrt(1.0 - c * c);
-        for (int j = 0; j < nphi; j++) {
-            double phi = 2.0 * CLOUD_PI * (j + 0.5) / nphi;
-            double rgb[3];
-            sky_radiance(sky, (vec3s){{(float)(s * cos(phi)), (float)c, (float)(s * sin(phi))}}, rgb);
-            sum += (rgb[0] + rgb[1] + rgb[2]) / 3.0;
-        }
-    }
-    return sum / (nc * nphi);
 }
 
 /* The unit squares of the plane across L that the shadow of some occupied voxel touches
@@ -143,7 +124,7 @@ static bool emitter_init(Emitter *e, const LightTraceInput *in)
     }
     e->centre = glms_vec3_scale(glms_vec3_add(lo, hi), 0.5f);
     e->radius = 0.5f * glms_vec3_norm(glms_vec3_sub(hi, lo)) + 1.0f;
-    basis_across(in->light, &e->sun_a, &e->sun_b);
+    basis_across(in->sun->travel, &e->sun_a, &e->sun_b);
     float amin = FLT_MAX, amax = -FLT_MAX, bmin = FLT_MAX, bmax = -FLT_MAX;
     for (int corner = 0; corner < 8; corner++) {
         vec3s p = {{corner & 1 ? hi.raw[0] : lo.raw[0], corner & 2 ? hi.raw[1] : lo.raw[1],
@@ -159,16 +140,12 @@ static bool emitter_init(Emitter *e, const LightTraceInput *in)
     e->sun_lo[1] = bmin;
     e->sun_size[0] = amax - amin;
     e->sun_size[1] = bmax - bmin;
-    if (!sun_mask_build(e, in->volume, in->light))
+    if (!sun_mask_build(e, in->volume, in->sun->travel))
         return false;
+    /* the sun's power through the covered squares at irradiance 1: its channel is traced
+     * without the sun's colour, which the ray caster applies */
     double sun_power = (double)e->covered_count;
-    double sky_total = 0.0;
-    if (in->sky && in->sky->kind != SKY_NONE) {
-        double disc = CLOUD_PI * (double)e->radius * e->radius;
-        e->sky_power[0] = disc * 2.0 * CLOUD_PI * mean_sky_radiance(in->sky);
-        e->sky_power[1] = disc * 2.0 * CLOUD_PI * (in->sky->ground[0] + in->sky->ground[1] + in->sky->ground[2]) / 3.0;
-        sky_total = e->sky_power[0] + e->sky_power[1];
-    }
+    double sky_total = in->sky ? light_power(in->sky, (double)e->radius) : 0.0;
     /* Photons shared in proportion to the light each source brings, but neither gets less
      * than a fifth: the sky's first order is traced too, so it needs its share. */
     double sky_share = sky_total > 0.0 ? sky_total / (sky_total + sun_power) : 0.0;
@@ -300,21 +277,19 @@ static long long trace_batch(const Tracer *t, long long batch, Tally *tally)
             vec3s start = glms_vec3_add(e->centre, glms_vec3_add(glms_vec3_scale(e->sun_a, u), glms_vec3_scale(e->sun_b, v)));
             /* from the plane at distance radius before the centre, on to where the square's
              * cloud begins: only empty voxels lie before that */
-            start = glms_vec3_add(start, glms_vec3_scale(in->light, e->covered_depth[which] - e->radius));
+            start = glms_vec3_add(start, glms_vec3_scale(in->sun->travel, e->covered_depth[which] - e->radius));
             /* Its order-0 flight is the ray caster's exact sunlight: not scored. */
             float weight = (float)((double)e->covered_count / (double)e->sun_photons);
-            if (fly(t, &rng, tally, false, start, in->light, &weight, 0, 1, 0, &x))
-                events += walk_photon(t, &rng, tally, x, in->light, &weight, 0, 1);
+            if (fly(t, &rng, tally, false, start, in->sun->travel, &weight, 0, 1, 0, &x))
+                events += walk_photon(t, &rng, tally, x, in->sun->travel, &weight, 0, 1);
         } else {
-            /* A direction the light comes from: a hemisphere by its power, then uniform in it. */
-            double up_share = e->sky_power[0] / (e->sky_power[0] + e->sky_power[1]);
-            int up = random_uniform(&rng) < up_share;
-            double c = random_uniform(&rng), s = sqrt(fmax(0.0, 1.0 - c * c));
-            double phi = 2.0 * CLOUD_PI * random_uniform(&rng);
-            vec3s from = {{(float)(s * cos(phi)), (float)(up ? c : -c), (float)(s * sin(phi))}};
+            /* A direction the light comes from, drawn by the sky (light.h). */
+            double u[3];
+            for (int k = 0; k < 3; k++)
+                u[k] = random_uniform(&rng);
+            vec3s from;
             double rgb[3];
-            sky_radiance(in->sky, from, rgb);
-            double pdf = (up ? up_share : 1.0 - up_share) / (2.0 * CLOUD_PI);
+            double pdf = light_sample(in->sky, u, &from, rgb);
             vec3s d = glms_vec3_negate(from);
             vec3s a, b;
             basis_across(d, &a, &b);
@@ -475,7 +450,7 @@ CloudStatus light_trace(const LightTraceInput *in, ScatteredLight *out, Diagnost
         return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "light tracing needs an eye, a photon and a cell size");
     const RenderVolume *vol = in->volume;
     out->eye_count = in->eye_count;
-    out->channels = in->sky && in->sky->kind != SKY_NONE ? 4 : 1;
+    out->channels = in->sky ? 4 : 1;
     out->cell = in->cell;
     size_t cell_count = 1;
     for (int a = 0; a < 3; a++) {

@@ -36,7 +36,7 @@
 
 #include "diag.h"
 #include "phase.h"
-#include "sky.h"
+#include "light.h"
 #include "volume.h"
 
 /* The sums are smoothed (lighttrace.c, smooth_cells: binomial passes, each adding half a
@@ -48,8 +48,8 @@
 typedef struct LightTraceInput {
     const RenderVolume *volume;
     const PhaseTable *phase;
-    vec3s light;                /* unit: the direction sunlight travels */
-    const SkyModel *sky;        /* NULL or kind SKY_NONE: sunlight only */
+    const Light *sun;           /* the delta light, traced colour-free (channel 0) */
+    const Light *sky;           /* an environment light, or NULL: sunlight only */
     float albedo;
     int max_order;              /* 0: all orders */
     const vec3s *eyes;          /* the observers the sums are made for */

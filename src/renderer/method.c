@@ -50,13 +50,44 @@ CloudStatus cloud_method_check_order(const CloudMethod *method, const RenderPara
     return CLOUD_OK;
 }
 
+CloudStatus cloud_method_setup(const CloudMethod *method, const VoxelGrid *grid, const RenderParams *params,
+                               CloudPhysics *physics, Diagnostic *d)
+{
+    memset(physics, 0, sizeof *physics);
+    if (method->order_max == 0 && params->order < 0)
+        return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "the highest order must be 0 (all) or more, not %d", params->order);
+    CloudStatus status = cloud_method_check_order(method, params, d);
+    if (status != CLOUD_OK)
+        return status;
+    if ((method->reads & METHOD_READS_PATTERN) &&
+        (params->pattern_size < 1 || params->pattern_size % 2 == 0 || params->pattern_size > RENDER_MAX_PATTERN_SIZE))
+        return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "the pattern size must be odd, from 1 to %d, not %d",
+                        RENDER_MAX_PATTERN_SIZE, params->pattern_size);
+    if ((method->reads & METHOD_READS_SAMPLES) && params->samples_per_pixel < 1)
+        return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "samples per pixel must be at least 1, not %d",
+                        params->samples_per_pixel);
+    if ((method->reads & METHOD_READS_PHOTONS) && params->photons < 1)
+        return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "method %s needs at least one photon, not %lld", method->name,
+                        params->photons);
+    if (!(method->reads & METHOD_READS_SKY) && params->sky != SKY_NONE)
+        return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0,
+                        "method %s leaves sky light out, as the thesis did: render a sky with "
+                        "method full or pathtrace", method->name);
+    return physics_init(physics, grid, params, d);
+}
+
 CloudStatus cloud_method_render_one(const CloudMethod *method, const VoxelGrid *grid,
                                     const RenderParams *params, const RenderOptions *options,
                                     MethodOutput *out, RenderStats *stats, Diagnostic *d)
 {
     memset(out, 0, sizeof *out);
+    CloudPhysics physics;
+    CloudStatus status = cloud_method_setup(method, grid, params, &physics, d);
+    if (status != CLOUD_OK)
+        return status;
+    CameraSpec camera = camera_spec_of(params);
     void *scene = NULL;
-    CloudStatus status = method->prepare(grid, params, params, 1, options, &scene, d);
+    status = method->prepare(&physics, &camera, 1, options, &scene, d);
     if (status == CLOUD_OK)
         status = method->render(scene, 0, options, out, stats, d);
     if (scene)
@@ -81,15 +112,4 @@ double method_output_figure(const MethodOutput *out, const char *name, double ot
         if (strcmp(out->figures[i].name, name) == 0)
             return out->figures[i].value;
     return otherwise;
-}
-
-void method_take_camera(RenderParams *into, const RenderParams *camera)
-{
-    memcpy(into->observer, camera->observer, sizeof into->observer);
-    memcpy(into->view_direction, camera->view_direction, sizeof into->view_direction);
-    memcpy(into->up_vector, camera->up_vector, sizeof into->up_vector);
-    into->picture_plane_distance = camera->picture_plane_distance;
-    into->pixel_distance = camera->pixel_distance;
-    into->width = camera->width;
-    into->height = camera->height;
 }

@@ -6,9 +6,10 @@
  * any method through this table, so a new method is one file that defines its
  * CloudMethod plus one line in method.c's table (docs/internals.md, "Adding a method").
  *
- * Cameras are the camera fields of RenderParams (observer, view direction, up vector,
- * picture plane, pixel distance, resolution); everything physical comes from the params
- * given to prepare. The cameras array must outlive the prepared scene.
+ * A render is set up in two steps: cloud_method_setup turns the parameters into the
+ * physics (physics.h), checking there every rule that ties a parameter to the method;
+ * prepare then takes the physics and the cameras (values, camera.h). Both must outlive
+ * the prepared scene.
  */
 #ifndef CLOUD_METHOD_H
 #define CLOUD_METHOD_H
@@ -17,6 +18,8 @@
 #include "grid.h"
 #include "image.h"
 #include "render.h"
+#include "camera.h"
+#include "physics.h"
 #include "render_params.h"
 
 /* Which optional parameters a method reads (the others it ignores or refuses). */
@@ -24,7 +27,8 @@ enum {
     METHOD_READS_PATTERN = 1u << 0, /* pattern size */
     METHOD_READS_SAMPLES = 1u << 1, /* samples per pixel */
     METHOD_READS_SEED = 1u << 2,
-    METHOD_READS_PHOTONS = 1u << 3
+    METHOD_READS_PHOTONS = 1u << 3,
+    METHOD_READS_SKY = 1u << 4      /* renders the sky's light (else a sky is refused) */
 };
 
 enum { METHOD_MAX_LAYERS = 8, METHOD_MAX_FIGURES = 4 };
@@ -62,8 +66,8 @@ typedef struct CloudMethod {
     int default_order;        /* when neither the file nor the command line says */
     unsigned reads;           /* METHOD_READS_* */
     /* Everything that no camera changes, for `count` cameras. */
-    CloudStatus (*prepare)(const VoxelGrid *grid, const RenderParams *params, const RenderParams *cameras,
-                           int count, const RenderOptions *options, void **scene, Diagnostic *d);
+    CloudStatus (*prepare)(const CloudPhysics *physics, const CameraSpec *cameras, int count,
+                           const RenderOptions *options, void **scene, Diagnostic *d);
     /* Camera number `camera` of those given to prepare; stats may be NULL. */
     CloudStatus (*render)(void *scene, int camera, const RenderOptions *options, MethodOutput *out,
                           RenderStats *stats, Diagnostic *d);
@@ -84,6 +88,13 @@ const char *cloud_method_names(void);
 /* Whether params->order lies within what the method computes (a value error otherwise). */
 CloudStatus cloud_method_check_order(const CloudMethod *method, const RenderParams *params, Diagnostic *d);
 
+/* The physics of params for this method (physics_init), after the rules that tie the
+ * parameters to it: the order within its range, an odd pattern size within
+ * RENDER_MAX_PATTERN_SIZE, at least one sample per pixel and one photon where it reads
+ * them, no sky for a method that leaves sky light out. */
+CloudStatus cloud_method_setup(const CloudMethod *method, const VoxelGrid *grid, const RenderParams *params,
+                               CloudPhysics *physics, Diagnostic *d);
+
 /* One picture of params' own camera: prepare, render, destroy. */
 CloudStatus cloud_method_render_one(const CloudMethod *method, const VoxelGrid *grid,
                                     const RenderParams *params, const RenderOptions *options,
@@ -91,9 +102,6 @@ CloudStatus cloud_method_render_one(const CloudMethod *method, const VoxelGrid *
 
 /* Frees the picture and the layers; out may be empty. */
 void method_output_free(MethodOutput *out);
-
-/* Copies the camera fields of `camera` into `into` (the rest of `into` stays). */
-void method_take_camera(RenderParams *into, const RenderParams *camera);
 
 /* The methods' own entries (render.c, pathtrace.c, full.c). */
 extern const CloudMethod method_nishita, method_pathtrace, method_full;

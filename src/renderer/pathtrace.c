@@ -22,14 +22,16 @@ enum { MAX_EVENTS = 1000000 }; /* a guard; albedo-1 paths end by leaving the gri
 
 typedef struct TraceContext {
     const RenderVolume *volume;
-    const SunTracer *sun;
+    const Light *sun;        /* the delta light: next-event estimation and its lobe */
+    const SunTracer *shadow; /* τ towards it */
     const PhaseTable *phase;
-    vec3s light, to_sun;
+    vec3s light, to_sun;     /* the sun's travel and its opposite */
     float albedo;
     int max_order; /* 0: all */
     double sun_colour[3];
-    int sky;       /* a sky is on */
-    SkyModel sky_model;
+    const Light *lights;     /* every light: the environment ones are seen by escaping paths */
+    int light_count;
+    int sky;                 /* an environment light is on */
 } TraceContext;
 
 /* Density with which direction `next` is drawn at a vertex reached along `dir`: by the
@@ -86,11 +88,14 @@ static void trace_path(const TraceContext *cx, Random *rng, vec3s o, vec3s dir, 
         if (!volume_free_path(cx->volume, o, dir, target, &t, NULL)) {
             /* Out of the cloud after k − 1 events: the sky's light, seen along dir, came in
              * the other way and is of order k − 1. */
-            if (cx->sky && k >= 2) {
-                double rgb[3];
-                sky_radiance(&cx->sky_model, dir, rgb);
-                add_colour(orders[k - 1 <= 3 ? k - 2 : 3], rgb, (double)throughput);
-            }
+            if (cx->sky && k >= 2)
+                for (int l = 0; l < cx->light_count; l++) {
+                    if (light_is_delta(&cx->lights[l]))
+                        continue;
+                    double rgb[3];
+                    light_radiance(&cx->lights[l], dir, rgb);
+                    add_colour(orders[k - 1 <= 3 ? k - 2 : 3], rgb, (double)throughput);
+                }
             break;
         }
         if (beyond)
@@ -99,7 +104,7 @@ static void trace_path(const TraceContext *cx, Random *rng, vec3s o, vec3s dir, 
         throughput *= cx->albedo;
         /* Next event: the sun, travelling L, scattered towards where the path came from. */
         float p = phase_lookup(cx->phase, -glms_vec3_dot(cx->light, dir));
-        float sun = expf(-sun_tracer_depth(cx->sun, x));
+        float sun = expf(-sun_tracer_depth(cx->shadow, x));
         add_colour(orders[k <= 3 ? k - 1 : 3], cx->sun_colour, (double)(mis_path * throughput * p * sun));
         if (throughput == 0.0f)
             break;
@@ -116,7 +121,7 @@ static void trace_path(const TraceContext *cx, Random *rng, vec3s o, vec3s dir, 
                 float q_sun = pdf_sun(cx, w), q_path = pdf_path(cx, dir, w);
                 float contribution = throughput * cx->albedo * phase_between(cx, dir, w) / (q_sun + q_path) *
                                      phase_lookup(cx->phase, -glms_vec3_dot(cx->light, w)) *
-                                     expf(-sun_tracer_depth(cx->sun, x2));
+                                     expf(-sun_tracer_depth(cx->shadow, x2));
                 add_colour(orders[next_order <= 3 ? next_order - 1 : 3], cx->sun_colour, (double)contribution);
             }
         }
@@ -142,22 +147,18 @@ void pathtrace_result_free(PathTraceResult *r)
     image_free(&r->standard_error);
 }
 
-CloudStatus render_pathtrace(const VoxelGrid *grid, const RenderParams *params,
-                             const RenderOptions *options, PathTraceResult *out,
-                             RenderStats *stats, Diagnostic *d)
+/* One picture of `view` with the physics and a shadow tracer of its sun. */
+static CloudStatus pathtrace_camera(const CloudPhysics *physics, const SunTracer *shadow, const CameraSpec *view,
+                                    const RenderOptions *options, PathTraceResult *out, RenderStats *stats,
+                                    Diagnostic *d)
 {
     memset(out, 0, sizeof *out);
-    if (params->order < 0)
-        return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "the highest order must be 0 (all) or more, not %d", params->order);
-    if (params->samples_per_pixel < 1)
-        return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "samples per pixel must be at least 1, not %d",
-                        params->samples_per_pixel);
     double start = clock_seconds();
     Camera camera;
-    CloudStatus status = camera_init(&camera, params, d);
+    CloudStatus status = camera_init(&camera, view, d);
     if (status != CLOUD_OK)
         return status;
-    const int width = params->width, height = params->height;
+    const int width = view->width, height = view->height;
     status = image_create(&out->image, width, height, d);
     for (int i = 0; i < PATHTRACE_ORDER_IMAGES && status == CLOUD_OK; i++)
         status = image_create(&out->orders[i], width, height, d);
@@ -167,23 +168,14 @@ CloudStatus render_pathtrace(const VoxelGrid *grid, const RenderParams *params,
         pathtrace_result_free(out);
         return status;
     }
-    RenderVolume volume;
-    volume_init(&volume, grid, params->cloud_position, params->extinction_per_km, params->voxel_size_m);
-    vec3s light = direction_to_unit(params->light_vector);
-    SunTracer sun;
-    status = sun_tracer_init(&sun, &volume, light, d);
-    if (status != CLOUD_OK) {
-        pathtrace_result_free(out);
-        return status;
-    }
+    const RenderVolume *volume = &physics->medium;
+    const Light *sun = physics_sun(physics);
     int saved_threads = render_threads_begin(options);
-    PhaseTable phase;
-    phase_table_init(&phase, params->asymmetry, params->mie_weight);
-    TraceContext cx = {&volume, &sun, &phase, light, glms_vec3_negate(light), (float)params->albedo, params->order,
-                       {params->sun_colour[0], params->sun_colour[1], params->sun_colour[2]},
-                       params->sky != SKY_NONE, {SKY_NONE, {0}, {0}, {0}, 0.0, {0}, {{0}}, 0.0}};
-    sky_model_init(&cx.sky_model, params, glms_vec3_negate(light));
-    const int spp = params->samples_per_pixel;
+    TraceContext cx = {volume, sun, shadow, &physics->phase, sun->travel, sun->towards, physics->albedo,
+                       physics->order, {sun->colour[0], sun->colour[1], sun->colour[2]},
+                       physics->lights, physics->light_count, physics_sky(physics) != NULL};
+    const uint32_t seed = physics->seed;
+    const int spp = physics->samples_per_pixel;
     int rows_done = 0;
 
 #pragma omp parallel for schedule(dynamic, 1)
@@ -191,8 +183,8 @@ CloudStatus render_pathtrace(const VoxelGrid *grid, const RenderParams *params,
         for (int u = 0; u < width; u++) {
             vec3s dir = camera_ray(&camera, u, v);
             Random rng;
-            random_seed(&rng, params->seed, (uint64_t)v * (uint64_t)width + (uint64_t)u);
-            double tau_view = volume_optical_depth(&volume, camera.origin, dir, 0.0f, FLT_MAX);
+            random_seed(&rng, seed, (uint64_t)v * (uint64_t)width + (uint64_t)u);
+            double tau_view = volume_optical_depth(volume, camera.origin, dir, 0.0f, FLT_MAX);
             double order_sum[PATHTRACE_ORDER_IMAGES][3] = {{0.0}};
             double sum = 0.0, sum2 = 0.0; /* of the mean of R, G and B, for the noise */
             for (int s = 0; s < spp; s++) {
@@ -235,7 +227,6 @@ CloudStatus render_pathtrace(const VoxelGrid *grid, const RenderParams *params,
         }
     }
     render_threads_end(saved_threads);
-    sun_tracer_free(&sun);
     double elapsed = clock_seconds() - start;
     out->paths = (long long)spp * width * height;
     out->samples_per_second = elapsed > 0.0 ? (double)out->paths / elapsed : 0.0;
@@ -261,18 +252,40 @@ CloudStatus render_pathtrace(const VoxelGrid *grid, const RenderParams *params,
     return CLOUD_OK;
 }
 
+CloudStatus render_pathtrace(const VoxelGrid *grid, const RenderParams *params,
+                             const RenderOptions *options, PathTraceResult *out,
+                             RenderStats *stats, Diagnostic *d)
+{
+    memset(out, 0, sizeof *out);
+    CloudPhysics physics;
+    CloudStatus status = cloud_method_setup(&method_pathtrace, grid, params, &physics, d);
+    if (status != CLOUD_OK)
+        return status;
+    CameraSpec view = camera_spec_of(params);
+    Camera camera;
+    status = camera_init(&camera, &view, d); /* refuse a bad camera before any work */
+    if (status != CLOUD_OK)
+        return status;
+    SunTracer shadow;
+    status = sun_tracer_init(&shadow, &physics.medium, physics_sun(&physics)->travel, d);
+    if (status != CLOUD_OK)
+        return status;
+    status = pathtrace_camera(&physics, &shadow, &view, options, out, stats, d);
+    sun_tracer_free(&shadow);
+    return status;
+}
+
 /* ---- the method table's entry (method.h) ------------------------------------------ */
 
 typedef struct PathTraceMethod {
-    const VoxelGrid *grid;
-    RenderParams params;          /* physics; its strings not owned (NULL) */
-    const RenderParams *cameras;
+    const CloudPhysics *physics;
+    const CameraSpec *cameras;
+    SunTracer shadow;             /* made once for every camera */
 } PathTraceMethod;
 
-static CloudStatus pathtrace_prepare(const VoxelGrid *grid, const RenderParams *params, const RenderParams *cameras,
-                                     int count, const RenderOptions *options, void **out, Diagnostic *d)
+static CloudStatus pathtrace_prepare(const CloudPhysics *physics, const CameraSpec *cameras, int count,
+                                     const RenderOptions *options, void **out, Diagnostic *d)
 {
-    (void)options;
     *out = NULL;
     for (int i = 0; i < count; i++) { /* refuse a bad camera before any work */
         Camera camera;
@@ -283,10 +296,15 @@ static CloudStatus pathtrace_prepare(const VoxelGrid *grid, const RenderParams *
     PathTraceMethod *m = calloc(1, sizeof *m);
     if (!m)
         return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
-    m->grid = grid;
-    m->params = *params;
-    m->params.data_file = m->params.data_path = m->params.output = NULL;
+    m->physics = physics;
     m->cameras = cameras;
+    int saved_threads = render_threads_begin(options);
+    CloudStatus status = sun_tracer_init(&m->shadow, &physics->medium, physics_sun(physics)->travel, d);
+    render_threads_end(saved_threads);
+    if (status != CLOUD_OK) {
+        free(m);
+        return status;
+    }
     *out = m;
     return CLOUD_OK;
 }
@@ -297,12 +315,8 @@ static CloudStatus pathtrace_render(void *scene, int camera, const RenderOptions
     static const char *const order_names[PATHTRACE_ORDER_IMAGES] = {"order1", "order2", "order3", "order4plus"};
     PathTraceMethod *m = scene;
     memset(out, 0, sizeof *out);
-    RenderParams view = m->params;
-    method_take_camera(&view, &m->cameras[camera]);
     PathTraceResult traced;
-    CloudStatus status = render_pathtrace(m->grid, &view, options, &traced, stats, d);
-    /* (the sun tracer is made per camera: a set of pathtrace pictures is for ground
-     * truth, where the paths, not the set-up, take the time) */
+    CloudStatus status = pathtrace_camera(m->physics, &m->shadow, &m->cameras[camera], options, &traced, stats, d);
     if (status != CLOUD_OK)
         return status;
     out->image = traced.image;
@@ -314,13 +328,17 @@ static CloudStatus pathtrace_render(void *scene, int camera, const RenderOptions
     snprintf(out->summary, sizeof out->summary,
              "pathtrace: %d paths per pixel, %.3g paths/s, relative standard error %.2f %% over the cloud's "
              "pixels",
-             view.samples_per_pixel, traced.samples_per_second, 100.0 * traced.relative_standard_error);
+             m->physics->samples_per_pixel, traced.samples_per_second, 100.0 * traced.relative_standard_error);
     return CLOUD_OK;
 }
 
 static void pathtrace_destroy(void *scene)
 {
-    free(scene);
+    PathTraceMethod *m = scene;
+    if (!m)
+        return;
+    sun_tracer_free(&m->shadow);
+    free(m);
 }
 
 const CloudMethod method_pathtrace = {
@@ -329,7 +347,7 @@ const CloudMethod method_pathtrace = {
     .order_min = 0,
     .order_max = 0,
     .default_order = 3,
-    .reads = METHOD_READS_SAMPLES | METHOD_READS_SEED,
+    .reads = METHOD_READS_SAMPLES | METHOD_READS_SEED | METHOD_READS_SKY,
     .prepare = pathtrace_prepare,
     .render = pathtrace_render,
     .destroy = pathtrace_destroy,

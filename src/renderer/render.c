@@ -68,7 +68,7 @@ typedef struct CastContext {
 
 static float sun_at(const CastContext *cx, vec3s o, vec3s dir, float t)
 {
-    return sun_tracer_depth(cx->in->sun, glms_vec3_add(o, glms_vec3_scale(dir, t)));
+    return sun_tracer_depth(cx->in->shadow, glms_vec3_add(o, glms_vec3_scale(dir, t)));
 }
 
 /* ∫₀^len σ e^{−σs} e^{−(τa + (τb−τa)s/len)} ds: single scattering of sunlight over a piece
@@ -88,7 +88,7 @@ static void cast_pixel(const CastContext *cx, int u, int v, float *pixel)
     vec3s dir = camera_ray(cx->camera, u, v);
     vec3s o = cx->camera->origin;
     /* Scattering angle at every point of this ray: light travels L, leaves towards the eye. */
-    float p_sun = phase_lookup(in->phase, -glms_vec3_dot(in->light, dir));
+    float p_sun = phase_lookup(in->phase, -glms_vec3_dot(in->sun->travel, dir));
     VoxelWalk walk;
     float radiance = 0.0f, transmittance = 1.0f;
     float sky[3] = {0.0f, 0.0f, 0.0f};
@@ -152,14 +152,14 @@ static void cast_pixel(const CastContext *cx, int u, int v, float *pixel)
     }
     /* extinction and scattering do not depend on colour: the sun's colour scales its light */
     for (int c = 0; c < 3; c++)
-        pixel[c] = radiance * in->sun_colour[c] + sky[c];
+        pixel[c] = radiance * (float)in->sun->colour[c] + sky[c];
     pixel[3] = 1.0f - transmittance;
 }
 
 static void raycast_with_camera(const RaycastInput *in, const Camera *camera, const RenderOptions *options,
                                 Image *out)
 {
-    vec3s to_sun = glms_vec3_negate(in->light);
+    vec3s to_sun = in->sun->towards;
     int sun_continuous = fabsf(to_sun.raw[0]) > 1e-6f && fabsf(to_sun.raw[1]) > 1e-6f &&
                          fabsf(to_sun.raw[2]) > 1e-6f;
     CastContext cx = {in, camera, sun_continuous};
@@ -177,7 +177,7 @@ static void raycast_with_camera(const RaycastInput *in, const Camera *camera, co
     }
 }
 
-CloudStatus raycast_image(const RaycastInput *in, const RenderParams *view, const RenderOptions *options,
+CloudStatus raycast_image(const RaycastInput *in, const CameraSpec *view, const RenderOptions *options,
                           Image *out, Diagnostic *d)
 {
     out->rgba = NULL;
@@ -206,76 +206,45 @@ static double mean_occupied_density(const VoxelGrid *grid)
 }
 
 struct NishitaScene {
-    const VoxelGrid *grid;
-    RenderParams physics;      /* the parameters the scene was made for (no owned strings) */
-    RenderVolume volume;
-    PhaseTable phase;
+    const CloudPhysics *physics; /* not owned */
     SunTracer sun_tracer;
     SunField sun;              /* order ≥ 2 only */
     PatternBasis pattern;      /* order ≥ 2 only */
-    vec3s light;
     double pattern_density;
     RenderStats prepared;      /* the view-independent stages' figures */
 };
 
-static CloudStatus check_order_and_pattern(const RenderParams *params, Diagnostic *d)
-{
-    if (params->order < 1 || params->order > 3)
-        return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0,
-                        "method nishita computes scattering orders 1 to 3, not %d", params->order);
-    if (params->pattern_size < 1 || params->pattern_size % 2 == 0 ||
-        params->pattern_size > RENDER_MAX_PATTERN_SIZE)
-        return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0,
-                        "the pattern size must be odd, from 1 to %d, not %d",
-                        RENDER_MAX_PATTERN_SIZE, params->pattern_size);
-    return CLOUD_OK;
-}
-
-CloudStatus nishita_scene_create(const VoxelGrid *grid, const RenderParams *params,
-                                 NishitaScene **out, Diagnostic *d)
+CloudStatus nishita_scene_create(const CloudPhysics *physics, NishitaScene **out, Diagnostic *d)
 {
     *out = NULL;
-    CloudStatus status = check_order_and_pattern(params, d);
-    if (status != CLOUD_OK)
-        return status;
-    if (params->sky != SKY_NONE)
-        return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0,
-                        "method nishita leaves sky light out, as the thesis did: render a sky with "
-                        "method full or pathtrace");
-    /* Normalised by its largest component first: <1e-300, 0, 0> is a fine direction. */
-    if (glms_vec3_norm(direction_to_unit(params->light_vector)) == 0.0f)
-        return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "the light vector is zero");
     NishitaScene *scene = calloc(1, sizeof *scene);
     if (!scene)
         return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
-    scene->grid = grid;
-    scene->physics = *params;
-    scene->physics.data_file = scene->physics.data_path = scene->physics.output = NULL;
-    double t = clock_seconds();
-    volume_init(&scene->volume, grid, params->cloud_position, params->extinction_per_km, params->voxel_size_m);
-    scene->light = direction_to_unit(params->light_vector);
-    phase_table_init(&scene->phase, params->asymmetry, params->mie_weight);
-    scene->prepared.bytes[STAGE_PHASE] = sizeof scene->phase;
-    scene->prepared.seconds[STAGE_PHASE] = clock_seconds() - t;
+    scene->physics = physics;
+    const RenderVolume *volume = &physics->medium;
+    const VoxelGrid *grid = volume->grid;
+    const Light *sun = physics_sun(physics);
+    scene->prepared.bytes[STAGE_PHASE] = sizeof physics->phase;
+    scene->prepared.seconds[STAGE_PHASE] = physics->setup_seconds;
     scene->pattern_density = mean_occupied_density(grid);
     scene->prepared.pattern_density = scene->pattern_density;
-    t = clock_seconds();
-    status = sun_tracer_init(&scene->sun_tracer, &scene->volume, scene->light, d);
+    double t = clock_seconds();
+    CloudStatus status = sun_tracer_init(&scene->sun_tracer, volume, sun->travel, d);
     /* the field at voxel centres is for the scattering pass; single scattering traces the
      * sun from its own samples */
-    if (status == CLOUD_OK && params->order >= 2)
+    if (status == CLOUD_OK && physics->order >= 2)
         status = sun_field_compute(&scene->sun, &scene->sun_tracer, d);
     if (status != CLOUD_OK) {
         nishita_scene_destroy(scene);
         return status;
     }
-    scene->prepared.bytes[STAGE_SUNLIGHT] = (params->order >= 2 ? sizeof(float) + 1 : 1) * grid_voxel_count(grid);
+    scene->prepared.bytes[STAGE_SUNLIGHT] = (physics->order >= 2 ? sizeof(float) + 1 : 1) * grid_voxel_count(grid);
     scene->prepared.seconds[STAGE_SUNLIGHT] = clock_seconds() - t;
     t = clock_seconds();
-    if (params->order >= 2) {
-        status = pattern_basis_init(&scene->pattern, &scene->phase, scene->light,
-                                    scene->pattern_density * scene->volume.sigma_per_density,
-                                    params->pattern_size, params->order, d);
+    if (physics->order >= 2) {
+        status = pattern_basis_init(&scene->pattern, &physics->phase, sun->travel,
+                                    scene->pattern_density * volume->sigma_per_density,
+                                    physics->pattern_size, physics->order, d);
         if (status != CLOUD_OK) {
             nishita_scene_destroy(scene);
             return status;
@@ -296,7 +265,7 @@ void nishita_scene_destroy(NishitaScene *scene)
     free(scene);
 }
 
-CloudStatus nishita_scene_render(NishitaScene *scene, const RenderParams *view,
+CloudStatus nishita_scene_render(NishitaScene *scene, const CameraSpec *view,
                                  const RenderOptions *options, Image *out, RenderStats *stats,
                                  Diagnostic *d)
 {
@@ -306,7 +275,7 @@ CloudStatus nishita_scene_render(NishitaScene *scene, const RenderParams *view,
     *stats = scene->prepared;
     out->rgba = NULL;
     double start = clock_seconds(), t = start;
-    const RenderParams *params = &scene->physics;
+    const CloudPhysics *physics = scene->physics;
     Camera camera;
     CloudStatus status = camera_init(&camera, view, d);
     if (status != CLOUD_OK)
@@ -319,8 +288,8 @@ CloudStatus nishita_scene_render(NishitaScene *scene, const RenderParams *view,
     memset(&pattern, 0, sizeof pattern);
     float *jms = NULL;
     vec3s eye = glms_vec3_negate(camera.forward);
-    if (params->order >= 2) {
-        status = pattern_compute_for_eye(&pattern, &scene->pattern, eye, params->albedo, d);
+    if (physics->order >= 2) {
+        status = pattern_compute_for_eye(&pattern, &scene->pattern, eye, physics->albedo, d);
         if (status != CLOUD_OK)
             goto done;
         stats->bytes[STAGE_PATTERN] = 2 * sizeof(float) * pattern_cell_count(&pattern) +
@@ -328,20 +297,17 @@ CloudStatus nishita_scene_render(NishitaScene *scene, const RenderParams *view,
     }
     stats->seconds[STAGE_PATTERN] = scene->prepared.seconds[STAGE_PATTERN] + clock_seconds() - t;
     t = clock_seconds();
-    if (params->order >= 2) {
-        status = scatter_compute(&scene->volume, &scene->sun, &pattern, params->albedo, params->order, &jms, d);
+    if (physics->order >= 2) {
+        status = scatter_compute(&physics->medium, &scene->sun, &pattern, physics->albedo, physics->order, &jms, d);
         if (status != CLOUD_OK)
             goto done;
-        stats->bytes[STAGE_SCATTERING] = sizeof(float) * grid_voxel_count(scene->grid);
+        stats->bytes[STAGE_SCATTERING] = sizeof(float) * grid_voxel_count(physics->medium.grid);
     }
     stats->seconds[STAGE_SCATTERING] = clock_seconds() - t;
     t = clock_seconds();
 
-    RaycastInput input = {.volume = &scene->volume, .sun = &scene->sun_tracer, .phase = &scene->phase,
-                          .light = scene->light, .albedo = (float)params->albedo,
-                          .sun_colour = {(float)params->sun_colour[0], (float)params->sun_colour[1],
-                                         (float)params->sun_colour[2]},
-                          .multiple = jms};
+    RaycastInput input = {.volume = &physics->medium, .sun = physics_sun(physics), .shadow = &scene->sun_tracer,
+                          .phase = &physics->phase, .albedo = physics->albedo, .multiple = jms};
     raycast_with_camera(&input, &camera, options, out);
     stats->bytes[STAGE_RAYCAST] = sizeof(float) * 4 * (size_t)view->width * (size_t)view->height;
     stats->seconds[STAGE_RAYCAST] = clock_seconds() - t;
@@ -364,17 +330,22 @@ CloudStatus render_nishita(const VoxelGrid *grid, const RenderParams *params,
     out->rgba = NULL;
     if (stats)
         memset(stats, 0, sizeof *stats);
-    NishitaScene *scene;
+    CameraSpec view = camera_spec_of(params);
     Camera camera;
-    CloudStatus status = camera_init(&camera, params, d); /* refuse a bad camera before any work */
+    CloudStatus status = camera_init(&camera, &view, d); /* refuse a bad camera before any work */
     if (status != CLOUD_OK)
         return status;
+    CloudPhysics physics;
+    status = cloud_method_setup(&method_nishita, grid, params, &physics, d);
+    if (status != CLOUD_OK)
+        return status;
+    NishitaScene *scene;
     int saved_threads = render_threads_begin(options);
-    status = nishita_scene_create(grid, params, &scene, d);
+    status = nishita_scene_create(&physics, &scene, d);
     render_threads_end(saved_threads);
     if (status != CLOUD_OK)
         return status;
-    status = nishita_scene_render(scene, params, options, out, stats, d);
+    status = nishita_scene_render(scene, &view, options, out, stats, d);
     nishita_scene_destroy(scene);
     return status;
 }
@@ -383,11 +354,11 @@ CloudStatus render_nishita(const VoxelGrid *grid, const RenderParams *params,
 
 typedef struct NishitaMethod {
     NishitaScene *scene;
-    const RenderParams *cameras;
+    const CameraSpec *cameras;
 } NishitaMethod;
 
-static CloudStatus nishita_prepare(const VoxelGrid *grid, const RenderParams *params, const RenderParams *cameras,
-                                   int count, const RenderOptions *options, void **out, Diagnostic *d)
+static CloudStatus nishita_prepare(const CloudPhysics *physics, const CameraSpec *cameras, int count,
+                                   const RenderOptions *options, void **out, Diagnostic *d)
 {
     *out = NULL;
     for (int i = 0; i < count; i++) { /* refuse a bad camera before any work */
@@ -401,7 +372,7 @@ static CloudStatus nishita_prepare(const VoxelGrid *grid, const RenderParams *pa
         return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
     m->cameras = cameras;
     int saved_threads = render_threads_begin(options);
-    CloudStatus status = nishita_scene_create(grid, params, &m->scene, d);
+    CloudStatus status = nishita_scene_create(physics, &m->scene, d);
     render_threads_end(saved_threads);
     if (status != CLOUD_OK) {
         free(m);

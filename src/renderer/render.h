@@ -21,7 +21,10 @@
 #include "diag.h"
 #include "grid.h"
 #include "image.h"
+#include "camera.h"
+#include "light.h"
 #include "phase.h"
+#include "physics.h"
 #include "render_params.h"
 #include "sunlight.h"
 #include "volume.h"
@@ -62,19 +65,16 @@ void render_threads_end(int saved);
 /* The stage names of the thesis' table (SPEC §9). */
 const char *render_stage_name(RenderStage stage);
 
-/* The view-independent part of method nishita for one grid and one set of physical
- * parameters (light, extinction, phase, order, pattern size): phase table and sunlight
- * pass. A view set renders many views of one scene. */
+/* The view-independent part of method nishita for one physics (physics.h, which must
+ * outlive it; order 1..3, pattern size odd — cloud_method_setup's rules): the sunlight
+ * pass and the pattern's basis. A view set renders many views of one scene. */
 typedef struct NishitaScene NishitaScene;
 
-CloudStatus nishita_scene_create(const VoxelGrid *grid, const RenderParams *params,
-                                 NishitaScene **out, Diagnostic *d);
+CloudStatus nishita_scene_create(const CloudPhysics *physics, NishitaScene **out, Diagnostic *d);
 void nishita_scene_destroy(NishitaScene *scene);
 
-/* One view: the camera (observer, view direction, up vector, picture plane, pixel
- * distance, resolution) from `view`, everything physical from the scene's parameters.
- * stats include the scene's view-independent stages. */
-CloudStatus nishita_scene_render(NishitaScene *scene, const RenderParams *view,
+/* One view of the scene. stats include the scene's view-independent stages. */
+CloudStatus nishita_scene_render(NishitaScene *scene, const CameraSpec *view,
                                  const RenderOptions *options, Image *out, RenderStats *stats,
                                  Diagnostic *d);
 
@@ -86,17 +86,16 @@ CloudStatus nishita_scene_render(NishitaScene *scene, const RenderParams *view,
  * added as it is. Either may be NULL. Single scattering of sunlight is exact as above. */
 typedef struct RaycastInput {
     const RenderVolume *volume;
-    const SunTracer *sun;       /* for the same volume and light */
+    const Light *sun;           /* the delta light whose single scattering is exact */
+    const SunTracer *shadow;    /* τ towards it, for the same volume */
     const PhaseTable *phase;
-    vec3s light;                /* unit: the direction sunlight travels */
     float albedo;
-    float sun_colour[3];
     const float *multiple;      /* one per voxel, or NULL */
     const float *multiple_rgb;  /* three per voxel, or NULL */
 } RaycastInput;
 
 /* The image of `view`'s camera into *out (free with image_free). */
-CloudStatus raycast_image(const RaycastInput *in, const RenderParams *view, const RenderOptions *options,
+CloudStatus raycast_image(const RaycastInput *in, const CameraSpec *view, const RenderOptions *options,
                           Image *out, Diagnostic *d);
 
 /* Renders params (order 1..3, pattern size odd) into *out (free with image_free). */

@@ -31,9 +31,9 @@ static void rotate_about_y(double v[3], double c, double s)
     v[2] = -s * x + c * z;
 }
 
-RenderParams viewset_rotated_view(const RenderParams *base, double rotation_deg)
+CameraSpec viewset_rotated_view(const RenderParams *base, double rotation_deg)
 {
-    RenderParams view = *base;
+    CameraSpec view = camera_spec_of(base);
     if (rotation_deg == 0.0)
         return view; /* exactly the file's own camera */
     double c = cos(rotation_deg * CLOUD_PI / 180.0), s = sin(rotation_deg * CLOUD_PI / 180.0);
@@ -56,9 +56,9 @@ static double distance_to_cloud(const RenderParams *p)
     return sqrt(d2);
 }
 
-RenderParams viewset_vertical_view(const RenderParams *base, int looking_up)
+CameraSpec viewset_vertical_view(const RenderParams *base, int looking_up)
 {
-    RenderParams view = *base;
+    CameraSpec view = camera_spec_of(base);
     double distance = distance_to_cloud(base);
     view.observer[0] = base->cloud_position[0];
     view.observer[1] = base->cloud_position[1] - (looking_up ? distance : -distance);
@@ -73,11 +73,11 @@ RenderParams viewset_vertical_view(const RenderParams *base, int looking_up)
     return view;
 }
 
-void viewset_describe(const RenderParams *view, ViewPicture *out)
+void viewset_describe(const CameraSpec *view, const double cloud_position[3], ViewPicture *out)
 {
     double offset[3], dir_len = 0.0, depth = 0.0;
     for (int a = 0; a < 3; a++) {
-        offset[a] = view->observer[a] - view->cloud_position[a];
+        offset[a] = view->observer[a] - cloud_position[a];
         dir_len += view->view_direction[a] * view->view_direction[a];
     }
     dir_len = sqrt(dir_len);
@@ -103,7 +103,7 @@ void viewset_describe(const RenderParams *view, ViewPicture *out)
     if (depth > 0.0 && camera_init(&camera, view, NULL) == CLOUD_OK) {
         double right = 0.0, up = 0.0, along = 0.0;
         for (int a = 0; a < 3; a++) {
-            double v = view->cloud_position[a] - view->observer[a];
+            double v = cloud_position[a] - view->observer[a];
             right += v * camera.right.raw[a];
             up += v * camera.up.raw[a];
             along += v * camera.forward.raw[a];
@@ -233,7 +233,11 @@ CloudStatus viewset_render(const VoxelGrid *grid, const RenderParams *params,
     const CloudMethod *method = cloud_method_of(params->method);
     if (!method)
         return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "no method %d", (int)params->method);
-    vec3s light = direction_to_unit(params->light_vector);
+    CloudPhysics physics;
+    CloudStatus set_up = cloud_method_setup(method, grid, params, &physics, d);
+    if (set_up != CLOUD_OK)
+        return set_up;
+    vec3s light = physics_sun(&physics)->travel;
     if (!(light.raw[1] < -1e-3f))
         return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0,
                         "the light vector <%g, %g, %g> is parallel to the ground or points up: a "
@@ -278,7 +282,7 @@ CloudStatus viewset_render(const VoxelGrid *grid, const RenderParams *params,
     /* Every camera of the set, known before any light is traced: method full traces its
      * light once for all of them. */
     int vertical = options->above ? 2 : 1, camera_count = options->views + vertical;
-    RenderParams *cameras = calloc((size_t)camera_count, sizeof *cameras);
+    CameraSpec *cameras = calloc((size_t)camera_count, sizeof *cameras);
     if (status == CLOUD_OK && !cameras)
         status = diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
     for (int i = 0; cameras && i < camera_count; i++)
@@ -286,12 +290,12 @@ CloudStatus viewset_render(const VoxelGrid *grid, const RenderParams *params,
                                         : viewset_vertical_view(params, i == options->views);
     double t = clock_seconds();
     if (status == CLOUD_OK)
-        status = method->prepare(grid, params, cameras, camera_count, render_options, &scene, d);
+        status = method->prepare(&physics, cameras, camera_count, render_options, &scene, d);
     stats->seconds_sunlight = clock_seconds() - t;
     t = clock_seconds();
     int digits = options->views > 100 ? 3 : 2;
     for (int i = 0; i < camera_count && status == CLOUD_OK; i++) {
-        const RenderParams *view = &cameras[i];
+        const CameraSpec *view = &cameras[i];
         MethodOutput rendered;
         status = method->render(scene, i, render_options, &rendered, NULL, d);
         image = rendered.image; /* the picture; further layers are not part of a set */
@@ -308,7 +312,7 @@ CloudStatus viewset_render(const VoxelGrid *grid, const RenderParams *params,
         image_free(&image);
         if (status != CLOUD_OK)
             break;
-        viewset_describe(view, pic);
+        viewset_describe(view, params->cloud_position, pic);
         stats->pictures++;
         if (i < options->views) {
             m.view_count++;
@@ -320,10 +324,8 @@ CloudStatus viewset_render(const VoxelGrid *grid, const RenderParams *params,
     stats->seconds_views = clock_seconds() - t;
     t = clock_seconds();
     if (status == CLOUD_OK) {
-        RenderVolume volume;
-        volume_init(&volume, grid, params->cloud_position, params->extinction_per_km, params->voxel_size_m);
         m.ground = options->ground;
-        status = shadow_render(&volume, light, options->ground, 0.5, &image, m.shadow_x, m.shadow_z, d);
+        status = shadow_render(&physics.medium, light, options->ground, 0.5, &image, m.shadow_x, m.shadow_z, d);
         if (status == CLOUD_OK)
             status = write_picture(&w, &image, "shadow", 1, &m.shadow_file, d);
         image_free(&image);

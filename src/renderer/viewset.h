@@ -45,11 +45,11 @@ typedef struct ViewSetStats {
 /* The camera of the picture at azimuth step `rotation_deg` about the vertical axis
  * through the cloud (0: the file's own), and of the vertical pictures (below: +1 looks
  * up from below, −1 looks down from above). */
-RenderParams viewset_rotated_view(const RenderParams *base, double rotation_deg);
-RenderParams viewset_vertical_view(const RenderParams *base, int looking_up);
+CameraSpec viewset_rotated_view(const RenderParams *base, double rotation_deg);
+CameraSpec viewset_vertical_view(const RenderParams *base, int looking_up);
 
 /* Where a view stands: azimuth, elevation, distance and world size at the cloud centre. */
-void viewset_describe(const RenderParams *view, ViewPicture *out);
+void viewset_describe(const CameraSpec *view, const double cloud_position[3], ViewPicture *out);
 
 /* T = exp(−τ) from each ground point towards the sun, on [x0,x1]×[z0,z1] (the shadow's
  * footprint: the grid's box projected along L onto the ground), `spacing` world units per

@@ -30,6 +30,13 @@
 /* ---- helpers ------------------------------------------------------------------------ */
 
 
+/* viewset_describe of a parameter file's own camera. */
+static void describe_params(const RenderParams *p, ViewPicture *v)
+{
+    CameraSpec camera = camera_spec_of(p);
+    viewset_describe(&camera, p->cloud_position, v);
+}
+
 static char *join(const char *a, const char *b)
 {
     size_t n = strlen(a) + strlen(b) + 2;
@@ -219,8 +226,8 @@ static void test_view0_is_single_render(void)
             snprintf(want, sizeof want, "blob_view%02d.png", (int)i);
             CHECK_STR(m.views[i].file, want);
             ViewPicture described;
-            RenderParams v = viewset_rotated_view(&p, 120.0 * (double)i);
-            viewset_describe(&v, &described);
+            CameraSpec v = viewset_rotated_view(&p, 120.0 * (double)i);
+            viewset_describe(&v, p.cloud_position, &described);
             CHECK(m.views[i].azimuth_deg == described.azimuth_deg);
             CHECK_NEAR(m.views[i].azimuth_deg, fmod(200.0 + 120.0 * (double)i, 360.0), 1e-9);
             CHECK_NEAR(m.views[i].elevation_deg, 15.0, 1e-9);
@@ -579,7 +586,7 @@ static void test_cameras(void)
     p.width = 40;
     p.height = 30;
     ViewPicture v;
-    viewset_describe(&p, &v);
+    describe_params(&p, &v);
     double a = atan2(3.0, 4.0) * 180.0 / PI;
     CHECK_NEAR(v.azimuth_deg, 180.0 + a, 1e-9);
     CHECK_NEAR(v.elevation_deg, a, 1e-9);
@@ -590,18 +597,18 @@ static void test_cameras(void)
     set3(p.cloud_position, 0, 0, 0);
     set3(p.observer, 0, 0, -100);
     set3(p.view_direction, 1, 0, 1);
-    viewset_describe(&p, &v);
+    describe_params(&p, &v);
     CHECK_NEAR(v.azimuth_deg, 180.0, 1e-9);
     CHECK_NEAR(v.elevation_deg, 0.0, 1e-9);
     CHECK_NEAR(v.distance, 100.0, 1e-9);
     CHECK_NEAR(v.width, 40 * 0.01 * 100.0 * sqrt(0.5) / 2.0, 1e-9);
     /* On the +x axis: azimuth 90 (from +z towards +x). Just left of +z: close to 360, never 360. */
     set3(p.observer, 7, 0, 0);
-    viewset_describe(&p, &v);
+    describe_params(&p, &v);
     CHECK_NEAR(v.azimuth_deg, 90.0, 1e-9);
     for (int e = 12; e <= 300; e += 48) {
         set3(p.observer, -pow(10.0, -e), 0, 5);
-        viewset_describe(&p, &v);
+        describe_params(&p, &v);
         CHECK(v.azimuth_deg >= 0.0 && v.azimuth_deg < 360.0);
     }
 
@@ -610,7 +617,7 @@ static void test_cameras(void)
     set3(p.observer, 0, 10, -100);
     set3(p.view_direction, 0, -0.1, 1);
     set3(p.up_vector, 0.2, 1, 0);
-    RenderParams r = viewset_rotated_view(&p, 90.0);
+    CameraSpec r = viewset_rotated_view(&p, 90.0);
     CHECK_NEAR(r.observer[0], -100.0, 1e-9);
     CHECK_NEAR(r.observer[1], 10.0, 1e-12);
     CHECK_NEAR(r.observer[2], 0.0, 1e-9);
@@ -620,7 +627,7 @@ static void test_cameras(void)
     CHECK_NEAR(r.up_vector[0], 0.0, 1e-12);
     CHECK_NEAR(r.up_vector[1], 1.0, 1e-12);
     CHECK_NEAR(r.up_vector[2], -0.2, 1e-12);
-    viewset_describe(&r, &v);
+    viewset_describe(&r, p.cloud_position, &v);
     CHECK_NEAR(v.azimuth_deg, 270.0, 1e-9);
     /* Rotation 0 is exactly the file's camera. */
     r = viewset_rotated_view(&p, 0.0);
@@ -635,11 +642,11 @@ static void test_cameras(void)
     set3(p.view_direction, -30, -12, 55);
     set3(p.up_vector, 0, 1, 0);
     ViewPicture v0;
-    viewset_describe(&p, &v0);
+    describe_params(&p, &v0);
     const int views = 7;
     for (int k = 0; k < views; k++) {
         r = viewset_rotated_view(&p, 360.0 * k / views);
-        viewset_describe(&r, &v);
+        viewset_describe(&r, p.cloud_position, &v);
         double want = fmod(v0.azimuth_deg + 360.0 * k / views, 360.0);
         double diff = fmod(v.azimuth_deg - want + 540.0, 360.0) - 180.0;
         CHECK_NEAR(diff, 0.0, 1e-9);
@@ -649,7 +656,7 @@ static void test_cameras(void)
         CHECK_NEAR(v.height, v0.height, 1e-9);
         double off[3], cross = 0.0, dot = 0.0;
         for (int c = 0; c < 3; c++)
-            off[c] = r.cloud_position[c] - r.observer[c];
+            off[c] = p.cloud_position[c] - r.observer[c];
         for (int c = 0; c < 3; c++) {
             double x = off[(c + 1) % 3] * r.view_direction[(c + 2) % 3] -
                        off[(c + 2) % 3] * r.view_direction[(c + 1) % 3];
@@ -661,13 +668,13 @@ static void test_cameras(void)
     }
 
     /* Straight below, looking up, at the same distance; straight above looking down. */
-    RenderParams below = viewset_vertical_view(&p, 1), above = viewset_vertical_view(&p, 0);
-    viewset_describe(&below, &v);
+    CameraSpec below = viewset_vertical_view(&p, 1), above = viewset_vertical_view(&p, 0);
+    viewset_describe(&below, p.cloud_position, &v);
     CHECK_NEAR(v.elevation_deg, -90.0, 1e-9);
     CHECK_NEAR(v.distance, v0.distance, 1e-9);
     CHECK(below.view_direction[1] > 0.0);
     CHECK_NEAR(v.width, v0.width, 1e-9);
-    viewset_describe(&above, &v);
+    viewset_describe(&above, p.cloud_position, &v);
     CHECK_NEAR(v.elevation_deg, 90.0, 1e-9);
     CHECK_NEAR(v.distance, v0.distance, 1e-9);
     CHECK(above.view_direction[1] < 0.0);
@@ -930,17 +937,17 @@ static void test_describe_offset(void)
     p.pixel_distance = 0.0021;
     p.width = p.height = 256;
     ViewPicture v;
-    viewset_describe(&p, &v);
+    describe_params(&p, &v);
     CHECK_NEAR(v.offset[0], 0.0, 1e-9);
     CHECK_NEAR(v.offset[1], -10.0, 1e-4);
     /* off to the side as well: right is −x for a camera looking along +z */
     set3(p.observer, 20, 40, -300);
-    viewset_describe(&p, &v);
+    describe_params(&p, &v);
     CHECK_NEAR(v.offset[0], 20.0, 1e-4);
     /* rotated views keep the same offset */
-    RenderParams r = viewset_rotated_view(&p, 135.0);
+    CameraSpec r = viewset_rotated_view(&p, 135.0);
     ViewPicture w;
-    viewset_describe(&r, &w);
+    viewset_describe(&r, p.cloud_position, &w);
     CHECK_NEAR(w.offset[0], v.offset[0], 1e-4);
     CHECK_NEAR(w.offset[1], v.offset[1], 1e-4);
 }
