@@ -21,6 +21,8 @@
 #include "pathtrace.h"
 #include "full.h"
 #include "method.h"
+#include "nishita.h"
+#include "raycast.h"
 #include "render.h"
 #include "viewset.h"
 

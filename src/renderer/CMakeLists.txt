@@ -1,13 +1,15 @@
 # cloudrenderlib: the renderer (never includes GL); cloudrender: its command-line front.
 add_library(cloudrenderlib STATIC
     phase.c
-    volume.c
+    medium.c
     camera.c
     light.c
     physics.c
     sunlight.c
     pattern.c
     scatter.c
+    nishita.c
+    raycast.c
     render.c
     pathtrace.c
     viewset.c

@@ -18,6 +18,8 @@
 #include "grid.h"
 #include "image.h"
 #include "pathtrace.h"
+#include "nishita.h"
+#include "raycast.h"
 #include "render.h"
 #include "full.h"
 #include "method.h"

@@ -9,9 +9,10 @@
 #include "method.h"
 #include "clock.h"
 #include "lighttrace.h"
+#include "raycast.h"
 #include "phase.h"
 #include "sky.h"
-#include "volume.h"
+#include "medium.h"
 
 
 struct FullScene {
@@ -54,7 +55,7 @@ CloudStatus full_scene_create(const CloudPhysics *physics, const CameraSpec *vie
     scene->views = copy;
     scene->view_count = view_count;
     int saved_threads = render_threads_begin(options);
-    const RenderVolume *volume = &physics->medium;
+    const Medium *volume = &physics->medium;
     const Light *sky = physics_sky(physics);
     scene->prepared.bytes[STAGE_PHASE] = sizeof physics->phase;
     scene->prepared.seconds[STAGE_PHASE] = physics->setup_seconds;
@@ -121,7 +122,7 @@ CloudStatus full_scene_render(FullScene *scene, int view, const RenderOptions *o
     if (scene->traced && scene->scattered.smoothing_passes)
         stats->smoothing_passes = scene->scattered.smoothing_passes[view];
     double start = clock_seconds();
-    float *sun = NULL, *sky = NULL;
+    VoxelField sun = {NULL, 1}, sky = {NULL, 3};
     CloudStatus status = CLOUD_OK;
     int saved_threads = render_threads_begin(options);
     if (scene->traced)
@@ -133,10 +134,11 @@ CloudStatus full_scene_render(FullScene *scene, int view, const RenderOptions *o
     double t = clock_seconds();
     const CloudPhysics *physics = scene->physics;
     RaycastInput input = {.volume = &physics->medium, .sun = physics_sun(physics), .shadow = &scene->sun_tracer,
-                          .phase = &physics->phase, .albedo = physics->albedo, .multiple = sun, .multiple_rgb = sky};
+                          .phase = &physics->phase, .albedo = physics->albedo,
+                          .multiple = sun.value ? &sun : NULL, .multiple_rgb = sky.value ? &sky : NULL};
     status = raycast_image(&input, &scene->views[view], options, out, d);
-    free(sun);
-    free(sky);
+    voxel_field_free(&sun);
+    voxel_field_free(&sky);
     stats->bytes[STAGE_RAYCAST] = sizeof(float) * 4 * (size_t)scene->views[view].width * (size_t)scene->views[view].height;
     stats->seconds[STAGE_RAYCAST] = clock_seconds() - t;
     stats->total_seconds = clock_seconds() - start + scene->prepared.seconds[STAGE_PHASE] +

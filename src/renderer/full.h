@@ -21,6 +21,8 @@
 #include "diag.h"
 #include "grid.h"
 #include "image.h"
+#include "camera.h"
+#include "physics.h"
 #include "render.h"
 #include "render_params.h"
 

@@ -55,7 +55,7 @@ static void basis_across(vec3s d, vec3s *a, vec3s *b)
 /* The unit squares of the plane across L that the shadow of some occupied voxel touches
  * (a voxel's shadow lies within √3/2 of its centre's): sun photons start only there, so
  * none is spent on rays that miss the cloud, and they are spread evenly over them. */
-static bool sun_mask_build(Emitter *e, const RenderVolume *vol, vec3s light)
+static bool sun_mask_build(Emitter *e, const Medium *vol, vec3s light)
 {
     e->mask_size[0] = (int)ceilf(e->sun_size[0]) + 1;
     e->mask_size[1] = (int)ceilf(e->sun_size[1]) + 1;
@@ -116,7 +116,7 @@ static bool sun_mask_build(Emitter *e, const RenderVolume *vol, vec3s light)
 static bool emitter_init(Emitter *e, const LightTraceInput *in)
 {
     memset(e, 0, sizeof *e);
-    const RenderVolume *vol = in->volume;
+    const Medium *vol = in->volume;
     vec3s lo, hi;
     for (int a = 0; a < 3; a++) {
         lo.raw[a] = vol->origin.raw[a] + (float)vol->lo[a];
@@ -170,14 +170,14 @@ static bool fly(const Tracer *t, Random *rng, Tally *tally, bool from_event, vec
                 int first, int count, int score, vec3s *hit)
 {
     const LightTraceInput *in = t->in;
-    const RenderVolume *vol = in->volume;
+    const Medium *vol = in->volume;
     const ScatteredLight *out = t->out;
-    const float *density = vol->grid->density;
-    VoxelWalk walk;
+    VoxelWalk begun;
     if (from_event) /* x is in a voxel of the cloud */
-        voxel_walk_begin_inside(&walk, vol, x, d);
-    else if (!voxel_walk_begin(&walk, vol, x, d, 0.0f, FLT_MAX))
+        voxel_walk_begin_inside(&begun, vol, x, d);
+    else if (!voxel_walk_begin(&begun, vol, x, d, 0.0f, FLT_MAX))
         return false;
+    VoxelWalk walk = begun; /* a local no call sees: kept in registers (sunlight.c) */
     float target = -logf((float)(1.0 - random_uniform(rng))); /* 1 − u ≥ 2^−32: finite */
     float tau = 0.0f;
     if (score)
@@ -186,18 +186,17 @@ static bool fly(const Tracer *t, Random *rng, Tally *tally, bool from_event, vec
             tally->eye_along[e] = glms_vec3_dot(to_eye, d);
             tally->eye_distance2[e] = glms_vec3_dot(to_eye, to_eye);
         }
-    size_t index;
-    float t0, t1;
+    MediumPiece piece;
     for (;;) {
         int voxel[3] = {walk.cell[0], walk.cell[1], walk.cell[2]}; /* the one the next step yields */
-        if (!voxel_walk_next(&walk, &index, &t0, &t1))
+        if (!medium_walk_next(&walk, vol, &piece))
             return false;
         /* the walk is memory-bound: ask for the next voxel's density while this one is done
          * (a GCC/Clang builtin; other compilers skip the hint) */
 #if defined(__GNUC__)
-        __builtin_prefetch(density + walk.index);
+        __builtin_prefetch(vol->density + walk.index);
 #endif
-        float sigma = density[index] * vol->sigma_per_density;
+        float sigma = piece.sigma, t0 = piece.t0, t1 = piece.t1;
         if (!(sigma > 0.0f) || !(t1 > t0))
             continue;
         float optical = sigma * (t1 - t0);
@@ -448,7 +447,7 @@ CloudStatus light_trace(const LightTraceInput *in, ScatteredLight *out, Diagnost
     memset(out, 0, sizeof *out);
     if (in->eye_count < 1 || in->photons < 1 || in->cell < 1)
         return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "light tracing needs an eye, a photon and a cell size");
-    const RenderVolume *vol = in->volume;
+    const Medium *vol = in->volume;
     out->eye_count = in->eye_count;
     out->channels = in->sky ? 4 : 1;
     out->cell = in->cell;
@@ -599,21 +598,21 @@ CloudStatus light_trace(const LightTraceInput *in, ScatteredLight *out, Diagnost
     return CLOUD_OK;
 }
 
-CloudStatus scattered_light_voxels(const ScatteredLight *light, const RenderVolume *volume, int eye,
-                                   float **sun_out, float **sky_out, Diagnostic *d)
+CloudStatus scattered_light_voxels(const ScatteredLight *light, const Medium *volume, int eye,
+                                   VoxelField *sun_out, VoxelField *sky_out, Diagnostic *d)
 {
-    *sun_out = NULL;
-    *sky_out = NULL;
+    sun_out->value = sky_out->value = NULL;
+    sky_out->channels = 0;
     const VoxelGrid *grid = volume->grid;
-    size_t voxels = grid_voxel_count(grid);
     int has_sky = light->channels == 4;
-    float *sun = calloc(voxels, sizeof *sun);
-    float *sky = has_sky ? calloc(3 * voxels, sizeof *sky) : NULL;
-    if (!sun || (has_sky && !sky)) {
-        free(sun);
-        free(sky);
+    VoxelField sun_field = {NULL, 1}, sky_field = {NULL, 0};
+    bool made = voxel_field_create(&sun_field, volume, 1) && (!has_sky || voxel_field_create(&sky_field, volume, 3));
+    if (!made) {
+        voxel_field_free(&sun_field);
+        voxel_field_free(&sky_field);
         return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory for the scattered light");
     }
+    float *sun = sun_field.value, *sky = sky_field.value;
     const int s = light->cell;
     const size_t stride = (size_t)light->eye_count * (size_t)light->channels;
 #pragma omp parallel for schedule(static)
@@ -662,7 +661,7 @@ CloudStatus scattered_light_voxels(const ScatteredLight *light, const RenderVolu
                     for (int ch = 0; ch < 3; ch++)
                         sky[3 * index + (size_t)ch] = sum[1 + ch] / total;
             }
-    *sun_out = sun;
-    *sky_out = sky;
+    *sun_out = sun_field;
+    *sky_out = sky_field;
     return CLOUD_OK;
 }

@@ -37,7 +37,7 @@
 #include "diag.h"
 #include "phase.h"
 #include "light.h"
-#include "volume.h"
+#include "medium.h"
 
 /* The sums are smoothed (lighttrace.c, smooth_cells: binomial passes, each adding half a
  * cell² of variance) as much as cross-validation between the two halves says lowers the
@@ -46,7 +46,7 @@
 #define LIGHT_SMOOTH_MAX_PASSES 16
 
 typedef struct LightTraceInput {
-    const RenderVolume *volume;
+    const Medium *volume;
     const PhaseTable *phase;
     const Light *sun;           /* the delta light, traced colour-free (channel 0) */
     const Light *sky;           /* an environment light, or NULL: sunlight only */
@@ -73,12 +73,12 @@ typedef struct ScatteredLight {
 
 CloudStatus light_trace(const LightTraceInput *in, ScatteredLight *out, Diagnostic *d);
 
-/* The per-voxel fields the ray caster takes for eye `eye`: *sun (one per voxel of the whole
- * grid; the sun's colour not applied) and, with a sky, *sky (three per voxel), else NULL.
+/* The per-voxel fields the ray caster takes for eye `eye`: *sun (one channel; the sun's
+ * colour not applied) and, with a sky, *sky (three channels), else sky->value is NULL.
  * Cells larger than a voxel are interpolated trilinearly between the centres of occupied
- * cells. Free both with free(). */
-CloudStatus scattered_light_voxels(const ScatteredLight *light, const RenderVolume *volume, int eye,
-                                   float **sun, float **sky, Diagnostic *d);
+ * cells. Free both with voxel_field_free. */
+CloudStatus scattered_light_voxels(const ScatteredLight *light, const Medium *volume, int eye,
+                                   VoxelField *sun, VoxelField *sky, Diagnostic *d);
 
 void scattered_light_free(ScatteredLight *light);
 

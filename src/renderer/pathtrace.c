@@ -14,14 +14,14 @@
 #include "random.h"
 #include "sky.h"
 #include "sunlight.h"
-#include "volume.h"
+#include "medium.h"
 
 
 #include "cloud_math.h"
 enum { MAX_EVENTS = 1000000 }; /* a guard; albedo-1 paths end by leaving the grid */
 
 typedef struct TraceContext {
-    const RenderVolume *volume;
+    const Medium *volume;
     const Light *sun;        /* the delta light: next-event estimation and its lobe */
     const SunTracer *shadow; /* τ towards it */
     const PhaseTable *phase;
@@ -85,7 +85,7 @@ static void trace_path(const TraceContext *cx, Random *rng, vec3s o, vec3s dir, 
         float t;
         double u = random_uniform(rng);
         double target = k == 1 ? -log1p(-u * interact) : -log(1.0 - u);
-        if (!volume_free_path(cx->volume, o, dir, target, &t, NULL)) {
+        if (!medium_free_path(cx->volume, o, dir, target, &t, NULL)) {
             /* Out of the cloud after k − 1 events: the sky's light, seen along dir, came in
              * the other way and is of order k − 1. */
             if (cx->sky && k >= 2)
@@ -116,7 +116,7 @@ static void trace_path(const TraceContext *cx, Random *rng, vec3s o, vec3s dir, 
             vec3s w = phase_turn(cx->to_sun, c, (float)(2.0 * CLOUD_PI * random_uniform(rng)));
             float t2;
             double target2 = -log(1.0 - random_uniform(rng));
-            if (volume_free_path(cx->volume, x, w, target2, &t2, NULL)) {
+            if (medium_free_path(cx->volume, x, w, target2, &t2, NULL)) {
                 vec3s x2 = glms_vec3_add(x, glms_vec3_scale(w, t2));
                 float q_sun = pdf_sun(cx, w), q_path = pdf_path(cx, dir, w);
                 float contribution = throughput * cx->albedo * phase_between(cx, dir, w) / (q_sun + q_path) *
@@ -168,7 +168,7 @@ static CloudStatus pathtrace_camera(const CloudPhysics *physics, const SunTracer
         pathtrace_result_free(out);
         return status;
     }
-    const RenderVolume *volume = &physics->medium;
+    const Medium *volume = &physics->medium;
     const Light *sun = physics_sun(physics);
     int saved_threads = render_threads_begin(options);
     TraceContext cx = {volume, sun, shadow, &physics->phase, sun->travel, sun->towards, physics->albedo,
@@ -184,7 +184,7 @@ static CloudStatus pathtrace_camera(const CloudPhysics *physics, const SunTracer
             vec3s dir = camera_ray(&camera, u, v);
             Random rng;
             random_seed(&rng, seed, (uint64_t)v * (uint64_t)width + (uint64_t)u);
-            double tau_view = volume_optical_depth(volume, camera.origin, dir, 0.0f, FLT_MAX);
+            double tau_view = medium_optical_depth(volume, camera.origin, dir, 0.0f, FLT_MAX);
             double order_sum[PATHTRACE_ORDER_IMAGES][3] = {{0.0}};
             double sum = 0.0, sum2 = 0.0; /* of the mean of R, G and B, for the noise */
             for (int s = 0; s < spp; s++) {

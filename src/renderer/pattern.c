@@ -6,7 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "volume.h"
+#include "medium.h"
 
 #include "cloud_math.h"
 
@@ -45,9 +45,9 @@ static double transmitted_length(double sigma, double r0, double r1)
 }
 
 /* A box of n³ unit voxels centred on the origin, for marching with the voxel walker. */
-static RenderVolume centred_box(int n)
+static Medium centred_box(int n)
 {
-    RenderVolume box;
+    Medium box;
     memset(&box, 0, sizeof box);
     for (int a = 0; a < 3; a++) {
         box.n[a] = n;
@@ -70,7 +70,7 @@ static double *kernel_table(double sigma, int m, Diagnostic *d)
     }
 #define G_INDEX(x, y, z) ((size_t)((x) + m) + (size_t)side * ((size_t)((y) + m) + (size_t)side * (size_t)((z) + m)))
     /* The 27 nearest voxels: exact geometry by marching a 3³ block. */
-    RenderVolume block = centred_box(3);
+    Medium block = centred_box(3);
     vec3s centre = {{0.0f, 0.0f, 0.0f}};
     double near[27] = {0};
     for (int i = 0; i < DIRECTIONS_NEAR; i++) {
@@ -230,7 +230,7 @@ CloudStatus pattern_basis_init(PatternBasis *b, const PhaseTable *phase, vec3s l
         b->out_average[zi] = average_lookup(b->average, glms_vec3_dot(light, b->out[zi]));
     }
     /* Self voxel of leg 1: its directions kept one by one. */
-    RenderVolume one = centred_box(1);
+    Medium one = centred_box(1);
     const vec3s centre = {{0.0f, 0.0f, 0.0f}};
     for (int i = 0; i < DIRECTIONS_SELF; i++) {
         vec3s omega = pattern_sphere_direction(i, DIRECTIONS_SELF);
@@ -278,7 +278,7 @@ CloudStatus pattern_compute_for_eye(ReferencePattern *p, const PatternBasis *b, 
     if (directions < DIRECTIONS_BASE)
         directions = DIRECTIONS_BASE;
     const double weight = 4.0 * CLOUD_PI / directions;
-    RenderVolume box = centred_box(size);
+    Medium box = centred_box(size);
     const vec3s centre = {{0.0f, 0.0f, 0.0f}};
 #pragma omp parallel for schedule(static, 1)
     for (int chunk = 0; chunk < CHUNKS; chunk++) {

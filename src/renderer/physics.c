@@ -15,7 +15,7 @@ CloudStatus physics_init(CloudPhysics *physics, const VoxelGrid *grid, const Ren
     if (glms_vec3_norm(travel) == 0.0f)
         return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "the light vector is zero");
     double t = clock_seconds();
-    volume_init(&physics->medium, grid, params->cloud_position, params->extinction_per_km, params->voxel_size_m);
+    medium_init(&physics->medium, grid, params->cloud_position, params->extinction_per_km, params->voxel_size_m);
     phase_table_init(&physics->phase, params->asymmetry, params->mie_weight);
     physics->setup_seconds = clock_seconds() - t;
     light_init_sun(&physics->lights[0], travel, params->sun_colour);

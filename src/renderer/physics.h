@@ -17,12 +17,12 @@
 #include "light.h"
 #include "phase.h"
 #include "render_params.h"
-#include "volume.h"
+#include "medium.h"
 
 enum { PHYSICS_MAX_LIGHTS = 2 };
 
 typedef struct CloudPhysics {
-    RenderVolume medium;           /* the grid (not owned) in the world */
+    Medium medium;           /* the grid (not owned) in the world */
     PhaseTable phase;
     Light lights[PHYSICS_MAX_LIGHTS];
     int light_count;               /* ≥ 1: lights[0] is the sun */

@@ -28,15 +28,17 @@ static RowSpan *occupied_rows(const VoxelGrid *grid)
     return span;
 }
 
-CloudStatus scatter_compute(const RenderVolume *volume, const SunField *sun,
+CloudStatus scatter_compute(const Medium *volume, const VoxelField *sun,
                             const ReferencePattern *pattern, double albedo, int order,
-                            float **out_jms, Diagnostic *d)
+                            VoxelField *out_jms, Diagnostic *d)
 {
     const VoxelGrid *grid = volume->grid;
     const int nx = grid->nx, ny = grid->ny, nz = grid->nz;
     size_t count = grid_voxel_count(grid);
+    out_jms->value = NULL;
     float *source = malloc(count * sizeof *source);
-    float *jms = calloc(count, sizeof *jms);
+    VoxelField field;
+    float *jms = voxel_field_create(&field, volume, 1) ? field.value : NULL;
     float *weights = malloc(pattern_cell_count(pattern) * sizeof *weights);
     RowSpan *span = occupied_rows(grid);
     if (!source || !jms || !weights || !span) {
@@ -57,7 +59,7 @@ CloudStatus scatter_compute(const RenderVolume *volume, const SunField *sun,
             for (int i = 0; i < nx; i++) {
                 size_t v = grid_index(grid, i, j, k);
                 float rho = grid->density[v];
-                source[v] = rho > 0.0f ? scatter * rho * expf(-sun->tau[v]) : 0.0f;
+                source[v] = rho > 0.0f ? scatter * rho * expf(-sun->value[v]) : 0.0f;
             }
 
     const int h = pattern->half, size = pattern->size;
@@ -99,7 +101,7 @@ CloudStatus scatter_compute(const RenderVolume *volume, const SunField *sun,
     free(source);
     free(weights);
     free(span);
-    *out_jms = jms;
+    *out_jms = field;
     return CLOUD_OK;
 }
 

@@ -12,12 +12,13 @@
 #include "diag.h"
 #include "pattern.h"
 #include "sunlight.h"
-#include "volume.h"
+#include "medium.h"
 
-/* *out_jms: a new array of one value per voxel (0 where the density is 0), to free().
- * order 2 uses W₂ only, order 3 W₂ + W₃. */
-CloudStatus scatter_compute(const RenderVolume *volume, const SunField *sun,
+/* *out_jms: a new field of one value per voxel (0 where the density is 0), freed with
+ * voxel_field_free; sun: τ_sun per voxel (sun_field_compute). Order 2 uses W₂ only,
+ * order 3 W₂ + W₃. */
+CloudStatus scatter_compute(const Medium *volume, const VoxelField *sun,
                             const ReferencePattern *pattern, double albedo, int order,
-                            float **out_jms, Diagnostic *d);
+                            VoxelField *out_jms, Diagnostic *d);
 
 #endif

@@ -4,25 +4,23 @@
 #include <float.h>
 #include <stdlib.h>
 
-float sun_optical_depth(const RenderVolume *volume, vec3s point, vec3s to_sun)
+float sun_optical_depth(const Medium *volume, vec3s point, vec3s to_sun)
 {
     VoxelWalk walk;
     if (!voxel_walk_begin(&walk, volume, point, to_sun, 0.0f, FLT_MAX))
         return 0.0f;
-    const float *density = volume->grid->density;
     const float limit = SUN_TAU_MAX / volume->sigma_per_density;
     float depth = 0.0f; /* ∫ρ ds */
-    size_t index;
-    float t0, t1;
-    while (voxel_walk_next(&walk, &index, &t0, &t1)) {
-        depth += density[index] * (t1 - t0);
+    MediumPiece piece;
+    while (medium_walk_next(&walk, volume, &piece)) {
+        depth += piece.density * (piece.t1 - piece.t0);
         if (depth > limit)
             break;
     }
     return depth * volume->sigma_per_density;
 }
 
-CloudStatus sun_tracer_init(SunTracer *tracer, const RenderVolume *volume, vec3s light_dir,
+CloudStatus sun_tracer_init(SunTracer *tracer, const Medium *volume, vec3s light_dir,
                             Diagnostic *d)
 {
     const VoxelGrid *grid = volume->grid;
@@ -73,65 +71,36 @@ void sun_tracer_free(SunTracer *tracer)
 
 float sun_tracer_depth(const SunTracer *tracer, vec3s point)
 {
-    const RenderVolume *volume = tracer->volume;
-    VoxelWalk walk;
-    if (!voxel_walk_begin(&walk, volume, point, tracer->to_sun, 0.0f, FLT_MAX))
+    const Medium *volume = tracer->volume;
+    VoxelWalk begun;
+    if (!voxel_walk_begin(&begun, volume, point, tracer->to_sun, 0.0f, FLT_MAX))
         return 0.0f;
-    const float t1 = walk.t_end;
-    size_t index = walk.index;
-    /* The walk's state taken into scalars, so it stays in registers: this loop is most of
-     * the ray caster's time. */
-    const float dx = walk.t_delta[0], dy = walk.t_delta[1], dz = walk.t_delta[2];
-    const ptrdiff_t sx = walk.index_step[0], sy = walk.index_step[1], sz = walk.index_step[2];
-    float tx = walk.t_next[0], ty = walk.t_next[1], tz = walk.t_next[2];
-    int lx = walk.left[0], ly = walk.left[1], lz = walk.left[2];
-    const float *density = volume->grid->density;
+    /* The medium's walk, with one shortcut: an empty voxel in full sun ends it. This loop
+     * is most of the ray caster's time: the walk is copied to a local whose address no
+     * call sees, so the compiler keeps it in registers (`begun` escaped into
+     * voxel_walk_begin, and its floats could alias the densities). */
+    VoxelWalk walk = begun;
     const unsigned char *full_sun = tracer->full_sun;
     const float limit = SUN_TAU_MAX / volume->sigma_per_density;
-    float depth = 0.0f, t = walk.t;
-    for (;;) {
-        float t_leave;
-        ptrdiff_t move;
-        int out;
-        if (tx < ty && tx < tz) {
-            t_leave = tx;
-            tx += dx;
-            move = sx;
-            out = --lx < 0;
-        } else if (ty < tz) {
-            t_leave = ty;
-            ty += dy;
-            move = sy;
-            out = --ly < 0;
-        } else {
-            t_leave = tz;
-            tz += dz;
-            move = sz;
-            out = --lz < 0;
-        }
-        t_leave = t_leave < t1 ? t_leave : t1;
-        float rho = density[index];
-        if (rho > 0.0f) {
-            depth += rho * (t_leave - t);
+    float depth = 0.0f; /* ∫ρ ds */
+    MediumPiece piece;
+    while (medium_walk_next(&walk, volume, &piece)) {
+        if (piece.density > 0.0f) {
+            depth += piece.density * (piece.t1 - piece.t0);
             if (depth > limit)
                 break;
-        } else if (full_sun[index]) {
+        } else if (full_sun[piece.cell]) {
             break;
         }
-        if (out)
-            break;
-        t = t_leave;
-        index = (size_t)((ptrdiff_t)index + move);
     }
     return depth * volume->sigma_per_density;
 }
 
-CloudStatus sun_field_compute(SunField *field, const SunTracer *tracer, Diagnostic *d)
+CloudStatus sun_field_compute(VoxelField *field, const SunTracer *tracer, Diagnostic *d)
 {
-    const RenderVolume *volume = tracer->volume;
+    const Medium *volume = tracer->volume;
     const VoxelGrid *grid = volume->grid;
-    field->tau = calloc(grid_voxel_count(grid), sizeof *field->tau);
-    if (!field->tau)
+    if (!voxel_field_create(field, volume, 1))
         return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory for the sunlight pass");
     const int nx = grid->nx, ny = grid->ny, nz = grid->nz;
 #pragma omp parallel for schedule(dynamic, 1)
@@ -144,15 +113,7 @@ CloudStatus sun_field_compute(SunField *field, const SunTracer *tracer, Diagnost
                 vec3s centre = {{volume->origin.raw[0] + (float)i + 0.5f,
                                  volume->origin.raw[1] + (float)j + 0.5f,
                                  volume->origin.raw[2] + (float)k + 0.5f}};
-                field->tau[v] = sun_tracer_depth(tracer, centre);
+                field->value[v] = sun_tracer_depth(tracer, centre);
             }
     return CLOUD_OK;
-}
-
-void sun_field_free(SunField *field)
-{
-    if (!field)
-        return;
-    free(field->tau);
-    field->tau = NULL;
 }

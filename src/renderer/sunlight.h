@@ -15,7 +15,7 @@
 #include "diag.h"
 #include <stddef.h>
 
-#include "volume.h"
+#include "medium.h"
 
 #define SUN_TAU_MAX 16.0f
 
@@ -24,7 +24,7 @@
  * a sun ray from it could cross empty too (so nothing further can add to τ). Which voxels
  * those are is worked out once per light direction. */
 typedef struct SunTracer {
-    const RenderVolume *volume;   /* not owned */
+    const Medium *volume;   /* not owned */
     vec3s to_sun;                 /* −L, normalised */
     unsigned char *full_sun;      /* owned; one per voxel: 1 = in full sun, as above */
     int step[3];                  /* sign of to_sun per axis */
@@ -32,7 +32,7 @@ typedef struct SunTracer {
 } SunTracer;
 
 /* light_dir: the direction sunlight travels (normalised). */
-CloudStatus sun_tracer_init(SunTracer *tracer, const RenderVolume *volume, vec3s light_dir,
+CloudStatus sun_tracer_init(SunTracer *tracer, const Medium *volume, vec3s light_dir,
                             Diagnostic *d);
 void sun_tracer_free(SunTracer *tracer);
 
@@ -40,15 +40,12 @@ void sun_tracer_free(SunTracer *tracer);
  * rounding. */
 float sun_tracer_depth(const SunTracer *tracer, vec3s point);
 
-typedef struct SunField {
-    float *tau;   /* owned; one optical depth per voxel (0 where the density is 0) */
-} SunField;
-
-CloudStatus sun_field_compute(SunField *field, const SunTracer *tracer, Diagnostic *d);
-void sun_field_free(SunField *field);
+/* τ_sun at the centre of every voxel with density > 0 (0 elsewhere): a field of one
+ * channel (medium.h), freed with voxel_field_free. */
+CloudStatus sun_field_compute(VoxelField *field, const SunTracer *tracer, Diagnostic *d);
 
 /* τ_sun at a world point (exact; stops at SUN_TAU_MAX). to_sun = −L, normalised. The plain
  * walk, the definition SunTracer is tested against. */
-float sun_optical_depth(const RenderVolume *volume, vec3s point, vec3s to_sun);
+float sun_optical_depth(const Medium *volume, vec3s point, vec3s to_sun);
 
 #endif

@@ -113,7 +113,7 @@ void viewset_describe(const CameraSpec *view, const double cloud_position[3], Vi
     }
 }
 
-CloudStatus shadow_render(const RenderVolume *volume, vec3s light, double ground, double spacing,
+CloudStatus shadow_render(const Medium *volume, vec3s light, double ground, double spacing,
                           Image *out, double x_range[2], double z_range[2], Diagnostic *d)
 {
     out->rgba = NULL;

@@ -23,10 +23,12 @@
 #include "diag.h"
 #include "grid.h"
 #include "image.h"
+#include "camera.h"
+#include "physics.h"
 #include "render.h"
 #include "render_params.h"
 #include "viewset_manifest.h"
-#include "volume.h"
+#include "medium.h"
 
 typedef struct ViewSetOptions {
     int views;              /* ≥ 1 */
@@ -55,7 +57,7 @@ void viewset_describe(const CameraSpec *view, const double cloud_position[3], Vi
  * footprint: the grid's box projected along L onto the ground), `spacing` world units per
  * pixel (at most 4096 pixels a side: coarser if needed). Refuses a light vector that
  * does not point down. */
-CloudStatus shadow_render(const RenderVolume *volume, vec3s light, double ground, double spacing,
+CloudStatus shadow_render(const Medium *volume, vec3s light, double ground, double spacing,
                           Image *out, double x_range[2], double z_range[2], Diagnostic *d);
 
 CloudStatus viewset_render(const VoxelGrid *grid, const RenderParams *params,

@@ -15,6 +15,8 @@
 #include "check.h"
 #include "full.h"
 #include "pathtrace.h"
+#include "nishita.h"
+#include "raycast.h"
 #include "render.h"
 #include "render_fixture.h"
 

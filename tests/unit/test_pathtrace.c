@@ -11,10 +11,11 @@
 
 #include "check.h"
 #include "render_fixture.h"
+#include "nishita.h"
 #include "pathtrace.h"
 #include "pattern.h"
 #include "phase.h"
-#include "volume.h"
+#include "medium.h"
 
 #define PI 3.14159265358979323846
 
@@ -110,8 +111,8 @@ static void test_energy(void)
         power_out += intensity * 4.0 * PI / directions;
         pathtrace_result_free(&r);
     }
-    RenderVolume vol;
-    volume_init(&vol, &g, p.cloud_position, p.extinction_per_km, p.voxel_size_m);
+    Medium vol;
+    medium_init(&vol, &g, p.cloud_position, p.extinction_per_km, p.voxel_size_m);
     vec3s l = glms_vec3_normalize((vec3s){{0.3f, -1.0f, 0.2f}});
     vec3s a = glms_vec3_normalize(glms_vec3_cross(l, (vec3s){{1, 0, 0}})), b = glms_vec3_cross(l, a);
     const int lattice = 400;
@@ -122,7 +123,7 @@ static void test_energy(void)
             float u = (float)(-half + (s + 0.5) * spacing), v = (float)(-half + (t + 0.5) * spacing);
             vec3s start = glms_vec3_add(glms_vec3_scale(l, -100.0f),
                                         glms_vec3_add(glms_vec3_scale(a, u), glms_vec3_scale(b, v)));
-            power_in += (1.0 - exp(-volume_optical_depth(&vol, start, l, 0.0f, FLT_MAX))) * spacing * spacing;
+            power_in += (1.0 - exp(-medium_optical_depth(&vol, start, l, 0.0f, FLT_MAX))) * spacing * spacing;
         }
     fprintf(stderr, "energy: scattered out %.4f, intercepted %.4f (ratio %.4f)\n", power_out, power_in,
             power_out / power_in);

@@ -154,19 +154,20 @@ static void test_scattering_pass_orientation(void)
     int c[3] = {5, 6, 5}, delta[3] = {2, -1, 3};
     g.density[grid_index(&g, c[0], c[1], c[2])] = 0.5f;
     g.density[grid_index(&g, c[0] + delta[0], c[1] + delta[1], c[2] + delta[2])] = 1.0f;
-    RenderVolume vol;
+    Medium vol;
     double position[3] = {0, 0, 0};
-    volume_init(&vol, &g, position, 16.33, 10.0);
+    medium_init(&vol, &g, position, 16.33, 10.0);
     SunTracer tracer;
     CHECK(sun_tracer_init(&tracer, &vol, l, NULL) == CLOUD_OK);
-    SunField sun;
+    VoxelField sun;
     CHECK(sun_field_compute(&sun, &tracer, NULL) == CLOUD_OK);
-    float *jms = NULL;
-    CHECK(scatter_compute(&vol, &sun, &p, 1.0, 3, &jms, NULL) == CLOUD_OK);
+    VoxelField field;
+    CHECK(scatter_compute(&vol, &sun, &p, 1.0, 3, &field, NULL) == CLOUD_OK);
+    const float *jms = field.value;
     size_t ic = grid_index(&g, c[0], c[1], c[2]);
     size_t iy = grid_index(&g, c[0] + delta[0], c[1] + delta[1], c[2] + delta[2]);
-    double s_c = vol.sigma_per_density * 0.5 * exp(-sun.tau[ic]);
-    double s_y = vol.sigma_per_density * 1.0 * exp(-sun.tau[iy]);
+    double s_c = vol.sigma_per_density * 0.5 * exp(-sun.value[ic]);
+    double s_y = vol.sigma_per_density * 1.0 * exp(-sun.value[iy]);
     size_t self = pattern_index(&p, 0, 0, 0), there = pattern_index(&p, delta[0], delta[1], delta[2]),
            back = pattern_index(&p, -delta[0], -delta[1], -delta[2]);
     double want_c = (p.w2[self] + p.w3[self]) * s_c + (p.w2[there] + p.w3[there]) * s_y;
@@ -178,8 +179,8 @@ static void test_scattering_pass_orientation(void)
     for (size_t i = 0; i < grid_voxel_count(&g); i++)
         elsewhere += i != ic && i != iy && jms[i] != 0.0f;
     CHECK(elsewhere == 0);
-    free(jms);
-    sun_field_free(&sun);
+    voxel_field_free(&field);
+    voxel_field_free(&sun);
     sun_tracer_free(&tracer);
     pattern_free(&p);
     grid_free(&g);

@@ -12,13 +12,15 @@
 #include "render_fixture.h"
 #include "phase.h"
 #include "random.h"
+#include "nishita.h"
+#include "raycast.h"
 #include "render.h"
 #include "sunlight.h"
-#include "volume.h"
+#include "medium.h"
 
 #define PI 3.14159265358979323846
 
-static float density_at(const RenderVolume *vol, vec3s x)
+static float density_at(const Medium *vol, vec3s x)
 {
     int c[3];
     for (int a = 0; a < 3; a++) {
@@ -170,10 +172,10 @@ static VoxelGrid voxelised_sphere(int n, double radius)
 /* The same single scattering on the voxelised sphere by brute force: exact optical depths
  * (voxel traversal) to the eye and to the sun at 4000 points per ray — an independent
  * check of the corner interpolation and sub-stepping of the renderer. */
-static double brute_force_radiance(const RenderVolume *vol, vec3s o, vec3s v, vec3s to_sun, double phase)
+static double brute_force_radiance(const Medium *vol, vec3s o, vec3s v, vec3s to_sun, double phase)
 {
     float t_in, t_out;
-    if (!volume_intersect(vol, o, v, &t_in, &t_out))
+    if (!medium_intersect(vol, o, v, &t_in, &t_out))
         return 0.0;
     const int n = 4000;
     double h = (double)(t_out - t_in) / n, sum = 0.0, tau_eye = 0.0;
@@ -182,7 +184,7 @@ static double brute_force_radiance(const RenderVolume *vol, vec3s o, vec3s v, ve
         vec3s x = glms_vec3_add(o, glms_vec3_scale(v, t));
         double sigma = vol->sigma_per_density * density_at(vol, x);
         double tau_mid = tau_eye + 0.5 * sigma * h;
-        sum += sigma * exp(-tau_mid) * exp(-volume_optical_depth(vol, x, to_sun, 0.0f, 1e30f)) * h;
+        sum += sigma * exp(-tau_mid) * exp(-medium_optical_depth(vol, x, to_sun, 0.0f, 1e30f)) * h;
         tau_eye += sigma * h;
     }
     return phase * sum;
@@ -209,8 +211,8 @@ static void test_sphere_single_scattering(void)
         p.pixel_distance = 2.4 * radius / 300.0 / p.width;
         double sigma = 16.33 * p.voxel_size_m / 1000.0;
         Image img = render(&g, &p, 0);
-        RenderVolume vol;
-        volume_init(&vol, &g, p.cloud_position, p.extinction_per_km, p.voxel_size_m);
+        Medium vol;
+        medium_init(&vol, &g, p.cloud_position, p.extinction_per_km, p.voxel_size_m);
         double worst = 0.0;
         int compared = 0;
         for (int v = 0; v < p.height; v++)
@@ -400,9 +402,9 @@ static void test_sun_tracer(void)
         for (size_t i = 0; i < n; i++)
             if (random_uniform(&rng) < 0.2)
                 g.density[i] = (float)(random_uniform(&rng) * (g_i == 3 ? 40.0 : 1.0));
-        RenderVolume vol;
+        Medium vol;
         double position[3] = {0.5 * g_i, 3.0, -1.0};
-        volume_init(&vol, &g, position, 16.33, 10.0 + 20.0 * g_i);
+        medium_init(&vol, &g, position, 16.33, 10.0 + 20.0 * g_i);
         for (size_t dir_i = 0; dir_i < sizeof directions / sizeof directions[0]; dir_i++) {
             vec3s light = glms_vec3_normalize((vec3s){{directions[dir_i][0], directions[dir_i][1],
                                                        directions[dir_i][2]}});
@@ -438,9 +440,9 @@ static void test_sun_tracer(void)
     CHECK(grid_init(&block, 10, 10, 10, NULL) == CLOUD_OK);
     for (size_t i = 0; i < grid_voxel_count(&block); i++)
         block.density[i] = 0.5f;
-    RenderVolume vol;
+    Medium vol;
     double origin_at_zero[3] = {5.0, 5.0, 5.0};
-    volume_init(&vol, &block, origin_at_zero, 16.33, 10.0);
+    medium_init(&vol, &block, origin_at_zero, 16.33, 10.0);
     SunTracer tracer;
     CHECK(sun_tracer_init(&tracer, &vol, (vec3s){{0.0f, -1.0f, 0.0f}}, NULL) == CLOUD_OK);
     for (int k = 0; k < 20; k++) {

@@ -20,10 +20,12 @@
 #include "full.h"
 #include "pathtrace.h"
 #include "render_fixture.h"
+#include "nishita.h"
+#include "raycast.h"
 #include "render.h"
 #include "viewset.h"
 #include "viewset_manifest.h"
-#include "volume.h"
+#include "medium.h"
 
 #define PI 3.14159265358979323846
 
@@ -451,8 +453,8 @@ static void test_sphere_shadow(void)
             }
     const double sigma = 1.0 / (2.0 * radius);
     const double position[3] = {3.0, 40.0, -5.0};
-    RenderVolume vol;
-    volume_init(&vol, &g, position, 16.33, sigma * 1000.0 / 16.33);
+    Medium vol;
+    medium_init(&vol, &g, position, 16.33, sigma * 1000.0 / 16.33);
     CHECK_NEAR(vol.sigma_per_density, sigma, 1e-6);
     vec3s light = {{0.7f, -1.5f, -0.4f}};
     const double ground = 2.0, spacing = 0.5;

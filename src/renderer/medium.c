@@ -1,14 +1,16 @@
-/* volume.c — world placement and voxel traversal (see volume.h). */
-#include "volume.h"
+/* medium.c — world placement, voxel traversal and fields (see medium.h). */
+#include "medium.h"
 
 #include <float.h>
 #include <stddef.h>
 #include <math.h>
+#include <stdlib.h>
 
-void volume_init(RenderVolume *volume, const VoxelGrid *grid, const double position[3],
+void medium_init(Medium *volume, const VoxelGrid *grid, const double position[3],
                  double extinction_per_km, double voxel_size_m)
 {
     volume->grid = grid;
+    volume->density = grid->density;
     volume->n[0] = grid->nx;
     volume->n[1] = grid->ny;
     volume->n[2] = grid->nz;
@@ -40,7 +42,7 @@ void volume_init(RenderVolume *volume, const VoxelGrid *grid, const double posit
             volume->lo[a] = volume->hi[a] = 0;
 }
 
-bool volume_intersect(const RenderVolume *volume, vec3s origin, vec3s dir, float *t_enter,
+bool medium_intersect(const Medium *volume, vec3s origin, vec3s dir, float *t_enter,
                       float *t_exit)
 {
     if (volume->hi[0] <= volume->lo[0])
@@ -72,13 +74,13 @@ bool volume_intersect(const RenderVolume *volume, vec3s origin, vec3s dir, float
 }
 
 /* The walk over [t0, t1] of the ray, which lies in the occupied box. */
-static void walk_setup(VoxelWalk *w, const RenderVolume *volume, vec3s origin, vec3s dir, float t0, float t1);
+static void walk_setup(VoxelWalk *w, const Medium *volume, vec3s origin, vec3s dir, float t0, float t1);
 
-bool voxel_walk_begin(VoxelWalk *w, const RenderVolume *volume, vec3s origin, vec3s dir,
+bool voxel_walk_begin(VoxelWalk *w, const Medium *volume, vec3s origin, vec3s dir,
                       float t_min, float t_max)
 {
     float t_enter, t_exit;
-    if (!volume_intersect(volume, origin, dir, &t_enter, &t_exit))
+    if (!medium_intersect(volume, origin, dir, &t_enter, &t_exit))
         return false;
     float t0 = t_enter > t_min ? t_enter : t_min;
     float t1 = t_exit < t_max ? t_exit : t_max;
@@ -88,12 +90,12 @@ bool voxel_walk_begin(VoxelWalk *w, const RenderVolume *volume, vec3s origin, ve
     return true;
 }
 
-void voxel_walk_begin_inside(VoxelWalk *w, const RenderVolume *volume, vec3s origin, vec3s dir)
+void voxel_walk_begin_inside(VoxelWalk *w, const Medium *volume, vec3s origin, vec3s dir)
 {
     walk_setup(w, volume, origin, dir, 0.0f, FLT_MAX);
 }
 
-static void walk_setup(VoxelWalk *w, const RenderVolume *volume, vec3s origin, vec3s dir, float t0, float t1)
+static void walk_setup(VoxelWalk *w, const Medium *volume, vec3s origin, vec3s dir, float t0, float t1)
 {
     /* The cell is chosen a hair further along the ray, so a start exactly on a voxel
      * boundary picks the voxel the ray goes into. */
@@ -133,43 +135,55 @@ static void walk_setup(VoxelWalk *w, const RenderVolume *volume, vec3s origin, v
     w->t_end = t1;
 }
 
-double volume_optical_depth(const RenderVolume *volume, vec3s origin, vec3s dir, float t_min,
+double medium_optical_depth(const Medium *volume, vec3s origin, vec3s dir, float t_min,
                             float t_max)
 {
     VoxelWalk walk;
     if (!voxel_walk_begin(&walk, volume, origin, dir, t_min, t_max))
         return 0.0;
-    const float *density = volume->grid->density;
     double tau = 0.0;
-    size_t index;
-    float t0, t1;
-    while (voxel_walk_next(&walk, &index, &t0, &t1))
-        tau += (double)density[index] * (double)(t1 - t0);
+    MediumPiece piece;
+    while (medium_walk_next(&walk, volume, &piece))
+        tau += (double)piece.density * (double)(piece.t1 - piece.t0);
     return tau * volume->sigma_per_density;
 }
 
-bool volume_free_path(const RenderVolume *volume, vec3s origin, vec3s dir, double target,
+bool medium_free_path(const Medium *volume, vec3s origin, vec3s dir, double target,
                       float *t_hit, size_t *index_hit)
 {
     VoxelWalk walk;
     if (!voxel_walk_begin(&walk, volume, origin, dir, 0.0f, FLT_MAX))
         return false;
-    const float *density = volume->grid->density;
     double used = 0.0;
-    size_t index;
-    float t0, t1;
-    while (voxel_walk_next(&walk, &index, &t0, &t1)) {
-        double sigma = (double)density[index] * volume->sigma_per_density;
-        double step = sigma * (double)(t1 - t0);
+    MediumPiece piece;
+    while (medium_walk_next(&walk, volume, &piece)) {
+        /* in double: a path's free flight may cross thousands of voxels */
+        double sigma = (double)piece.density * volume->sigma_per_density;
+        double step = sigma * (double)(piece.t1 - piece.t0);
         if (used + step >= target && sigma > 0.0) {
-            *t_hit = (float)((double)t0 + (target - used) / sigma);
-            if (*t_hit > t1)
-                *t_hit = t1;
+            *t_hit = (float)((double)piece.t0 + (target - used) / sigma);
+            if (*t_hit > piece.t1)
+                *t_hit = piece.t1;
             if (index_hit)
-                *index_hit = index;
+                *index_hit = piece.cell;
             return true;
         }
         used += step;
     }
     return false;
+}
+
+bool voxel_field_create(VoxelField *field, const Medium *medium, int channels)
+{
+    field->channels = channels;
+    field->value = calloc(grid_voxel_count(medium->grid) * (size_t)channels, sizeof *field->value);
+    return field->value != NULL;
+}
+
+void voxel_field_free(VoxelField *field)
+{
+    if (!field)
+        return;
+    free(field->value);
+    field->value = NULL;
 }

@@ -1,0 +1,46 @@
+/* raycast.h — the ray caster (SPEC §6 step 4) that methods nishita and full share.
+ *
+ * Ray casting integrates, per voxel crossed (density constant inside),
+ *     L += T·ω·(E·p(θ_pixel)·∫σe^{−σs}e^{−τ_sun(s)}ds + J_ms·(1 − e^{−σℓ})),  T *= e^{−σℓ},
+ * with τ_sun traced exactly (sunlight.h) at the ends and the middle of the voxel's piece of
+ * ray — and at its quarter points where it bends there (a shadow edge upstream) — and
+ * taken as linear in between, which makes each part of the integral closed-form.
+ * θ_pixel is the scattering angle of this pixel's own ray. Once T < 1e−5 the rest of the
+ * ray adds nothing visible and is walked for its transmittance (alpha) only.
+ */
+#ifndef CLOUD_RAYCAST_H
+#define CLOUD_RAYCAST_H
+
+#include "camera.h"
+#include "diag.h"
+#include "image.h"
+#include "light.h"
+#include "medium.h"
+#include "phase.h"
+#include "render.h"
+#include "sunlight.h"
+
+/* The ray casting step on its own, for the methods that feed it their own light of
+ * orders ≥ 2 (nishita: the pattern convolution; full: the light traced from sun and sky).
+ * Per voxel, `multiple` is the phase-weighted radiance ∫p(ω→eye)L(ω)dω of the light that
+ * has scattered at least once, in units of the sun's irradiance per steradian (scaled by
+ * the sun's colour); `multiple_rgb` is the same for light of any order from the sky, RGB,
+ * added as it is. Either may be NULL. Single scattering of sunlight is exact as above. */
+typedef struct RaycastInput {
+    const Medium *volume;
+    const Light *sun;           /* the delta light whose single scattering is exact */
+    const SunTracer *shadow;    /* τ towards it, for the same volume */
+    const PhaseTable *phase;
+    float albedo;
+    const VoxelField *multiple;     /* one channel, or NULL */
+    const VoxelField *multiple_rgb; /* three channels, or NULL */
+} RaycastInput;
+
+/* The image of `view`'s camera into *out (free with image_free). */
+CloudStatus raycast_image(const RaycastInput *in, const CameraSpec *view, const RenderOptions *options,
+                          Image *out, Diagnostic *d);
+
+/* The same with a camera already made (for the methods that made it to check it). */
+void raycast_with_camera(const RaycastInput *in, const Camera *camera, const RenderOptions *options, Image *out);
+
+#endif
