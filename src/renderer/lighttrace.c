@@ -442,6 +442,127 @@ void scattered_light_free(ScatteredLight *light)
     light->smoothing_passes = NULL;
 }
 
+/* The cells over the occupied box, their voxel counts, and each voxel coordinate's part
+ * of its cell's index (t->cell_of). False when out of memory. */
+static bool cells_init(Tracer *t, ScatteredLight *out, const LightTraceInput *in)
+{
+    const Medium *vol = in->volume;
+    size_t axis_stride = 1;
+    for (int a = 0; a < 3; a++) {
+        t->cell_of[a] = calloc((size_t)vol->n[a], sizeof *t->cell_of[a]);
+        if (!t->cell_of[a])
+            return false;
+        for (int i = vol->lo[a]; i < vol->hi[a]; i++)
+            t->cell_of[a][i] = axis_stride * (size_t)((i - out->lo[a]) / in->cell);
+        axis_stride *= (size_t)out->cells[a];
+    }
+    const VoxelGrid *grid = vol->grid;
+    for (int k = vol->lo[2]; k < vol->hi[2]; k++)
+        for (int j = vol->lo[1]; j < vol->hi[1]; j++)
+            for (int i = vol->lo[0]; i < vol->hi[0]; i++)
+                if (vol->density[grid_index(grid, i, j, k)] > 0.0f)
+                    out->occupied[t->cell_of[0][i] + t->cell_of[1][j] + t->cell_of[2][k]]++;
+    return true;
+}
+
+/* Every batch of photons, into lanes, an even number of them, each thread owning every
+ * threads-th: batch b goes to lane b mod lanes, and the even lanes and the odd ones are
+ * two independent halves of the estimate, which choose the smoothing (choose_passes).
+ * Which batch lands where depends on the thread count only, so a run is repeatable. The
+ * even half is summed into out->value; the odd half is returned (NULL when out of
+ * memory), and the scattering events counted into *events. */
+static float *trace_lanes(const Tracer *t, size_t floats, long long *events_out)
+{
+    const LightTraceInput *in = t->in;
+    long long batches = (in->photons + BATCH - 1) / BATCH;
+    int threads = 1;
+#ifdef _OPENMP
+    threads = omp_get_max_threads();
+#endif
+    const int lanes = threads % 2 == 0 ? threads : 2 * threads;
+    float **sums = calloc((size_t)lanes, sizeof *sums);
+    if (!sums)
+        return NULL;
+    sums[0] = t->out->value;
+    int failed = 0;
+    long long events = 0;
+#pragma omp parallel num_threads(threads) reduction(+ : events) reduction(| : failed)
+    {
+        int me = 0;
+#ifdef _OPENMP
+        me = omp_get_thread_num();
+#endif
+        for (int lane = me; lane < lanes; lane += threads) {
+            if (lane > 0)
+                sums[lane] = calloc(floats, sizeof(float));
+            float *eye_scratch = malloc(2 * (size_t)in->eye_count * sizeof *eye_scratch);
+            Tally mine = {sums[lane], eye_scratch, eye_scratch ? eye_scratch + in->eye_count : NULL};
+            if (!mine.sums || !eye_scratch) {
+                free(eye_scratch);
+                failed = 1;
+                break;
+            }
+            for (long long b = lane; b < batches; b += lanes)
+                events += trace_batch(t, b, &mine);
+            free(eye_scratch);
+        }
+    }
+    float *other_half = sums[1];
+    for (int lane = 2; lane < lanes; lane++) {
+        float *into = lane & 1 ? other_half : t->out->value;
+        if (sums[lane] && into)
+            for (size_t i = 0; i < floats; i++)
+                into[i] += sums[lane][i];
+        free(sums[lane]);
+    }
+    free(sums);
+    *events_out = events;
+    if (failed) {
+        free(other_half);
+        return NULL;
+    }
+    return other_half;
+}
+
+/* Per eye: its smoothing chosen from the two halves, then applied to their sum, which is
+ * divided by the smoothed occupancy (a mean over occupied voxels). Each eye on its own,
+ * so a view's field does not depend on which other views share the tracing. Sets
+ * out->smoothing_passes; false when out of memory. */
+static bool smooth_halves(ScatteredLight *out, const float *other_half, size_t eye_stride, size_t floats)
+{
+    size_t cell_count = (size_t)out->cells[0] * (size_t)out->cells[1] * (size_t)out->cells[2];
+    const size_t channels = (size_t)out->channels;
+    float *weight = malloc(cell_count * sizeof *weight);
+    int *passes = calloc((size_t)out->eye_count, sizeof *passes);
+    int ok = weight && passes;
+    for (int e = 0; ok && e < out->eye_count; e++) {
+        passes[e] = choose_passes(out->value, other_half, eye_stride, (size_t)e * channels, channels,
+                                  out->occupied, out->cells);
+        ok = passes[e] >= 0;
+    }
+    if (ok)
+        for (size_t i = 0; i < floats; i++)
+            out->value[i] += other_half[i];
+    for (int e = 0; ok && e < out->eye_count; e++) {
+        for (size_t cell = 0; cell < cell_count; cell++)
+            weight[cell] = (float)out->occupied[cell];
+        ok = smooth_cells(out->value, eye_stride, (size_t)e * channels, channels, weight, out->cells, passes[e]) == 0;
+        for (size_t cell = 0; ok && cell < cell_count; cell++) {
+            float *slot = out->value + cell * eye_stride + (size_t)e * channels;
+            float inv = out->occupied[cell] && weight[cell] > 0.0f ? 1.0f / weight[cell] : 0.0f;
+            for (size_t k = 0; k < channels; k++)
+                slot[k] *= inv;
+        }
+    }
+    free(weight);
+    if (!ok) {
+        free(passes);
+        return false;
+    }
+    out->smoothing_passes = passes;
+    return true;
+}
+
 CloudStatus light_trace(const LightTraceInput *in, ScatteredLight *out, Diagnostic *d)
 {
     memset(out, 0, sizeof *out);
@@ -471,130 +592,29 @@ CloudStatus light_trace(const LightTraceInput *in, ScatteredLight *out, Diagnost
         scattered_light_free(out);
         return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory for the traced light (%zu cells)", cell_count);
     }
-    if (vol->hi[0] <= vol->lo[0]) {
+    if (vol->hi[0] <= vol->lo[0])
         return CLOUD_OK; /* an empty grid scatters nothing */
+    const char *failure = NULL;
+    float *other_half = NULL;
+    if (!cells_init(&t, out, in))
+        failure = "out of memory";
+    else if (!emitter_init(&t.emit, in))
+        failure = "out of memory for the sun's entry mask";
+    if (!failure) {
+        out->photons_sun = t.emit.sun_photons;
+        out->photons_sky = t.emit.sky_photons;
+        other_half = trace_lanes(&t, floats, &out->events);
+        if (!other_half || !smooth_halves(out, other_half, t.eye_stride, floats))
+            failure = "out of memory for the traced light";
     }
-    size_t axis_stride = 1;
-    for (int a = 0; a < 3; a++) {
-        t.cell_of[a] = calloc((size_t)vol->n[a], sizeof *t.cell_of[a]);
-        if (!t.cell_of[a]) {
-            free_axes(&t);
-            scattered_light_free(out);
-            return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
-        }
-        for (int i = vol->lo[a]; i < vol->hi[a]; i++)
-            t.cell_of[a][i] = axis_stride * (size_t)((i - out->lo[a]) / in->cell);
-        axis_stride *= (size_t)out->cells[a];
-    }
-    const VoxelGrid *grid = vol->grid;
-    for (int k = vol->lo[2]; k < vol->hi[2]; k++)
-        for (int j = vol->lo[1]; j < vol->hi[1]; j++)
-            for (int i = vol->lo[0]; i < vol->hi[0]; i++)
-                if (grid->density[grid_index(grid, i, j, k)] > 0.0f) {
-                    size_t cell = (size_t)((i - out->lo[0]) / in->cell) +
-                                  (size_t)out->cells[0] * ((size_t)((j - out->lo[1]) / in->cell) +
-                                                           (size_t)out->cells[1] * (size_t)((k - out->lo[2]) / in->cell));
-                    out->occupied[cell]++;
-                }
-    if (!emitter_init(&t.emit, in)) {
-        free(t.emit.covered);
-        free(t.emit.covered_depth);
-        free_axes(&t);
-        scattered_light_free(out);
-        return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory for the sun's entry mask");
-    }
-    out->photons_sun = t.emit.sun_photons;
-    out->photons_sky = t.emit.sky_photons;
-    long long batches = (in->photons + BATCH - 1) / BATCH;
-
-    int threads = 1;
-#ifdef _OPENMP
-    threads = omp_get_max_threads();
-#endif
-    /* Sums in lanes, an even number of them, each thread owning every threads-th: batch b
-     * goes to lane b mod lanes, and the even lanes and the odd ones are two independent
-     * halves of the estimate, which choose the smoothing (choose_passes). Which batch
-     * lands where depends on the thread count only, so a run is repeatable. */
-    const int lanes = threads % 2 == 0 ? threads : 2 * threads;
-    float **sums = calloc((size_t)lanes, sizeof *sums);
-    if (!sums) {
-        free(t.emit.covered);
-        free(t.emit.covered_depth);
-        free_axes(&t);
-        scattered_light_free(out);
-        return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
-    }
-    sums[0] = out->value;
-    int failed = 0;
-    long long events = 0;
-#pragma omp parallel num_threads(threads) reduction(+ : events) reduction(| : failed)
-    {
-        int me = 0;
-#ifdef _OPENMP
-        me = omp_get_thread_num();
-#endif
-        for (int lane = me; lane < lanes; lane += threads) {
-            if (lane > 0)
-                sums[lane] = calloc(floats, sizeof(float));
-            float *eye_scratch = malloc(2 * (size_t)in->eye_count * sizeof *eye_scratch);
-            Tally mine = {sums[lane], eye_scratch, eye_scratch ? eye_scratch + in->eye_count : NULL};
-            if (!mine.sums || !eye_scratch) {
-                free(eye_scratch);
-                failed = 1;
-                break;
-            }
-            for (long long b = lane; b < batches; b += lanes)
-                events += trace_batch(&t, b, &mine);
-            free(eye_scratch);
-        }
-    }
-    float *other_half = sums[1];
-    for (int lane = 2; lane < lanes; lane++) {
-        float *into = lane & 1 ? other_half : out->value;
-        if (sums[lane] && into)
-            for (size_t i = 0; i < floats; i++)
-                into[i] += sums[lane][i];
-        free(sums[lane]);
-    }
-    free(sums);
+    free(other_half);
     free(t.emit.covered);
     free(t.emit.covered_depth);
     free_axes(&t);
-    /* Per eye: its smoothing chosen from the two halves, then applied to their sum, which
-     * is divided by the smoothed occupancy (a mean over occupied voxels). Each eye on its
-     * own, so a view's field does not depend on which other views share the tracing. */
-    const size_t channels = (size_t)out->channels;
-    float *weight = failed ? NULL : malloc(cell_count * sizeof *weight);
-    int *passes = failed ? NULL : calloc((size_t)in->eye_count, sizeof *passes);
-    int ok = weight && passes && other_half;
-    for (int e = 0; ok && e < in->eye_count; e++) {
-        passes[e] = choose_passes(out->value, other_half, t.eye_stride, (size_t)e * channels, channels,
-                                  out->occupied, out->cells);
-        ok = passes[e] >= 0;
-    }
-    if (ok)
-        for (size_t i = 0; i < floats; i++)
-            out->value[i] += other_half[i];
-    for (int e = 0; ok && e < in->eye_count; e++) {
-        for (size_t cell = 0; cell < cell_count; cell++)
-            weight[cell] = (float)out->occupied[cell];
-        ok = smooth_cells(out->value, t.eye_stride, (size_t)e * channels, channels, weight, out->cells, passes[e]) == 0;
-        for (size_t cell = 0; ok && cell < cell_count; cell++) {
-            float *slot = out->value + cell * t.eye_stride + (size_t)e * channels;
-            float inv = out->occupied[cell] && weight[cell] > 0.0f ? 1.0f / weight[cell] : 0.0f;
-            for (size_t k = 0; k < channels; k++)
-                slot[k] *= inv;
-        }
-    }
-    free(other_half);
-    free(weight);
-    if (!ok) {
-        free(passes);
+    if (failure) {
         scattered_light_free(out);
-        return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory for the traced light");
+        return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "%s", failure);
     }
-    out->smoothing_passes = passes;
-    out->events = events;
     return CLOUD_OK;
 }
 
