@@ -21,6 +21,9 @@ enum {
     OPTION_WINDOW = 0,
     OPTION_OBSERVER,
     OPTION_SKY,
+    OPTION_SUN_COLOUR,
+    OPTION_GROUND,
+    OPTION_EXPOSURE,
     OPTION_COUNT,
     TERRAIN_MIN_SIZE = 2,
     TERRAIN_MAX_SIZE = 1025,
@@ -30,7 +33,13 @@ enum {
 
 #define PITCH_MAX 89.0
 
-static const char *const option_keyword[OPTION_COUNT] = {"window", "observer", "sky"};
+#define EXPOSURE_MAX 64.0
+
+/* Each option's first word ("sun" after the light vector is `sun colour`). */
+static const char *const option_keyword[OPTION_COUNT] = {"window", "observer", "sky", "sun", "ground",
+                                                         "exposure"};
+static const char *const option_name[OPTION_COUNT] = {"window", "observer", "sky", "sun colour",
+                                                      "ground albedo", "exposure"};
 
 typedef struct Parser {
     Lexer lx;
@@ -38,6 +47,7 @@ typedef struct Parser {
     size_t capacity;             /* of scene.clouds */
     char *folder;                /* the scene file's folder; owned */
     int option_line[OPTION_COUNT]; /* where each option was given; 0 = not yet */
+    size_t option_offset[OPTION_COUNT];
 } Parser;
 
 /* An integer in lo..hi for `what`: anything but a number is a syntax error; a number
@@ -91,6 +101,21 @@ static CloudStatus colour(Parser *p, const char *context, const char *what, doub
     for (int a = 0; a < 3; a++)
         if (!(t.v[a] >= 0.0 && t.v[a] <= 1.0))
             return lexer_bad_value(&p->lx, &t.part[a], what, "between 0 and 1");
+    memcpy(out, t.v, sizeof t.v);
+    return CLOUD_OK;
+}
+
+/* A radiance or factor: a triple whose components are all 0 or more (finite: the lexer
+ * refuses overflow). */
+static CloudStatus radiance(Parser *p, const char *context, const char *what, double out[3])
+{
+    Triple t;
+    CloudStatus status = lexer_expect_triple(&p->lx, context, &t);
+    if (status != CLOUD_OK)
+        return status;
+    for (int a = 0; a < 3; a++)
+        if (!(t.v[a] >= 0.0 && t.v[a] <= CLOUD_WORLD_MAX))
+            return lexer_bad_value(&p->lx, &t.part[a], what, "between 0 and 1e9");
     memcpy(out, t.v, sizeof t.v);
     return CLOUD_OK;
 }
@@ -203,35 +228,97 @@ static CloudStatus observer(Parser *p)
     return status;
 }
 
-/* Sky = "sky" "horizon" Triple "zenith" Triple .   (colours, components in [0, 1]) */
+/* Sky = "sky" ( "horizon" Triple "zenith" Triple
+ *             | "preetham" "turbidity" number ["scale" number] ["below" Triple]
+ *             | "uniform" Triple ["below" Triple] ) .
+ * The gradient's colours have components in [0, 1]; the physical skies' radiances (per
+ * steradian, in units of the sun's irradiance) 0 or more. */
 static CloudStatus sky(Parser *p)
 {
-    CloudStatus status = lexer_expect_keyword(&p->lx, "horizon", "after 'sky'", NULL);
+    SceneDesc *s = &p->scene;
+    int matched = 0;
+    CloudStatus status = lexer_accept_word(&p->lx, "preetham", &matched);
+    if (status == CLOUD_OK && matched) {
+        s->sky_kind = SCENE_SKY_PREETHAM;
+        status = lexer_expect_keyword(&p->lx, "turbidity", "after 'sky preetham'", NULL);
+        if (status == CLOUD_OK)
+            status = number_in(p, "turbidity", BOUND_CLOSED, 1.7, BOUND_CLOSED, 10.0, "between 1.7 and 10",
+                               &s->sky_turbidity);
+        if (status == CLOUD_OK)
+            status = lexer_accept_word(&p->lx, "scale", &matched);
+        if (status == CLOUD_OK && matched)
+            status = number_in(p, "sky scale", BOUND_CLOSED, 0.0, BOUND_CLOSED, CLOUD_WORLD_MAX,
+                               "between 0 and 1e9", &s->sky_scale);
+    } else if (status == CLOUD_OK && (status = lexer_accept_word(&p->lx, "uniform", &matched)) == CLOUD_OK &&
+               matched) {
+        s->sky_kind = SCENE_SKY_UNIFORM;
+        status = radiance(p, "after 'sky uniform'", "the sky radiance", s->sky_radiance);
+    } else if (status == CLOUD_OK) {
+        Token tok;
+        status = lexer_peek(&p->lx, &tok);
+        if (status != CLOUD_OK)
+            return status;
+        if (!token_is_word(&p->lx, &tok, "horizon"))
+            return lexer_error_found(&p->lx, &tok, "expected 'horizon', 'preetham' or 'uniform' after 'sky'");
+        lexer_consume(&p->lx);
+        status = colour(p, "after 'horizon'", "the horizon colour's components", s->sky_horizon);
+        if (status == CLOUD_OK)
+            status = lexer_expect_keyword(&p->lx, "zenith", "after the horizon colour", NULL);
+        if (status == CLOUD_OK)
+            status = colour(p, "after 'zenith'", "the zenith colour's components", s->sky_zenith);
+        return status;
+    }
     if (status == CLOUD_OK)
-        status = colour(p, "after 'horizon'", "the horizon colour's components",
-                        p->scene.sky_horizon);
-    if (status == CLOUD_OK)
-        status = lexer_expect_keyword(&p->lx, "zenith", "after the horizon colour", NULL);
-    if (status == CLOUD_OK)
-        status = colour(p, "after 'zenith'", "the zenith colour's components",
-                        p->scene.sky_zenith);
+        status = lexer_accept_word(&p->lx, "below", &matched);
+    if (status == CLOUD_OK && matched)
+        status = radiance(p, "after 'below'", "the radiance from below", s->sky_below);
     return status;
 }
 
-/* Option = Window | Observer | Sky .   (each at most once, in any order)
+/* SunColour = "sun" "colour" Triple .   (RGB factors of the sun's irradiance, 0 or more) */
+static CloudStatus sun_colour(Parser *p)
+{
+    CloudStatus status = lexer_expect_keyword(&p->lx, "colour", "after 'sun' (the light vector is given)", NULL);
+    if (status == CLOUD_OK)
+        status = radiance(p, "after 'sun colour'", "the sun colour", p->scene.sun_colour);
+    return status;
+}
+
+/* Ground = "ground" "albedo" Triple .   (Lambertian reflectance, components in [0, 1]) */
+static CloudStatus ground(Parser *p)
+{
+    CloudStatus status = lexer_expect_keyword(&p->lx, "albedo", "after 'ground'", NULL);
+    if (status == CLOUD_OK)
+        status = colour(p, "after 'ground albedo'", "the ground albedo's components", p->scene.ground_albedo);
+    return status;
+}
+
+/* Exposure = "exposure" number .   (stops, -64..64) */
+static CloudStatus exposure(Parser *p)
+{
+    return number_in(p, "exposure", BOUND_CLOSED, -EXPOSURE_MAX, BOUND_CLOSED, EXPOSURE_MAX, "between -64 and 64",
+                     &p->scene.exposure_ev);
+}
+
+/* Option = Window | Observer | Sky | SunColour | Ground | Exposure .
+ * (each at most once, in any order)
  * `first` is the option's keyword, already peeked; `which` its OPTION_* index. */
 static CloudStatus option(Parser *p, const Token *first, int which)
 {
     lexer_consume(&p->lx);
     if (p->option_line[which])
         return lexer_error_at(&p->lx, CLOUD_ERR_SYNTAX, first->offset,
-                              "'%s' given twice (first at line %d)", option_keyword[which],
+                              "'%s' given twice (first at line %d)", option_name[which],
                               p->option_line[which]);
     p->option_line[which] = first->line;
+    p->option_offset[which] = first->offset;
     switch (which) {
     case OPTION_WINDOW: return window(p);
     case OPTION_OBSERVER: return observer(p);
-    default: return sky(p);
+    case OPTION_SKY: return sky(p);
+    case OPTION_SUN_COLOUR: return sun_colour(p);
+    case OPTION_GROUND: return ground(p);
+    default: return exposure(p);
     }
 }
 
@@ -313,15 +400,23 @@ static CloudStatus scene(Parser *p)
         if (which >= 0 && first_cloud_line)
             return lexer_error_at(&p->lx, CLOUD_ERR_SYNTAX, tok.offset,
                                   "'%s' must come before the clouds (the first at line %d)",
-                                  option_keyword[which], first_cloud_line);
+                                  option_name[which], first_cloud_line);
         if (which >= 0)
             status = option(p, &tok, which);
         else if (first_cloud_line)
             return lexer_error_found(&p->lx, &tok, "expected 'cloud' or end of file");
         else
             return lexer_error_found(
-                &p->lx, &tok, "expected 'window', 'observer', 'sky', 'cloud' or end of file");
+                &p->lx, &tok,
+                "expected 'window', 'observer', 'sky', 'sun colour', 'ground albedo', 'exposure', 'cloud' or end of file");
     }
+    /* The items of one world (SPEC §10) mean nothing under the thesis' painted gradient. */
+    for (int i = OPTION_SUN_COLOUR; status == CLOUD_OK && i <= OPTION_EXPOSURE; i++)
+        if (p->option_line[i] && p->scene.sky_kind == SCENE_SKY_GRADIENT)
+            return lexer_error_at(&p->lx, CLOUD_ERR_VALUE, p->option_offset[i],
+                                  "'%s' describes one physical world: it needs 'sky preetham ...' or 'sky "
+                                  "uniform ...' (the thesis' 'sky horizon ... zenith ...' is painted)",
+                                  option_name[i]);
     return status;
 }
 
@@ -343,6 +438,18 @@ void scene_desc_init(SceneDesc *s)
     s->sky_zenith[0] = 0.25;
     s->sky_zenith[1] = 0.45;
     s->sky_zenith[2] = 0.8;
+    s->sky_kind = SCENE_SKY_GRADIENT;
+    s->sky_turbidity = 3.0;
+    s->sky_scale = 0.01;
+    for (int c = 0; c < 3; c++) {
+        s->sky_radiance[c] = 0.0;
+        s->sky_below[c] = 0.0;
+        s->sun_colour[c] = 1.0;
+    }
+    s->ground_albedo[0] = 0.2;
+    s->ground_albedo[1] = 0.3;
+    s->ground_albedo[2] = 0.12;
+    s->exposure_ev = 0.0;
     s->cloud_count = 0;
 }
 

@@ -21,6 +21,14 @@ typedef struct SceneCloud {
     int line;              /* where `cloud` stands, for messages */
 } SceneCloud;
 
+/* The sky of a scene: the thesis' painted gradient, or a physical sky (SPEC §10: one world,
+ * every pixel the tone-mapped radiance of it). */
+typedef enum SceneSkyKind {
+    SCENE_SKY_GRADIENT = 0,  /* sky horizon … zenith … (default; today's look) */
+    SCENE_SKY_UNIFORM,       /* sky uniform <r,g,b> [below <r,g,b>] */
+    SCENE_SKY_PREETHAM       /* sky preetham turbidity T [scale S] [below <r,g,b>] */
+} SceneSkyKind;
+
 typedef struct SceneDesc {
     int terrain_size;          /* grid points per side, 2..1025 */
     double terrain_spacing;    /* world units between grid points, > 0 */
@@ -33,6 +41,15 @@ typedef struct SceneDesc {
     double heading_deg;        /* default 0: looking along +z; positive turns towards +x */
     double pitch_deg;          /* default 0; -89..89, positive looks up */
     double sky_horizon[3], sky_zenith[3]; /* colours in [0,1]; defaults (0.75,0.85,0.95) and (0.25,0.45,0.8) */
+    /* One world (SPEC §10); sun colour, ground albedo and exposure need a physical sky. */
+    SceneSkyKind sky_kind;     /* SCENE_SKY_GRADIENT */
+    double sky_radiance[3];    /* uniform: radiance per steradian in units of the sun's irradiance */
+    double sky_below[3];       /* radiance from below the horizon, both physical skies; 0 */
+    double sky_turbidity;      /* preetham: 1.7..10, 3 */
+    double sky_scale;          /* preetham: radiance per kcd/m², 0.01 (as cloudrender) */
+    double sun_colour[3];      /* RGB factors of the sun's irradiance, (1, 1, 1) */
+    double ground_albedo[3];   /* Lambertian terrain, in [0,1], (0.2, 0.3, 0.12) */
+    double exposure_ev;        /* the tone map's stops, -64..64, 0 */
     SceneCloud *clouds;        /* owned; NULL when there are none */
     size_t cloud_count;
 } SceneDesc;

@@ -317,7 +317,7 @@ static const BadCase bad_cases[] = {
     {S2 "observer <0,0,0> heading", 3, 25, SYN,
      "expected a number for the heading, found end of file"},
     {S2 "observer <0,0,0> pitch", 3, 23, SYN, "expected a number for the pitch, found end of file"},
-    {S2 "sky", 3, 4, SYN, "expected 'horizon' after 'sky', found end of file"},
+    {S2 "sky", 3, 4, SYN, "expected 'horizon', 'preetham' or 'uniform' after 'sky', found end of file"},
     {S2 "sky horizon <0,0,0>", 3, 20, SYN,
      "expected 'zenith' after the horizon colour, found end of file"},
     {S2 "sky horizon <0,0,0> zenith", 3, 27, SYN, "expected '<' after 'zenith', found end of file"},
@@ -347,9 +347,9 @@ static const BadCase bad_cases[] = {
     {S2 "observer 1,2,3", 3, 10, SYN, "expected '<' after 'observer', found '1'"},
     {S2 "observer <0,0,0> heading north", 3, 26, SYN,
      "expected a number for the heading, found 'north'"},
-    {S2 "sky <0,0,0>", 3, 5, SYN, "expected 'horizon' after 'sky', found '<'"},
+    {S2 "sky <0,0,0>", 3, 5, SYN, "expected 'horizon', 'preetham' or 'uniform' after 'sky', found '<'"},
     {S2 "sky zenith <0,0,0> horizon <1,1,1>", 3, 5, SYN,
-     "expected 'horizon' after 'sky', found 'zenith'"},
+     "expected 'horizon', 'preetham' or 'uniform' after 'sky', found 'zenith'"},
     {S2 "sky horizon <0,0,0> <1,1,1>", 3, 21, SYN,
      "expected 'zenith' after the horizon colour, found '<'"},
     {S2 "cloud <0,0,0>", 3, 7, SYN, "expected the manifest name after 'cloud', found '<'"},
@@ -357,8 +357,10 @@ static const BadCase bad_cases[] = {
      "expected 'position' after the manifest name, found '<'"},
     {S2 "cloud a.views position 1", 3, 24, SYN, "expected '<' after 'position', found '1'"},
     {S2 "fog 3", 3, 1, SYN,
-     "expected 'window', 'observer', 'sky', 'cloud' or end of file, found 'fog'"},
-    {S2 "5", 3, 1, SYN, "expected 'window', 'observer', 'sky', 'cloud' or end of file, found '5'"},
+     "expected 'window', 'observer', 'sky', 'sun colour', 'ground albedo', 'exposure', 'cloud' or end of "
+     "file, found 'fog'"},
+    {S2 "5", 3, 1, SYN, "expected 'window', 'observer', 'sky', 'sun colour', 'ground albedo', 'exposure', 'cloud' or end of "
+     "file, found '5'"},
     {S2 CL "window 800x600", 4, 1, SYN,
      "'window' must come before the clouds (the first at line 3)"},
     {S2 CL "\n  sky horizon <0,0,0> zenith <1,1,1>", 5, 3, SYN,
@@ -417,6 +419,38 @@ static const BadCase bad_cases[] = {
     {S2 "sky horizon <0,0,0> zenith <1,1,-0.1>", 3, 33, VAL,
      "the zenith colour's components must be between 0 and 1, not -0.1"},
     {S2 CL CL "cloud b.views position <0,1e400,0>", 5, 27, VAL, "number out of range"},
+    /* one world (SPEC §10) */
+    {S2 "sky preetham 3", 3, 14, SYN, "expected 'turbidity' after 'sky preetham', found '3'"},
+    {S2 "sky preetham turbidity 1.5", 3, 24, VAL, "turbidity must be between 1.7 and 10, not 1.5"},
+    {S2 "sky preetham turbidity 11", 3, 24, VAL, "turbidity must be between 1.7 and 10, not 11"},
+    {S2 "sky preetham turbidity 3 scale -1", 3, 32, VAL, "sky scale must be between 0 and 1e9, not -1"},
+    {S2 "sky preetham turbidity 3 below <0,-1,0>", 3, 35, VAL,
+     "the radiance from below must be between 0 and 1e9, not -1"},
+    {S2 "sky uniform 0.1", 3, 13, SYN, "expected '<' after 'sky uniform', found '0.1'"},
+    {S2 "sky uniform <0.1,0.2,-0.3>", 3, 22, VAL, "the sky radiance must be between 0 and 1e9, not -0.3"},
+    {S2 "sky uniform <1,1,1> zenith <1,1,1>", 3, 21, SYN,
+     "expected 'window', 'observer', 'sky', 'sun colour', 'ground albedo', 'exposure', 'cloud' or end of "
+     "file, found 'zenith'"},
+    {S2 "sky uniform <1,1,1>\nsky preetham turbidity 3", 4, 1, SYN, "'sky' given twice (first at line 3)"},
+    {S2 "sky uniform <1,1,1> sun <1,1,1>", 3, 25, SYN,
+     "expected 'colour' after 'sun' (the light vector is given), found '<'"},
+    {S2 "sky uniform <1,1,1> sun colour <1,-1,1>", 3, 35, VAL, "the sun colour must be between 0 and 1e9, not -1"},
+    {S2 "sky uniform <1,1,1> sun colour <1,1,1>\nsun colour <1,1,1>", 4, 1, SYN,
+     "'sun colour' given twice (first at line 3)"},
+    {S2 "sky uniform <1,1,1> ground <0.2,0.2,0.2>", 3, 28, SYN, "expected 'albedo' after 'ground', found '<'"},
+    {S2 "sky uniform <1,1,1> ground albedo <0.2,1.2,0.2>", 3, 40, VAL,
+     "the ground albedo's components must be between 0 and 1, not 1.2"},
+    {S2 "sky uniform <1,1,1> exposure 65", 3, 30, VAL, "exposure must be between -64 and 64, not 65"},
+    {S2 "sky uniform <1,1,1> exposure two", 3, 30, SYN, "expected a number for the exposure, found 'two'"},
+    {S2 "sky uniform <1,1,1> exposure 1 exposure 2", 3, 32, SYN, "'exposure' given twice (first at line 3)"},
+    {S2 "ground albedo <0.2,0.3,0.1>", 3, 1, VAL,
+     "'ground albedo' describes one physical world: it needs 'sky preetham ...' or 'sky uniform ...' (the "
+     "thesis' 'sky horizon ... zenith ...' is painted)"},
+    {S2 "exposure 1\nsky horizon <0,0,0> zenith <1,1,1>", 3, 1, VAL,
+     "'exposure' describes one physical world: it needs 'sky preetham ...' or 'sky uniform ...' (the "
+     "thesis' 'sky horizon ... zenith ...' is painted)"},
+    {S2 "sky uniform <1,1,1>\n" CL "exposure 1", 5, 1, SYN,
+     "'exposure' must come before the clouds (the first at line 4)"},
 };
 
 static void test_bad_table(void)
@@ -500,8 +534,48 @@ static void test_load(const char *example)
     scene_desc_free(&s);
 }
 
+/* The items of one world (SPEC §10), their defaults and spellings. */
+static void test_world(void)
+{
+    SceneDesc s;
+    Diagnostic d;
+    CHECK(parse(S2, &s, &d) == CLOUD_OK);
+    CHECK(s.sky_kind == SCENE_SKY_GRADIENT);
+    CHECK(triple_is(s.sun_colour, 1, 1, 1));
+    CHECK(triple_is(s.ground_albedo, 0.2, 0.3, 0.12));
+    CHECK(triple_is(s.sky_below, 0, 0, 0));
+    CHECK_NEAR(s.sky_turbidity, 3, 0);
+    CHECK_NEAR(s.sky_scale, 0.01, 0);
+    CHECK_NEAR(s.exposure_ev, 0, 0);
+    scene_desc_free(&s);
+    CHECK(parse(S2 "SKY Preetham turbidity 4.5 scale 0.02 below <0.01, 0.02, 0.03>\n"
+                   "sun colour <1, 0.9, 0.8> ground albedo <0.1, 0.2, 0.3> exposure -1.5\n" CL,
+                &s, &d) == CLOUD_OK);
+    CHECK(s.sky_kind == SCENE_SKY_PREETHAM);
+    CHECK_NEAR(s.sky_turbidity, 4.5, 0);
+    CHECK_NEAR(s.sky_scale, 0.02, 0);
+    CHECK(triple_is(s.sky_below, 0.01, 0.02, 0.03));
+    CHECK(triple_is(s.sun_colour, 1, 0.9, 0.8));
+    CHECK(triple_is(s.ground_albedo, 0.1, 0.2, 0.3));
+    CHECK_NEAR(s.exposure_ev, -1.5, 0);
+    CHECK(s.cloud_count == 1);
+    check_option_defaults(&s); /* the gradient's colours stay as they were */
+    scene_desc_free(&s);
+    CHECK(parse(S2 "exposure 2 sky uniform <0.5, 0.6, 2> ground albedo <1,1,1>", &s, &d) == CLOUD_OK);
+    CHECK(s.sky_kind == SCENE_SKY_UNIFORM);
+    CHECK(triple_is(s.sky_radiance, 0.5, 0.6, 2));
+    CHECK(triple_is(s.sky_below, 0, 0, 0));
+    CHECK_NEAR(s.sky_scale, 0.01, 0);
+    CHECK_NEAR(s.exposure_ev, 2, 0);
+    scene_desc_free(&s);
+    CHECK(parse(S2 "sky preetham turbidity 2", &s, &d) == CLOUD_OK);
+    CHECK(s.sky_kind == SCENE_SKY_PREETHAM && s.sky_turbidity == 2.0 && s.sky_scale == 0.01);
+    scene_desc_free(&s);
+}
+
 int main(int argc, char **argv)
 {
+    test_world();
     test_init();
     test_minimal();
     test_spellings();
