@@ -53,3 +53,8 @@ if(CLOUD_VDB)
                 ${PROJECT_SOURCE_DIR} $<IF:$<BOOL:${CLOUD_SANITIZE}>,in-process,child>)
     set_tests_properties(cli.vdb PROPERTIES LABELS "cli" TIMEOUT 300)
 endif()
+
+# The sky model both programs share (src/core/sky_model.h): its irradiance in closed form.
+cloud_add_unit_test(test_sky_model unit/test_sky_model.c cloudcore)
+add_test(NAME analytic.sky_model COMMAND test_sky_model)
+set_tests_properties(analytic.sky_model PROPERTIES LABELS "unit;analytic")

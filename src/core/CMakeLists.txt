@@ -11,7 +11,8 @@ add_library(cloudcore STATIC
     image.c
     image_exr.c
     image_png.c
-    image_compare.c)
+    image_compare.c
+    sky_model.c)
 target_include_directories(cloudcore PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cloudcore PUBLIC PkgConfig::CGLM ${MATH_LIBRARY})
 # image.h exposes neither library's types: private (CMake still links them into
