@@ -107,6 +107,11 @@ unsigned char image_quantize(double v)
     return (unsigned char)floor(v * 255.0 + 0.5);
 }
 
+unsigned char image_tonemap_byte(double radiance, double exposure_ev)
+{
+    return image_quantize(image_tonemap(radiance, exposure_ev));
+}
+
 /* The radiance that image_tonemap at exposure 0 maps to the 8-bit code c. Code 255
  * stands for everything from 254.5/255 up to infinity; it decodes to the middle of the
  * part of that bin below 1 (254.75/255), which is finite and tone maps back to 255. */

@@ -36,6 +36,10 @@ static inline float *image_pixel(const Image *image, int x, int y)
  * Returns v in [0,1] before the 8-bit quantisation. */
 double image_tonemap(double radiance, double exposure_ev);
 
+/* The 8-bit code of a PNG pixel of radiance L: image_tonemap quantised (round to nearest).
+ * The one tone map of the project: cloudrender's PNGs and cloudscene's frames both use it. */
+unsigned char image_tonemap_byte(double radiance, double exposure_ev);
+
 /* Writes by extension: ".exr" or ".png" (case-insensitive); "-" is not allowed.
  * EXR: one scanline part, ZIP compression, data window = display window = the image.
  * PNG: 8-bit RGBA; a pixel with alpha <= 0 (or NaN) is written transparent black, alpha

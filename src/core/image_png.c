@@ -60,7 +60,7 @@ static CloudStatus write_png(const Image *image, const char *path, double exposu
         if (alpha > 1.0)
             alpha = 1.0;
         for (int c = 0; c < 3; c++)
-            bytes[4 * i + (size_t)c] = image_quantize(image_tonemap((double)p[c] / alpha, exposure_ev));
+            bytes[4 * i + (size_t)c] = image_tonemap_byte((double)p[c] / alpha, exposure_ev);
         bytes[4 * i + 3] = image_quantize(alpha);
     }
 

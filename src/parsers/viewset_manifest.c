@@ -145,6 +145,61 @@ static CloudStatus light(Parser *p)
     return CLOUD_OK;
 }
 
+/* A radiance: components 0 or more, within 1e9. */
+static CloudStatus radiance(Parser *p, const char *context, const char *what, double out[3])
+{
+    Triple t;
+    CloudStatus status = lexer_expect_triple(&p->lx, context, &t);
+    if (status != CLOUD_OK)
+        return status;
+    for (int a = 0; a < 3; a++)
+        if (!(t.v[a] >= 0.0 && t.v[a] <= CLOUD_WORLD_MAX))
+            return lexer_bad_value(&p->lx, &t.part[a], what, "between 0 and 1e9");
+    memcpy(out, t.v, sizeof t.v);
+    return CLOUD_OK;
+}
+
+/* Baked = "sun colour" Triple "sky" ( "none" | "uniform" Triple
+ *                                   | "preetham" "turbidity" number "scale" number )
+ *         "below" Triple .   (optional as a whole: older manifests lack it) */
+static CloudStatus baked(Parser *p)
+{
+    Token tok;
+    CloudStatus status = lexer_peek(&p->lx, &tok);
+    if (status != CLOUD_OK || !token_is_word(&p->lx, &tok, "sun"))
+        return status;
+    ViewSetManifest *m = &p->m;
+    m->has_light = 1;
+    status = lexer_expect_keyword(&p->lx, "sun colour", "after the light vector", NULL);
+    if (status == CLOUD_OK)
+        status = radiance(p, "after 'sun colour'", "the sun colour", m->sun_colour);
+    if (status == CLOUD_OK)
+        status = lexer_expect_keyword(&p->lx, "sky", "after the sun colour", NULL);
+    int matched = 0;
+    if (status == CLOUD_OK)
+        status = lexer_accept_word(&p->lx, "preetham", &matched);
+    if (status == CLOUD_OK && matched) {
+        m->sky = VIEWSET_SKY_PREETHAM;
+        status = keyword_number(p, "turbidity", "after 'sky preetham'", 1.7, 1, 10.0, 1, "between 1.7 and 10",
+                                &m->sky_turbidity);
+        if (status == CLOUD_OK)
+            status = keyword_number(p, "scale", "after the turbidity", 0.0, 1, CLOUD_WORLD_MAX, 1,
+                                    "between 0 and 1e9", &m->sky_scale);
+    } else if (status == CLOUD_OK && (status = lexer_accept_word(&p->lx, "uniform", &matched)) == CLOUD_OK &&
+               matched) {
+        m->sky = VIEWSET_SKY_UNIFORM;
+        status = radiance(p, "after 'sky uniform'", "the sky radiance", m->sky_radiance);
+    } else if (status == CLOUD_OK) {
+        status = lexer_expect_keyword(&p->lx, "none", "after 'sky' (or 'uniform', 'preetham')", NULL);
+        m->sky = VIEWSET_SKY_NONE;
+    }
+    if (status == CLOUD_OK)
+        status = lexer_expect_keyword(&p->lx, "below", "after the sky", NULL);
+    if (status == CLOUD_OK)
+        status = radiance(p, "after 'below'", "the radiance from below", m->sky_below);
+    return status;
+}
+
 /* Shadow = "shadow" name "ground" number "x" number "to" number "z" number "to" number . */
 static CloudStatus shadow(Parser *p)
 {
@@ -183,6 +238,8 @@ static CloudStatus view_set(Parser *p)
         status = cloud(p);
     if (status == CLOUD_OK)
         status = light(p);
+    if (status == CLOUD_OK)
+        status = baked(p);
     size_t capacity = 0;
     for (;;) {
         if (status != CLOUD_OK)
@@ -354,6 +411,16 @@ CloudStatus viewset_manifest_write(const ViewSetManifest *m, FILE *f, const char
     fprintf(f, " position <%.17g, %.17g, %.17g> size <%d, %d, %d>\n", m->position[0], m->position[1],
             m->position[2], m->grid_size[0], m->grid_size[1], m->grid_size[2]);
     fprintf(f, "light vector <%.17g, %.17g, %.17g>\n", m->light_vector[0], m->light_vector[1], m->light_vector[2]);
+    if (m->has_light) {
+        fprintf(f, "sun colour <%.17g, %.17g, %.17g>\nsky ", m->sun_colour[0], m->sun_colour[1], m->sun_colour[2]);
+        if (m->sky == VIEWSET_SKY_PREETHAM)
+            fprintf(f, "preetham turbidity %.17g scale %.17g", m->sky_turbidity, m->sky_scale);
+        else if (m->sky == VIEWSET_SKY_UNIFORM)
+            fprintf(f, "uniform <%.17g, %.17g, %.17g>", m->sky_radiance[0], m->sky_radiance[1], m->sky_radiance[2]);
+        else
+            fputs("none", f);
+        fprintf(f, " below <%.17g, %.17g, %.17g>\n", m->sky_below[0], m->sky_below[1], m->sky_below[2]);
+    }
     for (size_t i = 0; i < m->view_count; i++)
         write_placement(f, "view", &m->views[i]);
     write_placement(f, "below", &m->below);

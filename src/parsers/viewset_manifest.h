@@ -30,11 +30,24 @@ typedef struct ViewPicture {
                               (0, 0 when the camera aims at the centre) */
 } ViewPicture;
 
+/* The light a set was baked under (SPEC §10: cloudscene warns when a scene's differs). */
+typedef enum ViewSetSky {
+    VIEWSET_SKY_NONE = 0,     /* sunlight only */
+    VIEWSET_SKY_UNIFORM,
+    VIEWSET_SKY_PREETHAM
+} ViewSetSky;
+
 typedef struct ViewSetManifest {
     char *cloud_file;          /* the density file the set was made from, as written; owned */
     double position[3];        /* world position of the grid's centre */
     int grid_size[3];          /* voxels */
     double light_vector[3];    /* direction sunlight travels; never zero, points down */
+    int has_light;             /* the manifest records the sun colour and sky (older ones do not) */
+    double sun_colour[3];      /* RGB factors of the sun's irradiance */
+    ViewSetSky sky;
+    double sky_radiance[3];    /* uniform */
+    double sky_turbidity, sky_scale; /* preetham */
+    double sky_below[3];       /* radiance from below the horizon */
     ViewPicture *views;        /* owned; at least one, in azimuth order */
     size_t view_count;
     ViewPicture below;

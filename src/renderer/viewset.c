@@ -274,6 +274,13 @@ CloudStatus viewset_render(const VoxelGrid *grid, const RenderParams *params,
     m.grid_size[1] = grid->ny;
     m.grid_size[2] = grid->nz;
     memcpy(m.light_vector, params->light_vector, sizeof m.light_vector);
+    m.has_light = 1; /* the sun and sky baked in, for cloudscene to compare with its scene's */
+    memcpy(m.sun_colour, params->sun_colour, sizeof m.sun_colour);
+    m.sky = params->sky == SKY_PREETHAM ? VIEWSET_SKY_PREETHAM : params->sky == SKY_UNIFORM ? VIEWSET_SKY_UNIFORM : VIEWSET_SKY_NONE;
+    memcpy(m.sky_radiance, params->sky_radiance, sizeof m.sky_radiance);
+    memcpy(m.sky_below, params->ground_radiance, sizeof m.sky_below);
+    m.sky_turbidity = params->sky_turbidity;
+    m.sky_scale = params->sky_scale;
 
     /* Every camera of the set, known before any light is traced: method full traces its
      * light once for all of them. */

@@ -356,6 +356,11 @@ int main(int argc, char **argv)
         free(path_frames);
         return 1;
     }
+    for (const char *w = scene.warnings; w && *w;) { /* one world: pictures baked in another light */
+        size_t n = strcspn(w, "\n");
+        fprintf(stderr, "cloudscene: warning: %.*s\n", (int)n, w);
+        w += n + (w[n] == '\n');
+    }
     if (have_camera)
         scene.viewer = camera;
     if (!width) {

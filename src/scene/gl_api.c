@@ -14,5 +14,10 @@ CloudStatus gl_api_load(GLApi *gl, GLGetProc get_proc, void *user, Diagnostic *d
     memcpy(&gl->name, &p, sizeof p);
     GL_API_FUNCTIONS(GL_API_LOAD)
 #undef GL_API_LOAD
+#define GL_API_LOAD_OPTIONAL(ret, name, args) \
+    p = get_proc(user, "gl" #name);           \
+    memcpy(&gl->name, &p, sizeof p);
+    GL_API_OPTIONAL(GL_API_LOAD_OPTIONAL)
+#undef GL_API_LOAD_OPTIONAL
     return CLOUD_OK;
 }

@@ -58,11 +58,36 @@
     X(void, DrawElements, (GLenum, GLsizei, GLenum, const GLvoid *))                     \
     X(GLenum, GetError, (void))                                                          \
     X(void, ActiveTexture, (GLenum))                                                     \
-    X(void, MultiTexCoord2f, (GLenum, GLfloat, GLfloat))
+    X(void, MultiTexCoord2f, (GLenum, GLfloat, GLfloat))                                 \
+    X(const GLubyte *, GetString, (GLenum))                                              \
+    X(void, TexCoord3f, (GLfloat, GLfloat, GLfloat))                                     \
+    X(void, ColorPointer, (GLint, GLenum, GLsizei, const GLvoid *))                      \
+    X(void, DrawPixels, (GLsizei, GLsizei, GLenum, GLenum, const GLvoid *))
+
+/* What a scene of one physical world (SPEC §10) needs beyond OpenGL 1.3, loaded when
+ * present (NULL when not; scene_gl_init refuses such a scene without them): a framebuffer
+ * object to draw in linear light (EXT_framebuffer_object), the secondary colour that adds
+ * the terrain's sky light after texturing (EXT_secondary_color, GL 1.4), a raster position
+ * in window coordinates for the tone-mapped frame (ARB_window_pos, GL 1.4), and unclamped
+ * vertex colours (ARB_color_buffer_float). */
+#define GL_API_OPTIONAL(X)                                                               \
+    X(void, GenFramebuffersEXT, (GLsizei, GLuint *))                                     \
+    X(void, DeleteFramebuffersEXT, (GLsizei, const GLuint *))                            \
+    X(void, BindFramebufferEXT, (GLenum, GLuint))                                        \
+    X(void, FramebufferRenderbufferEXT, (GLenum, GLenum, GLenum, GLuint))                \
+    X(GLenum, CheckFramebufferStatusEXT, (GLenum))                                       \
+    X(void, GenRenderbuffersEXT, (GLsizei, GLuint *))                                    \
+    X(void, DeleteRenderbuffersEXT, (GLsizei, const GLuint *))                           \
+    X(void, BindRenderbufferEXT, (GLenum, GLuint))                                       \
+    X(void, RenderbufferStorageEXT, (GLenum, GLenum, GLsizei, GLsizei))                  \
+    X(void, SecondaryColorPointer, (GLint, GLenum, GLsizei, const GLvoid *))             \
+    X(void, WindowPos2i, (GLint, GLint))                                                 \
+    X(void, ClampColorARB, (GLenum, GLenum))
 
 typedef struct GLApi {
 #define GL_API_MEMBER(ret, name, args) ret(APIENTRY *name) args;
     GL_API_FUNCTIONS(GL_API_MEMBER)
+    GL_API_OPTIONAL(GL_API_MEMBER)
 #undef GL_API_MEMBER
 } GLApi;
 
@@ -70,7 +95,7 @@ typedef void (*GLProc)(void);
 typedef GLProc (*GLGetProc)(void *user, const char *name);
 
 /* Fills the table through get_proc(user, "glViewport"), ...; fails naming the first
- * missing one. `user` is the loader's own (OSMesa's GetProcAddress, which it found at
+ * missing one of GL_API_FUNCTIONS (those of GL_API_OPTIONAL may stay NULL). `user` is the loader's own (OSMesa's GetProcAddress, which it found at
  * run time), so no loader needs a global. */
 CloudStatus gl_api_load(GLApi *gl, GLGetProc get_proc, void *user, Diagnostic *d);
 

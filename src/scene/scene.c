@@ -3,11 +3,14 @@
 
 #include <cglm/cglm.h>
 #include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "cloud_limits.h"
 #include "image.h"
+#include "world.h"
 
 #ifndef GL_CLAMP_TO_EDGE
 #define GL_CLAMP_TO_EDGE 0x812F
@@ -22,6 +25,7 @@ enum { SHADOW_TEXTURE_MAX = 1024, SKY_TEXTURE_ROWS = 64 };
 typedef struct Picture {
     int width, height;
     unsigned char *pixels;  /* premultiplied RGBA until uploaded; then freed */
+    float *linear;          /* one world: the EXR's premultiplied radiance and alpha, likewise */
     int tiles_x, tiles_y, tile_size;
     unsigned *textures;     /* tiles_x · tiles_y, x fastest */
 } Picture;
@@ -33,6 +37,9 @@ struct SceneCloudState {
     float *shadow;          /* transmittance, shadow_width × shadow_height, row 0 at z1 */
     int shadow_width, shadow_height;
 };
+
+static CloudStatus world_alloc(Scene *s, Diagnostic *d);
+static void world_free(const GLApi *gl, SceneWorld *w);
 
 /* ---- loading ------------------------------------------------------------------------ */
 
@@ -56,8 +63,69 @@ static CloudStatus load_picture(const char *path, int want_width, int want_heigh
     return CLOUD_OK;
 }
 
-static CloudStatus load_shadow(const char *path, SceneCloudState *c, Diagnostic *d)
+/* The EXR twin of a picture the manifest names (NAME.png → NAME.exr, beside it: the view
+ * set's linear radiance, which one world composes before its single tone map). */
+static char *exr_twin(const char *png_path)
 {
+    size_t n = strlen(png_path);
+    if (n < 4 || strcmp(png_path + n - 4, ".png") != 0)
+        return NULL;
+    char *exr = malloc(n + 1);
+    if (exr) {
+        memcpy(exr, png_path, n - 4);
+        memcpy(exr + n - 4, ".exr", 5);
+    }
+    return exr;
+}
+
+static CloudStatus load_linear(const char *png_path, int want_width, int want_height, Picture *p, Diagnostic *d)
+{
+    memset(p, 0, sizeof *p);
+    char *path = exr_twin(png_path);
+    if (!path)
+        return diag_set(d, CLOUD_ERR_VALUE, png_path, 0, 0,
+                        "one world composes the view set's linear pictures: this picture's name must end "
+                        "in .png with its .exr twin beside it");
+    Image image;
+    CloudStatus status = image_read(path, &image, d);
+    if (status == CLOUD_OK && want_width > 0 &&
+        (image.width != want_width || image.height != want_height)) {
+        status = diag_set(d, CLOUD_ERR_VALUE, path, 0, 0,
+                          "this picture is %d x %d, the set's first %d x %d: a set's pictures share one size",
+                          image.width, image.height, want_width, want_height);
+        image_free(&image);
+    }
+    free(path);
+    if (status != CLOUD_OK)
+        return status;
+    p->width = image.width;
+    p->height = image.height;
+    p->linear = image.rgba;
+    return CLOUD_OK;
+}
+
+static CloudStatus load_shadow(const char *path, SceneCloudState *c, int linear, Diagnostic *d)
+{
+    if (linear) {
+        Picture p;
+        CloudStatus status = load_linear(path, 0, 0, &p, d);
+        if (status != CLOUD_OK)
+            return status;
+        size_t n = (size_t)p.width * (size_t)p.height;
+        c->shadow_width = p.width;
+        c->shadow_height = p.height;
+        c->shadow = malloc(n * sizeof *c->shadow);
+        if (!c->shadow) {
+            free(p.linear);
+            return diag_set(d, CLOUD_ERR_NOMEM, path, 0, 0, "out of memory");
+        }
+        for (size_t i = 0; i < n; i++) {
+            float t = p.linear[4 * i];
+            c->shadow[i] = t > 0.0f ? (t < 1.0f ? t : 1.0f) : 0.0f;
+        }
+        free(p.linear);
+        return CLOUD_OK;
+    }
     unsigned char *bytes;
     CloudStatus status = image_read_png_bytes(path, &c->shadow_width, &c->shadow_height, &bytes, d);
     if (status != CLOUD_OK)
@@ -80,10 +148,11 @@ static void free_picture(Scene *s, Picture *p)
         s->gl->DeleteTextures(p->tiles_x * p->tiles_y, p->textures);
     free(p->textures);
     free(p->pixels);
+    free(p->linear);
     memset(p, 0, sizeof *p);
 }
 
-static CloudStatus load_cloud(const SceneCloud *sc, SceneCloudState *c, double *texel_bytes,
+static CloudStatus load_cloud(const SceneCloud *sc, SceneCloudState *c, int linear, double *texel_bytes,
                               Diagnostic *d)
 {
     CloudStatus status = viewset_manifest_load(sc->manifest_path, &c->m, d);
@@ -94,17 +163,19 @@ static CloudStatus load_cloud(const SceneCloud *sc, SceneCloudState *c, double *
         return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
     /* The combiners blend pictures texel for texel: they must share their size, which the
      * first picture sets and each next one's header must repeat before it is decoded. */
-    status = load_picture(c->m.below.path, 0, 0, &c->below, d);
+    CloudStatus (*load)(const char *, int, int, Picture *, Diagnostic *) = linear ? load_linear : load_picture;
+    status = load(c->m.below.path, 0, 0, &c->below, d);
     int w = c->below.width, h = c->below.height;
     for (size_t i = 0; i < c->m.view_count && status == CLOUD_OK; i++)
-        status = load_picture(c->m.views[i].path, w, h, &c->views[i], d);
+        status = load(c->m.views[i].path, w, h, &c->views[i], d);
     if (status == CLOUD_OK && c->m.has_above)
-        status = load_picture(c->m.above.path, w, h, &c->above, d);
+        status = load(c->m.above.path, w, h, &c->above, d);
     if (status == CLOUD_OK)
-        status = load_shadow(c->m.shadow_path, c, d);
+        status = load_shadow(c->m.shadow_path, c, linear, d);
     if (status != CLOUD_OK)
         return status;
-    double bytes = 4.0 * w * h * (double)(c->m.view_count + 1 + (c->m.has_above ? 1 : 0)) +
+    /* texels of 4 bytes, or of 4 half floats for one world */
+    double bytes = (linear ? 8.0 : 4.0) * w * h * (double)(c->m.view_count + 1 + (c->m.has_above ? 1 : 0)) +
                    4.0 * c->shadow_width * c->shadow_height;
     *texel_bytes += bytes;
     if (*texel_bytes > CLOUD_SCENE_MAX_TEXEL_BYTES)
@@ -123,6 +194,91 @@ static void free_cloud(Scene *s, SceneCloudState *c)
     free_picture(s, &c->above);
     free(c->shadow);
     viewset_manifest_free(&c->m);
+}
+
+/* Adds one line to the scene's warnings (dropped when out of memory: a warning is advice). */
+static void warn(Scene *s, const char *format, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+static void warn(Scene *s, const char *format, ...)
+{
+    char line[768];
+    va_list args;
+    va_start(args, format);
+    vsnprintf(line, sizeof line, format, args);
+    va_end(args);
+    size_t old = s->warnings ? strlen(s->warnings) : 0, n = strlen(line);
+    char *grown = realloc(s->warnings, old + n + 2);
+    if (!grown)
+        return;
+    memcpy(grown + old, line, n);
+    grown[old + n] = '\n';
+    grown[old + n + 1] = '\0';
+    s->warnings = grown;
+}
+
+static void describe_sky(char *out, size_t size, int kind, const double radiance[3], double turbidity,
+                         double scale, const double below[3])
+{
+    if (kind == VIEWSET_SKY_PREETHAM)
+        snprintf(out, size, "sky preetham turbidity %g scale %g below <%g, %g, %g>", turbidity, scale, below[0],
+                 below[1], below[2]);
+    else if (kind == VIEWSET_SKY_UNIFORM)
+        snprintf(out, size, "sky uniform <%g, %g, %g> below <%g, %g, %g>", radiance[0], radiance[1], radiance[2],
+                 below[0], below[1], below[2]);
+    else
+        snprintf(out, size, "no sky");
+}
+
+static int differ(const double a[3], const double b[3])
+{
+    for (int c = 0; c < 3; c++)
+        if (fabs(a[c] - b[c]) > 1e-9 * (fabs(a[c]) + fabs(b[c])) + 1e-12)
+            return 1;
+    return 0;
+}
+
+/* One world: a cloud's pictures are right only under the light they were baked in. */
+static void compare_light(Scene *s, size_t ci)
+{
+    const SceneDesc *desc = &s->desc;
+    const ViewSetManifest *m = &s->clouds[ci].m;
+    const char *name = desc->clouds[ci].manifest_path;
+    double a[3], b[3], la = 0.0, lb = 0.0, dot = 0.0;
+    for (int c = 0; c < 3; c++) {
+        a[c] = desc->light_vector[c];
+        b[c] = m->light_vector[c];
+        la += a[c] * a[c];
+        lb += b[c] * b[c];
+        dot += a[c] * b[c];
+    }
+    double angle = acos(fmax(-1.0, fmin(1.0, dot / sqrt(la * lb)))) * 180.0 / CLOUD_PI;
+    if (angle > 0.5)
+        warn(s, "%s: the view set was baked under the light vector <%g, %g, %g>, %.1f degrees from the scene's sun",
+             name, b[0], b[1], b[2], angle);
+    if (!m->has_light) {
+        warn(s, "%s: the view set does not record the sky and sun colour it was baked under (bake it again with "
+                "this cloudrender)", name);
+        return;
+    }
+    if (differ(m->sun_colour, desc->sun_colour))
+        warn(s, "%s: the view set was baked under the sun colour <%g, %g, %g>, the scene's is <%g, %g, %g>", name,
+             m->sun_colour[0], m->sun_colour[1], m->sun_colour[2], desc->sun_colour[0], desc->sun_colour[1],
+             desc->sun_colour[2]);
+    int kind = desc->sky_kind == SCENE_SKY_PREETHAM ? VIEWSET_SKY_PREETHAM : VIEWSET_SKY_UNIFORM;
+    int same = (int)m->sky == kind && !differ(m->sky_below, desc->sky_below) &&
+               (kind == VIEWSET_SKY_PREETHAM
+                    ? fabs(m->sky_turbidity - desc->sky_turbidity) <= 1e-9 && fabs(m->sky_scale - desc->sky_scale) <= 1e-12
+                    : !differ(m->sky_radiance, desc->sky_radiance));
+    if (!same) {
+        char baked[160], scene[160];
+        describe_sky(baked, sizeof baked, (int)m->sky, m->sky_radiance, m->sky_turbidity, m->sky_scale, m->sky_below);
+        describe_sky(scene, sizeof scene, kind, desc->sky_radiance, desc->sky_turbidity, desc->sky_scale,
+                     desc->sky_below);
+        warn(s, "%s: the view set was baked under %s, the scene has %s", name, baked, scene);
+    }
 }
 
 CloudStatus scene_load(Scene *s, const char *path, Diagnostic *d)
@@ -145,7 +301,17 @@ CloudStatus scene_load(Scene *s, const char *path, Diagnostic *d)
     double texel_bytes = 0.0;
     for (size_t i = 0; i < s->desc.cloud_count; i++) {
         s->cloud_count = i + 1;
-        status = load_cloud(&s->desc.clouds[i], &s->clouds[i], &texel_bytes, d);
+        status = load_cloud(&s->desc.clouds[i], &s->clouds[i], s->desc.sky_kind != SCENE_SKY_GRADIENT,
+                            &texel_bytes, d);
+        if (status != CLOUD_OK) {
+            scene_free(s);
+            return status;
+        }
+    }
+    if (s->desc.sky_kind != SCENE_SKY_GRADIENT) {
+        for (size_t i = 0; i < s->cloud_count; i++)
+            compare_light(s, i);
+        status = world_alloc(s, d);
         if (status != CLOUD_OK) {
             scene_free(s);
             return status;
@@ -171,6 +337,8 @@ void scene_free(Scene *s)
         s->gl->DeleteTextures(1, &s->sky_texture);
         s->gl->DeleteTextures(1, &s->shadow_texture);
     }
+    world_free(s->gl, s->world);
+    free(s->warnings);
     free(s->shadow);
     free(s->terrain_index);
     terrain_free(&s->terrain);
@@ -279,9 +447,14 @@ static void combine_shadows(Scene *s)
                                   c->shadow[(size_t)y * (size_t)c->shadow_width + (size_t)x];
                     }
                 float *dst = &s->shadow[(size_t)r * (size_t)size + (size_t)col];
-                *dst -= (float)(1.0 - sample);
+                if (s->world)
+                    *dst *= (float)sample; /* one world: the sunlight through each cloud in turn */
+                else
+                    *dst -= (float)(1.0 - sample);
             }
     }
+    if (s->world)
+        return; /* the sun's transmittance itself; the sky's light is added apart */
     /* The shadow takes the sun away, not the sky: the ground keeps SKY_SHARE of its light. */
     for (size_t i = 0; i < (size_t)size * (size_t)size; i++) {
         float t = s->shadow[i] < 0.0f ? 0.0f : s->shadow[i];
@@ -308,7 +481,10 @@ static CloudStatus upload_picture(const GLApi *gl, Picture *p, int limit, Diagno
     p->tiles_y = (p->height + p->tile_size - 1) / p->tile_size;
     p->textures = calloc((size_t)(p->tiles_x * p->tiles_y), sizeof *p->textures);
     int border = p->tiles_x * p->tiles_y > 1;
-    unsigned char *tile = malloc((size_t)(p->tile_size + 2) * (size_t)(p->tile_size + 2) * 4);
+    /* bytes, or (one world) floats uploaded as half floats: radiance is not limited to 1 */
+    size_t texel = p->linear ? 4 * sizeof(float) : 4;
+    const unsigned char *source = p->linear ? (const unsigned char *)p->linear : p->pixels;
+    unsigned char *tile = malloc((size_t)(p->tile_size + 2) * (size_t)(p->tile_size + 2) * texel);
     if (!p->textures || !tile) {
         free(tile);
         return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory for the cloud pictures' textures");
@@ -323,20 +499,193 @@ static CloudStatus upload_picture(const GLApi *gl, Picture *p, int limit, Diagno
                     int sx = tx * p->tile_size + x - border, sy = ty * p->tile_size + y - border;
                     sx = sx < 0 ? 0 : (sx >= p->width ? p->width - 1 : sx);
                     sy = sy < 0 ? 0 : (sy >= p->height ? p->height - 1 : sy);
-                    memcpy(tile + 4 * ((size_t)y * (size_t)w + (size_t)x),
-                           p->pixels + 4 * ((size_t)sy * (size_t)p->width + (size_t)sx), 4);
+                    memcpy(tile + texel * ((size_t)y * (size_t)w + (size_t)x),
+                           source + texel * ((size_t)sy * (size_t)p->width + (size_t)sx), texel);
                 }
             gl->BindTexture(GL_TEXTURE_2D, p->textures[ty * p->tiles_x + tx]);
             gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
             gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
             gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
             gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-            gl->TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, tile);
+            if (p->linear)
+                gl->TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA16F_ARB, w, h, 0, GL_RGBA, GL_FLOAT, tile);
+            else
+                gl->TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, tile);
         }
     free(tile);
     free(p->pixels);
+    free(p->linear);
     p->pixels = NULL;
+    p->linear = NULL;
     return CLOUD_OK;
+}
+
+/* ---- one world: its GL objects ------------------------------------------------------ */
+
+struct SceneWorld {
+    SkyDome sky;
+    ToneTable tone;
+    float *terrain_sun, *terrain_sky; /* A/π·E_sun·max(0,n·s) and A/π·E_sky(n), RGB per point */
+    unsigned sky_cube;
+    unsigned fbo, colour, depth;      /* the linear frame */
+    int width, height;                /* its size; 0: none yet */
+    float *frame;                     /* read back, RGBA floats */
+    unsigned char *bytes;             /* tone-mapped */
+};
+
+static int has_extension(const GLApi *gl, const char *name)
+{
+    const char *all = (const char *)gl->GetString(GL_EXTENSIONS);
+    size_t n = strlen(name);
+    for (const char *p = all; p && (p = strstr(p, name)) != NULL; p += n)
+        if ((p == all || p[-1] == ' ') && (p[n] == ' ' || p[n] == '\0'))
+            return 1;
+    return 0;
+}
+
+static CloudStatus world_alloc(Scene *s, Diagnostic *d)
+{
+    SceneWorld *w = calloc(1, sizeof *w);
+    if (!w)
+        return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
+    s->world = w;
+    world_sky(&s->desc, &w->sky);
+    world_tone_table(s->desc.exposure_ev, &w->tone);
+    size_t n = (size_t)s->terrain.size * (size_t)s->terrain.size;
+    w->terrain_sun = malloc(3 * n * sizeof *w->terrain_sun);
+    w->terrain_sky = malloc(3 * n * sizeof *w->terrain_sky);
+    if (!w->terrain_sun || !w->terrain_sky)
+        return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
+    world_terrain_light(&s->desc, &w->sky, &s->terrain, w->terrain_sun, w->terrain_sky);
+    return CLOUD_OK;
+}
+
+static void world_release_frame(const GLApi *gl, SceneWorld *w)
+{
+    if (gl && w->fbo) {
+        gl->DeleteFramebuffersEXT(1, &w->fbo);
+        gl->DeleteRenderbuffersEXT(1, &w->colour);
+        gl->DeleteRenderbuffersEXT(1, &w->depth);
+    }
+    w->fbo = w->colour = w->depth = 0;
+    w->width = w->height = 0;
+    free(w->frame);
+    free(w->bytes);
+    w->frame = NULL;
+    w->bytes = NULL;
+}
+
+static void world_free(const GLApi *gl, SceneWorld *w)
+{
+    if (!w)
+        return;
+    world_release_frame(gl, w);
+    if (gl && w->sky_cube)
+        gl->DeleteTextures(1, &w->sky_cube);
+    free(w->terrain_sun);
+    free(w->terrain_sky);
+    free(w);
+}
+
+enum { SKY_CUBE_SIZE = 256 };
+
+static CloudStatus world_gl_init(Scene *s, const GLApi *gl, Diagnostic *d)
+{
+    SceneWorld *w = s->world;
+    const char *missing = NULL;
+    if (!has_extension(gl, "GL_EXT_framebuffer_object") && !has_extension(gl, "GL_ARB_framebuffer_object"))
+        missing = "GL_EXT_framebuffer_object";
+    else if (!has_extension(gl, "GL_ARB_texture_float"))
+        missing = "GL_ARB_texture_float";
+    else if (!gl->GenFramebuffersEXT || !gl->DeleteFramebuffersEXT || !gl->BindFramebufferEXT ||
+             !gl->FramebufferRenderbufferEXT || !gl->CheckFramebufferStatusEXT || !gl->GenRenderbuffersEXT ||
+             !gl->DeleteRenderbuffersEXT || !gl->BindRenderbufferEXT || !gl->RenderbufferStorageEXT)
+        missing = "glGenFramebuffersEXT and its kin";
+    else if (!gl->SecondaryColorPointer)
+        missing = "glSecondaryColorPointer (GL 1.4)";
+    else if (!gl->WindowPos2i)
+        missing = "glWindowPos2i (GL 1.4)";
+    if (missing)
+        return diag_set(d, CLOUD_ERR_IO, NULL, 0, 0,
+                        "a scene of one world (sky preetham or uniform) draws in linear light and needs "
+                        "OpenGL's %s, which this driver lacks",
+                        missing);
+    /* the sky's radiance per direction, as cloudrender evaluates it */
+    size_t face = (size_t)SKY_CUBE_SIZE * SKY_CUBE_SIZE;
+    float *texels = malloc(6 * face * 3 * sizeof *texels);
+    if (!texels)
+        return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
+    world_sky_cube(&w->sky, SKY_CUBE_SIZE, texels);
+    gl->GenTextures(1, &w->sky_cube);
+    gl->BindTexture(GL_TEXTURE_CUBE_MAP, w->sky_cube);
+    gl->TexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    gl->TexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    gl->TexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    gl->TexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    gl->PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    for (int f = 0; f < 6; f++)
+        gl->TexImage2D(GL_TEXTURE_CUBE_MAP_POSITIVE_X + (GLenum)f, 0, GL_RGB32F_ARB, SKY_CUBE_SIZE, SKY_CUBE_SIZE, 0,
+                       GL_RGB, GL_FLOAT, texels + (size_t)f * face * 3);
+    gl->BindTexture(GL_TEXTURE_CUBE_MAP, 0);
+    free(texels);
+    return CLOUD_OK;
+}
+
+/* Binds the linear frame of width × height, made anew when the size changed. */
+static int world_begin(Scene *s, int width, int height)
+{
+    const GLApi *gl = s->gl;
+    SceneWorld *w = s->world;
+    if (w->width != width || w->height != height || !w->fbo) {
+        world_release_frame(gl, w);
+        w->frame = malloc((size_t)width * (size_t)height * 4 * sizeof *w->frame);
+        w->bytes = malloc((size_t)width * (size_t)height * 4);
+        if (!w->frame || !w->bytes) {
+            world_release_frame(gl, w);
+            return 0;
+        }
+        gl->GenFramebuffersEXT(1, &w->fbo);
+        gl->GenRenderbuffersEXT(1, &w->colour);
+        gl->GenRenderbuffersEXT(1, &w->depth);
+        gl->BindFramebufferEXT(GL_FRAMEBUFFER_EXT, w->fbo);
+        gl->BindRenderbufferEXT(GL_RENDERBUFFER_EXT, w->colour);
+        gl->RenderbufferStorageEXT(GL_RENDERBUFFER_EXT, GL_RGBA32F_ARB, width, height);
+        gl->FramebufferRenderbufferEXT(GL_FRAMEBUFFER_EXT, GL_COLOR_ATTACHMENT0_EXT, GL_RENDERBUFFER_EXT, w->colour);
+        gl->BindRenderbufferEXT(GL_RENDERBUFFER_EXT, w->depth);
+        gl->RenderbufferStorageEXT(GL_RENDERBUFFER_EXT, GL_DEPTH_COMPONENT24, width, height);
+        gl->FramebufferRenderbufferEXT(GL_FRAMEBUFFER_EXT, GL_DEPTH_ATTACHMENT_EXT, GL_RENDERBUFFER_EXT, w->depth);
+        gl->BindRenderbufferEXT(GL_RENDERBUFFER_EXT, 0);
+        if (gl->CheckFramebufferStatusEXT(GL_FRAMEBUFFER_EXT) != GL_FRAMEBUFFER_COMPLETE_EXT) {
+            gl->BindFramebufferEXT(GL_FRAMEBUFFER_EXT, 0);
+            world_release_frame(gl, w);
+            return 0;
+        }
+        w->width = width;
+        w->height = height;
+    }
+    gl->BindFramebufferEXT(GL_FRAMEBUFFER_EXT, w->fbo);
+    if (gl->ClampColorARB) { /* radiance is not limited to 1 (a float buffer never clamps) */
+        gl->ClampColorARB(GL_CLAMP_VERTEX_COLOR_ARB, GL_FALSE);
+        gl->ClampColorARB(GL_CLAMP_FRAGMENT_COLOR_ARB, GL_FALSE);
+        gl->ClampColorARB(GL_CLAMP_READ_COLOR_ARB, GL_FALSE);
+    }
+    return 1;
+}
+
+/* The linear frame read back, tone-mapped once per pixel, drawn into the window's buffer. */
+static void world_end(Scene *s)
+{
+    const GLApi *gl = s->gl;
+    SceneWorld *w = s->world;
+    gl->PixelStorei(GL_PACK_ALIGNMENT, 4);
+    gl->ReadPixels(0, 0, w->width, w->height, GL_RGBA, GL_FLOAT, w->frame);
+    gl->BindFramebufferEXT(GL_FRAMEBUFFER_EXT, 0);
+    world_tonemap(&w->tone, w->frame, (size_t)w->width * (size_t)w->height, w->bytes);
+    gl->Disable(GL_DEPTH_TEST);
+    gl->Disable(GL_BLEND);
+    gl->PixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    gl->WindowPos2i(0, 0);
+    gl->DrawPixels(w->width, w->height, GL_RGBA, GL_UNSIGNED_BYTE, w->bytes);
 }
 
 CloudStatus scene_gl_init(Scene *s, const GLApi *gl, int max_texture, Diagnostic *d)
@@ -358,6 +707,11 @@ CloudStatus scene_gl_init(Scene *s, const GLApi *gl, int max_texture, Diagnostic
             status = upload_picture(gl, &c->below, limit, d);
         if (status == CLOUD_OK && c->m.has_above)
             status = upload_picture(gl, &c->above, limit, d);
+        if (status != CLOUD_OK)
+            return status;
+    }
+    if (s->world) {
+        CloudStatus status = world_gl_init(s, gl, d);
         if (status != CLOUD_OK)
             return status;
     }
@@ -619,7 +973,8 @@ static void draw_terrain(Scene *s, const float sun[3])
         gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
         gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
         gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-        gl->TexImage2D(GL_TEXTURE_2D, 0, GL_LUMINANCE, s->shadow_size, s->shadow_size, 0, GL_LUMINANCE, GL_FLOAT, s->shadow);
+        gl->TexImage2D(GL_TEXTURE_2D, 0, s->world ? GL_LUMINANCE16 : GL_LUMINANCE, s->shadow_size, s->shadow_size, 0,
+                       GL_LUMINANCE, GL_FLOAT, s->shadow);
         s->shadow_dirty = 0;
     }
     float light_position[4] = {-sun[0], -sun[1], -sun[2], 0.0f};
@@ -658,8 +1013,90 @@ static void draw_terrain(Scene *s, const float sun[3])
     gl->Disable(GL_LIGHTING);
 }
 
+/* One world's sky: a box around the eye whose corners carry their direction from the eye
+ * as texture coordinates, so each pixel looks the sky's cube map up in its own direction
+ * (the coordinates are linear on each face, and interpolated with perspective). */
+static void draw_world_sky(Scene *s, const float eye[3], float size)
+{
+    const GLApi *gl = s->gl;
+    gl->ActiveTexture(GL_TEXTURE0);
+    gl->Enable(GL_TEXTURE_CUBE_MAP);
+    gl->BindTexture(GL_TEXTURE_CUBE_MAP, s->world->sky_cube);
+    gl->TexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_REPLACE);
+    static const float faces[6][9] = {
+        {-1, -1, -1, 2, 0, 0, 0, 2, 0}, {1, -1, -1, 0, 0, 2, 0, 2, 0}, {1, -1, 1, -2, 0, 0, 0, 2, 0},
+        {-1, -1, 1, 0, 0, -2, 0, 2, 0}, {-1, 1, -1, 2, 0, 0, 0, 0, 2}, {-1, -1, -1, 0, 0, 2, 2, 0, 0}};
+    static const int corner[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    gl->Begin(GL_QUADS);
+    for (int f = 0; f < 6; f++) {
+        const float *c = faces[f];
+        for (int k = 0; k < 4; k++) {
+            float u = (float)corner[k][0], v = (float)corner[k][1];
+            float dx = c[0] + u * c[3] + v * c[6], dy = c[1] + u * c[4] + v * c[7], dz = c[2] + u * c[5] + v * c[8];
+            gl->TexCoord3f(dx, dy, dz);
+            gl->Vertex3f(eye[0] + size * dx, eye[1] + size * dy, eye[2] + size * dz);
+        }
+    }
+    gl->End();
+    gl->Disable(GL_TEXTURE_CUBE_MAP);
+}
+
+static void upload_shadow(Scene *s)
+{
+    const GLApi *gl = s->gl;
+    combine_shadows(s);
+    gl->BindTexture(GL_TEXTURE_2D, s->shadow_texture);
+    gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    gl->TexImage2D(GL_TEXTURE_2D, 0, GL_LUMINANCE16, s->shadow_size, s->shadow_size, 0, GL_LUMINANCE, GL_FLOAT,
+                   s->shadow);
+    s->shadow_dirty = 0;
+}
+
+/* One world's terrain: (sun part)·T + (sky part), per vertex, T the shadow texture. */
+static void draw_world_terrain(Scene *s)
+{
+    const GLApi *gl = s->gl;
+    float extent = terrain_extent(&s->terrain);
+    if (s->shadow_dirty)
+        upload_shadow(s);
+    gl->Disable(GL_LIGHTING);
+    gl->ShadeModel(GL_SMOOTH);
+    gl->ActiveTexture(GL_TEXTURE0);
+    gl->Enable(GL_TEXTURE_2D);
+    gl->BindTexture(GL_TEXTURE_2D, s->shadow_texture);
+    gl->TexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
+    float plane_s[4] = {1.0f / extent, 0.0f, 0.0f, 0.0f}, plane_t[4] = {0.0f, 0.0f, 1.0f / extent, 0.0f};
+    gl->TexGeni(GL_S, GL_TEXTURE_GEN_MODE, GL_OBJECT_LINEAR);
+    gl->TexGeni(GL_T, GL_TEXTURE_GEN_MODE, GL_OBJECT_LINEAR);
+    gl->TexGenfv(GL_S, GL_OBJECT_PLANE, plane_s);
+    gl->TexGenfv(GL_T, GL_OBJECT_PLANE, plane_t);
+    gl->Enable(GL_TEXTURE_GEN_S);
+    gl->Enable(GL_TEXTURE_GEN_T);
+    gl->Enable(GL_COLOR_SUM);
+    gl->EnableClientState(GL_VERTEX_ARRAY);
+    gl->EnableClientState(GL_COLOR_ARRAY);
+    gl->EnableClientState(GL_SECONDARY_COLOR_ARRAY);
+    gl->VertexPointer(3, GL_FLOAT, 0, s->terrain.position);
+    gl->ColorPointer(3, GL_FLOAT, 0, s->world->terrain_sun);
+    gl->SecondaryColorPointer(3, GL_FLOAT, 0, s->world->terrain_sky);
+    gl->DrawElements(GL_TRIANGLES, (GLsizei)s->terrain_index_count, GL_UNSIGNED_INT, s->terrain_index);
+    gl->DisableClientState(GL_SECONDARY_COLOR_ARRAY);
+    gl->DisableClientState(GL_COLOR_ARRAY);
+    gl->DisableClientState(GL_VERTEX_ARRAY);
+    gl->Disable(GL_COLOR_SUM);
+    gl->Disable(GL_TEXTURE_GEN_S);
+    gl->Disable(GL_TEXTURE_GEN_T);
+    gl->Disable(GL_TEXTURE_2D);
+    gl->Color4f(1.0f, 1.0f, 1.0f, 1.0f);
+}
+
 void scene_draw(Scene *s, int width, int height)
 {
+    if (s->world && !world_begin(s, width, height))
+        return; /* no linear frame (out of memory): nothing drawn */
     const GLApi *gl = s->gl;
     float eye[3];
     scene_eye(s, eye);
@@ -674,7 +1111,11 @@ void scene_draw(Scene *s, int width, int height)
     glm_lookat(e, target, up, view);
 
     gl->Viewport(0, 0, width, height);
-    gl->ClearColor((float)s->desc.sky_horizon[0], (float)s->desc.sky_horizon[1], (float)s->desc.sky_horizon[2], 1.0f);
+    if (s->world)
+        gl->ClearColor(0.0f, 0.0f, 0.0f, 1.0f);
+    else
+        gl->ClearColor((float)s->desc.sky_horizon[0], (float)s->desc.sky_horizon[1], (float)s->desc.sky_horizon[2],
+                       1.0f);
     gl->Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     gl->MatrixMode(GL_PROJECTION);
     gl->LoadMatrixf((const GLfloat *)projection);
@@ -683,13 +1124,19 @@ void scene_draw(Scene *s, int width, int height)
 
     gl->Disable(GL_DEPTH_TEST);
     gl->Disable(GL_BLEND);
-    draw_sky(s, eye, 0.4f * far);
+    if (s->world)
+        draw_world_sky(s, eye, 0.4f * far);
+    else
+        draw_sky(s, eye, 0.4f * far);
     gl->Enable(GL_DEPTH_TEST);
     float sun[3] = {(float)s->desc.light_vector[0], (float)s->desc.light_vector[1], (float)s->desc.light_vector[2]};
     float len = sqrtf(sun[0] * sun[0] + sun[1] * sun[1] + sun[2] * sun[2]);
     for (int a = 0; a < 3; a++)
         sun[a] /= len;
-    draw_terrain(s, sun);
+    if (s->world)
+        draw_world_terrain(s);
+    else
+        draw_terrain(s, sun);
 
     /* clouds back to front, over what is drawn, without writing depth */
     CloudOrder order[SCENE_MAX_CLOUDS];
@@ -708,4 +1155,6 @@ void scene_draw(Scene *s, int width, int height)
         draw_cloud(s, order[i].index, eye);
     gl->DepthMask(GL_TRUE);
     gl->Disable(GL_BLEND);
+    if (s->world)
+        world_end(s);
 }

@@ -22,6 +22,20 @@
  *    in one ground texture that modulates the terrain by 0.4 + 0.6·S: a shadow takes the
  *    sun's light, the sky's (40 % of the ground's light here) stays.
  *
+ * One world (SPEC §10; the scene's `sky preetham` or `sky uniform`): every pixel is the
+ * tone-mapped radiance of the world, drawn in linear light into a float framebuffer object
+ * and tone-mapped once at the end (world.h):
+ *  - the sky: a cube map of the sky model's radiance (sky_model.h, as cloudrender's),
+ *    looked up per pixel by the direction (texture coordinates = the box's corners minus
+ *    the eye); below the horizon the `below` radiance;
+ *  - the terrain: Lambertian, A/π·(E_sun·max(0,n·s)·T + E_sky(n)) per vertex, the sun's
+ *    part as the primary colour modulated by the shadow texture T (the clouds'
+ *    transmittances multiplied), the sky's as the secondary colour added after it;
+ *  - the clouds: the view sets' linear pictures (EXR, premultiplied) as float textures,
+ *    blended L_cloud + T·L_behind;
+ *  - the tone map: the frame read back as floats, mapped by image_tonemap_byte's table,
+ *    drawn into the window's (or OSMesa's) framebuffer.
+ *
  * Keys: ↑/↓ move along/against the view direction (the eye keeps its height above the
  * ground), ←/→ turn, Page Up/Down look up/down, Home/End rotate the viewer about the
  * terrain's centre, F1/F2 move all clouds along −x/+x and F3/F4 along −z/+z (their shadows
@@ -69,6 +83,7 @@ typedef struct Viewer {
 } Viewer;
 
 typedef struct SceneCloudState SceneCloudState;
+typedef struct SceneWorld SceneWorld;
 
 typedef struct Scene {
     SceneDesc desc;
@@ -86,6 +101,8 @@ typedef struct Scene {
     int shadow_dirty;
     unsigned *terrain_index;  /* triangle list */
     size_t terrain_index_count;
+    SceneWorld *world;        /* one world (a physical sky, SPEC §10); NULL: the thesis look */
+    char *warnings;           /* what scene_load found doubtful, one message a line; owned or NULL */
 } Scene;
 
 /* Reads the scene file, its terrain and every cloud's manifest and pictures. */

@@ -893,7 +893,45 @@ static const BadManifest bad_manifests[] = {
      "m.views:6:47: error: expected end of file after the shadow picture, found 'junk'"},
     {M5 "shadow \"s.png ground 0\n", SYN,
      "m.views:6:8: error: unfinished quoted name (it must end on its line)"},
+    /* the light a set was baked under (SPEC §10) */
+    {M3 "sun colour <1, 1, 1>\n" MV MB MS, SYN, "m.views:5:1: error: expected 'sky' after the sun colour, found 'view'"},
+    {M3 "sun colour <1, -1, 1> sky none below <0,0,0>\n" MV MB MS, VAL,
+     "m.views:4:16: error: the sun colour must be between 0 and 1e9, not -1"},
+    {M3 "sun colour <1, 1, 1> sky foggy below <0,0,0>\n" MV MB MS, SYN,
+     "m.views:4:26: error: expected 'none' after 'sky' (or 'uniform', 'preetham'), found 'foggy'"},
+    {M3 "sun colour <1, 1, 1> sky preetham turbidity 12 scale 0.01 below <0,0,0>\n" MV MB MS, VAL,
+     "m.views:4:45: error: turbidity must be between 1.7 and 10, not 12"},
+    {M3 "sun colour <1, 1, 1> sky none\n" MV MB MS, SYN, "m.views:5:1: error: expected 'below' after the sky, found 'view'"},
 };
+
+/* The baked light's record: written, read back, and absent from older manifests. */
+static void test_manifest_light(void)
+{
+    ViewSetManifest m;
+    Diagnostic d;
+    const char *text = M3 "sun colour <1, 0.9, 0.8> sky preetham turbidity 3.5 scale 0.02 below <0.1, 0.2, 0.3>\n" MV MB MS;
+    CHECK(viewset_manifest_parse("m.views", text, strlen(text), &m, &d) == CLOUD_OK);
+    CHECK(m.has_light && m.sky == VIEWSET_SKY_PREETHAM);
+    CHECK(m.sun_colour[1] == 0.9 && m.sky_turbidity == 3.5 && m.sky_scale == 0.02 && m.sky_below[2] == 0.3);
+    char buffer[4096];
+    FILE *f = fmemopen(buffer, sizeof buffer, "w");
+    CHECK(f && viewset_manifest_write(&m, f, "mem.views", &d) == CLOUD_OK);
+    if (f)
+        fclose(f);
+    ViewSetManifest r;
+    CHECK(viewset_manifest_parse("m.views", buffer, strlen(buffer), &r, &d) == CLOUD_OK);
+    CHECK(r.has_light && r.sky == VIEWSET_SKY_PREETHAM && r.sky_scale == 0.02 && r.sun_colour[2] == 0.8);
+    viewset_manifest_free(&r);
+    viewset_manifest_free(&m);
+    text = M3 "sun colour <1, 1, 1> sky uniform <0.5, 0.6, 0.7> below <0, 0, 0>\n" MV MB MS;
+    CHECK(viewset_manifest_parse("m.views", text, strlen(text), &m, &d) == CLOUD_OK);
+    CHECK(m.sky == VIEWSET_SKY_UNIFORM && m.sky_radiance[1] == 0.6);
+    viewset_manifest_free(&m);
+    text = M5 MS;
+    CHECK(viewset_manifest_parse("m.views", text, strlen(text), &m, &d) == CLOUD_OK);
+    CHECK(!m.has_light);
+    viewset_manifest_free(&m);
+}
 
 static void test_bad_manifests(void)
 {
@@ -1199,6 +1237,7 @@ static void test_replace(void)
 
 int main(void)
 {
+    test_manifest_light();
     test_manifest_view_order();
     test_describe_offset();
     test_view0_is_single_render();

@@ -1,0 +1,199 @@
+/* world.c — the light of one physical world, without GL (see world.h). */
+#include "world.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cloud_math.h"
+#include "image.h"
+
+void world_to_sun(const SceneDesc *desc, double to_sun[3])
+{
+    const double *l = desc->light_vector;
+    double m = fmax(fabs(l[0]), fmax(fabs(l[1]), fabs(l[2]))); /* never 0: y < 0 */
+    double x = l[0] / m, y = l[1] / m, z = l[2] / m, len = sqrt(x * x + y * y + z * z);
+    to_sun[0] = -x / len;
+    to_sun[1] = -y / len;
+    to_sun[2] = -z / len;
+}
+
+void world_sky(const SceneDesc *desc, SkyDome *sky)
+{
+    double to_sun[3];
+    world_to_sun(desc, to_sun);
+    SkyDomeKind kind = desc->sky_kind == SCENE_SKY_PREETHAM  ? SKY_DOME_PREETHAM
+                       : desc->sky_kind == SCENE_SKY_UNIFORM ? SKY_DOME_UNIFORM
+                                                             : SKY_DOME_NONE;
+    sky_dome_init(sky, kind, desc->sky_radiance, desc->sky_below, desc->sky_turbidity, desc->sky_scale, to_sun);
+}
+
+/* sky_dome_irradiance's midpoint rule, with the sky's radiance in each cell evaluated once
+ * for every normal of the table. */
+void world_irradiance_table(const SkyDome *sky, IrradianceTable *table)
+{
+    enum { RINGS = WORLD_IRRADIANCE_RINGS, SECTORS = 4 * WORLD_IRRADIANCE_RINGS, CELLS = RINGS * SECTORS };
+    static const double cell = (1.0 / RINGS) * (2.0 * CLOUD_PI / SECTORS);
+    double *dir = malloc(CELLS * 3 * sizeof *dir), *radiance = malloc(CELLS * 3 * sizeof *radiance);
+    if (!dir || !radiance) { /* 440 KB; without it, each normal on its own */
+        free(dir);
+        free(radiance);
+        for (int i = 0; i < WORLD_TABLE_ZENITH; i++)
+            for (int k = 0; k < WORLD_TABLE_AZIMUTH; k++) {
+                double theta = 0.5 * CLOUD_PI * i / (WORLD_TABLE_ZENITH - 1), phi = 2.0 * CLOUD_PI * k / WORLD_TABLE_AZIMUTH;
+                double n[3] = {sin(theta) * sin(phi), cos(theta), sin(theta) * cos(phi)}, rgb[3];
+                sky_dome_irradiance(sky, n, RINGS, rgb);
+                for (int c = 0; c < 3; c++)
+                    table->rgb[i][k][c] = (float)rgb[c];
+            }
+        return;
+    }
+    for (int i = 0; i < RINGS; i++) {
+        double c = (i + 0.5) / RINGS, sn = sqrt(fmax(0.0, 1.0 - c * c));
+        for (int k = 0; k < SECTORS; k++) {
+            double phi = 2.0 * CLOUD_PI * (k + 0.5) / SECTORS, *d = dir + 3 * (i * SECTORS + k);
+            d[0] = sn * cos(phi);
+            d[1] = c;
+            d[2] = sn * sin(phi);
+            sky_dome_radiance(sky, d, radiance + 3 * (i * SECTORS + k));
+        }
+    }
+#pragma omp parallel for schedule(dynamic, 1)
+    for (int i = 0; i < WORLD_TABLE_ZENITH; i++) {
+        double theta = 0.5 * CLOUD_PI * i / (WORLD_TABLE_ZENITH - 1);
+        for (int k = 0; k < WORLD_TABLE_AZIMUTH; k++) {
+            double phi = 2.0 * CLOUD_PI * k / WORLD_TABLE_AZIMUTH;
+            double n[3] = {sin(theta) * sin(phi), cos(theta), sin(theta) * cos(phi)}, sum[3] = {0.0, 0.0, 0.0};
+            for (int q = 0; q < CELLS; q++) {
+                const double *d = dir + 3 * q;
+                double cosine = n[0] * d[0] + n[1] * d[1] + n[2] * d[2];
+                if (cosine <= 0.0)
+                    continue;
+                for (int c = 0; c < 3; c++)
+                    sum[c] += radiance[3 * q + c] * cosine;
+            }
+            for (int c = 0; c < 3; c++)
+                table->rgb[i][k][c] = (float)(sum[c] * cell);
+        }
+    }
+    free(dir);
+    free(radiance);
+}
+
+void world_irradiance(const IrradianceTable *table, const float n[3], float rgb[3])
+{
+    double y = n[1] > 1.0f ? 1.0 : (n[1] < 0.0f ? 0.0 : (double)n[1]);
+    double u = acos(y) / (0.5 * CLOUD_PI) * (WORLD_TABLE_ZENITH - 1);
+    double phi = atan2((double)n[0], (double)n[2]);
+    double v = (phi < 0.0 ? phi + 2.0 * CLOUD_PI : phi) / (2.0 * CLOUD_PI) * WORLD_TABLE_AZIMUTH;
+    int i = (int)floor(u), k = (int)floor(v);
+    i = i < 0 ? 0 : (i > WORLD_TABLE_ZENITH - 2 ? WORLD_TABLE_ZENITH - 2 : i);
+    double fu = u - i, fv = v - k;
+    fu = fu < 0.0 ? 0.0 : (fu > 1.0 ? 1.0 : fu);
+    k = ((k % WORLD_TABLE_AZIMUTH) + WORLD_TABLE_AZIMUTH) % WORLD_TABLE_AZIMUTH;
+    int k1 = (k + 1) % WORLD_TABLE_AZIMUTH;
+    for (int c = 0; c < 3; c++)
+        rgb[c] = (float)((1.0 - fu) * ((1.0 - fv) * table->rgb[i][k][c] + fv * table->rgb[i][k1][c]) +
+                         fu * ((1.0 - fv) * table->rgb[i + 1][k][c] + fv * table->rgb[i + 1][k1][c]));
+}
+
+void world_terrain_light(const SceneDesc *desc, const SkyDome *sky, const Terrain *terrain, float *sun,
+                         float *sky_part)
+{
+    IrradianceTable local; /* 29 KB */
+    IrradianceTable *t = &local;
+    world_irradiance_table(sky, t);
+    double to_sun[3];
+    world_to_sun(desc, to_sun);
+    size_t n = (size_t)terrain->size * (size_t)terrain->size;
+    for (size_t i = 0; i < n; i++) {
+        const float *nv = terrain->normal + 3 * i;
+        double cosine = nv[0] * to_sun[0] + nv[1] * to_sun[1] + nv[2] * to_sun[2];
+        float e[3];
+        world_irradiance(t, nv, e);
+        for (int c = 0; c < 3; c++) {
+            double a = desc->ground_albedo[c] / CLOUD_PI;
+            sun[3 * i + (size_t)c] = (float)(a * desc->sun_colour[c] * (cosine > 0.0 ? cosine : 0.0));
+            sky_part[3 * i + (size_t)c] = (float)(a * e[c]);
+        }
+    }
+}
+
+void world_cube_direction(int face, double s, double t, double dir[3])
+{
+    double sc = 2.0 * s - 1.0, tc = 2.0 * t - 1.0;
+    switch (face) {
+    case 0: dir[0] = 1.0; dir[1] = -tc; dir[2] = -sc; break;  /* +x */
+    case 1: dir[0] = -1.0; dir[1] = -tc; dir[2] = sc; break;  /* −x */
+    case 2: dir[0] = sc; dir[1] = 1.0; dir[2] = tc; break;    /* +y */
+    case 3: dir[0] = sc; dir[1] = -1.0; dir[2] = -tc; break;  /* −y */
+    case 4: dir[0] = sc; dir[1] = -tc; dir[2] = 1.0; break;   /* +z */
+    default: dir[0] = -sc; dir[1] = -tc; dir[2] = -1.0; break; /* −z */
+    }
+    double len = sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
+    for (int a = 0; a < 3; a++)
+        dir[a] /= len;
+}
+
+void world_sky_cube(const SkyDome *sky, int face_size, float *rgb)
+{
+    size_t face_texels = (size_t)face_size * (size_t)face_size;
+#pragma omp parallel for schedule(static)
+    for (int row = 0; row < 6 * face_size; row++) {
+        int face = row / face_size, j = row % face_size;
+        for (int i = 0; i < face_size; i++) {
+            double d[3], l[3];
+            world_cube_direction(face, (i + 0.5) / face_size, (j + 0.5) / face_size, d);
+            sky_dome_radiance(sky, d, l);
+            float *px = rgb + 3 * ((size_t)face * face_texels + (size_t)j * (size_t)face_size + (size_t)i);
+            for (int c = 0; c < 3; c++)
+                px[c] = (float)l[c];
+        }
+    }
+}
+
+void world_tone_table(double exposure_ev, ToneTable *table)
+{
+    /* The octaves that matter: x = π·L·2^EV from about 2^-19 (code 0) to 2^6 (code 255). */
+    int ev = (int)floor(exposure_ev);
+    table->low_exponent = 127 - 21 - ev;
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < WORLD_TONE_TABLE; i++) {
+        /* the middle of the bin: the leading bits of i, then a 1 and zeros */
+        uint32_t bits = ((uint32_t)(i + (table->low_exponent << WORLD_TONE_MANTISSA_BITS))
+                         << (23 - WORLD_TONE_MANTISSA_BITS)) |
+                        (1u << (22 - WORLD_TONE_MANTISSA_BITS));
+        float v;
+        memcpy(&v, &bits, sizeof v);
+        table->code[i] = image_tonemap_byte((double)v, exposure_ev);
+    }
+}
+
+unsigned char world_tone_lookup(const ToneTable *t, float radiance)
+{
+    uint32_t bits;
+    memcpy(&bits, &radiance, sizeof bits);
+    if (bits >> 31) /* negative (or −0, or a NaN with its sign set) */
+        return 0;
+    int exponent = (int)(bits >> 23);
+    if (exponent < t->low_exponent)
+        return 0;
+    if (exponent >= t->low_exponent + WORLD_TONE_OCTAVES) /* also infinity and NaN */
+        return 255;
+    return t->code[(bits >> (23 - WORLD_TONE_MANTISSA_BITS)) -
+                   ((uint32_t)t->low_exponent << WORLD_TONE_MANTISSA_BITS)];
+}
+
+void world_tonemap(const ToneTable *t, const float *rgba, size_t pixels, unsigned char *out)
+{
+#pragma omp parallel for schedule(static)
+    for (long long i = 0; i < (long long)pixels; i++) {
+        const float *p = rgba + 4 * i;
+        unsigned char *o = out + 4 * i;
+        o[0] = world_tone_lookup(t, p[0]);
+        o[1] = world_tone_lookup(t, p[1]);
+        o[2] = world_tone_lookup(t, p[2]);
+        o[3] = 255;
+    }
+}

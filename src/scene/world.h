@@ -1,0 +1,70 @@
+/* world.h — the light of one physical world (SPEC §10), what cloudscene computes of it
+ * without GL: the sky model of the scene (the one cloudrender uses, sky_model.h), the
+ * terrain's radiance per vertex, the sky's texels, and the tone map of a linear frame.
+ *
+ * Terrain (Lambertian, albedo A, unit normal n, s the unit vector towards the sun):
+ *     L = A/π · (E_sun · max(0, n·s) · T_clouds + E_sky(n)),
+ * split into the part the clouds' shadows scale (sun) and the part they leave (sky), so
+ * that the drawing multiplies the first by the shadow texture and adds the second.
+ * E_sky(n) is sky_dome_irradiance, tabulated over the hemisphere of normals (WORLD_TABLE_*
+ * steps in zenith angle and azimuth) and interpolated bilinearly.
+ *
+ * Tone map: a frame of linear radiance becomes 8-bit sRGB through a table of
+ * image_tonemap_byte (the one tone map of cloudrender's PNGs) indexed by a float's
+ * exponent and its 11 leading mantissa bits: a relative step of 2^-11, so a pixel is its
+ * exact tone map to within one code and almost always equal to it.
+ */
+#ifndef CLOUD_SCENE_WORLD_H
+#define CLOUD_SCENE_WORLD_H
+
+#include <stddef.h>
+
+#include "scene_file.h"
+#include "sky_model.h"
+#include "terrain.h"
+
+enum {
+    WORLD_TABLE_ZENITH = 25,      /* normals' zenith angles 0..90° */
+    WORLD_TABLE_AZIMUTH = 96,     /* normals' azimuths */
+    WORLD_IRRADIANCE_RINGS = 48,  /* sky_dome_irradiance's quadrature */
+    WORLD_TONE_MANTISSA_BITS = 11,
+    WORLD_TONE_OCTAVES = 40,      /* exponents covered; below: code 0, above: 255 */
+    WORLD_TONE_TABLE = WORLD_TONE_OCTAVES << WORLD_TONE_MANTISSA_BITS
+};
+
+/* The scene's sky as the shared model: kind, radiances, turbidity, scale, and the sun
+ * from the scene's light vector. The scene's sky must be physical. */
+void world_sky(const SceneDesc *desc, SkyDome *sky);
+
+/* Unit vector towards the sun: −light vector, normalised. */
+void world_to_sun(const SceneDesc *desc, double to_sun[3]);
+
+/* Per terrain point, RGB: sun[3·i] = A/π · E_sun · max(0, n·s), sky[3·i] = A/π · E_sky(n). */
+void world_terrain_light(const SceneDesc *desc, const SkyDome *sky, const Terrain *terrain, float *sun,
+                         float *sky_part);
+
+/* E_sky(n) by the table (see above); `table` from world_irradiance_table. */
+typedef struct IrradianceTable {
+    float rgb[WORLD_TABLE_ZENITH][WORLD_TABLE_AZIMUTH][3];
+} IrradianceTable;
+void world_irradiance_table(const SkyDome *sky, IrradianceTable *table);
+void world_irradiance(const IrradianceTable *table, const float n[3], float rgb[3]);
+
+/* The six faces of a cube map of the sky's radiance, face_size² RGB texels each, in GL's
+ * order (+x, −x, +y, −y, +z, −z) and orientation; rgb holds 6·face_size²·3 floats. */
+void world_sky_cube(const SkyDome *sky, int face_size, float *rgb);
+
+/* The direction a cube map texel stands for (GL's face orientation), unit length. */
+void world_cube_direction(int face, double s, double t, double dir[3]);
+
+/* The tone map's table for `exposure_ev` (WORLD_TONE_TABLE codes), and its use on a
+ * bottom-up frame of RGBA floats into RGBA bytes (alpha 255). */
+typedef struct ToneTable {
+    int low_exponent;  /* the biased exponent of the table's first octave */
+    unsigned char code[WORLD_TONE_TABLE];
+} ToneTable;
+void world_tone_table(double exposure_ev, ToneTable *table);
+void world_tonemap(const ToneTable *table, const float *rgba, size_t pixels, unsigned char *out);
+unsigned char world_tone_lookup(const ToneTable *table, float radiance);
+
+#endif
