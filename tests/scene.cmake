@@ -10,7 +10,7 @@ add_test(NAME scene.fixture
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scene/make_fixture.sh $<TARGET_FILE:cloudgen>
             $<TARGET_FILE:cloudrender> ${scene_world})
 set_tests_properties(scene.fixture PROPERTIES LABELS "scene;unit;golden;cli"
-    FIXTURES_SETUP scene_world ENVIRONMENT "${scene_env}" TIMEOUT 60)
+    FIXTURES_SETUP scene_world ENVIRONMENT "${scene_env}" TIMEOUT 240)
 
 # png_diff: 8-bit differences and centroids of frames (not cloudcompare's linear radiance)
 add_executable(png_diff scene/png_diff.c)
@@ -64,3 +64,14 @@ set_tests_properties(cli.scene_window PROPERTIES LABELS "scene;cli" FIXTURES_REQ
 cloud_add_unit_test(test_flight unit/test_flight.c cloudscenelib)
 add_test(NAME unit.flight COMMAND test_flight)
 set_tests_properties(unit.flight PROPERTIES LABELS "scene;unit")
+
+# One world (SPEC §10): closed forms of its frames (the sky is the renderer's, flat ground
+# under a uniform sky is A·S, a cloud over black is its picture's tone map).
+add_executable(world_check scene/world_check.c)
+target_link_libraries(world_check PRIVATE cloudrenderlib cloudcore)
+cloud_target_defaults(world_check)
+add_test(NAME scene.world
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scene/world_test.sh $<TARGET_FILE:cloudscene>
+            $<TARGET_FILE:world_check> ${scene_world})
+set_tests_properties(scene.world PROPERTIES LABELS "scene;analytic" FIXTURES_REQUIRED scene_world
+    ENVIRONMENT "${scene_env}" TIMEOUT 60)

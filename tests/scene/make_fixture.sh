@@ -65,6 +65,18 @@ for name in blob flat; do
     [ -s "$dir/$name-views/$name.views" ] || die "no $name-views/$name.views"
 done
 
+# One world (SPEC §10): the blob baked under the sky and sun of the one-world scenes (method
+# full, every order, a Preetham sky), and once more by nishita with a 60° field of view
+# (64 pixels of 2·tan 30°/64 at distance 1), cloudscene's, so a frame from view 0's camera
+# shows its picture pixel for pixel.
+sed -e 's/^voxel size 30/voxel size 30\nsky preetham turbidity 3\nmethod full\norder 0\nphotons 200000/' \
+    "$dir/blob.render" >"$dir/wblob.render"
+sed -e 's/^pixel distance .*/pixel distance 0.018042195912175808/' "$dir/blob.render" >"$dir/tblob.render"
+for name in wblob tblob; do
+    (cd "$dir" && "$cloudrender" --quiet "$name.render" --views 8 --above --ground -200) 2>"$dir/$name.views.err" ||
+        die "cloudrender --views $name: $(head -c 300 "$dir/$name.views.err")"
+done
+
 cat >"$dir/world.scene" <<'SCENE'
 # the scene tests' world (tests/scene/make_fixture.sh)
 scene
@@ -81,4 +93,17 @@ sed -e 's/height 20 seed 1/height 0 seed 1/' -e '/flat-views/d' "$dir/world.scen
 # bare.scene: the world's terrain without clouds, the reference for finding clouds and
 # shadows in a frame.
 sed -e '/^cloud /d' "$dir/world.scene" >"$dir/bare.scene"
+# one_sky.scene: the bare terrain under a Preetham sky (turbidity 3) and the sun <1,-2,1>.
+sed -e 's/^window 320x180/window 320x180\nsky preetham turbidity 3/' "$dir/bare.scene" >"$dir/one_sky.scene"
+# one_cloud.scene: the blob baked under that sky, over it.
+sed -e 's/^window 320x180/window 320x180\nsky preetham turbidity 3/' -e 's#blob-views/blob.views#wblob-views/wblob.views#' \
+    -e '/flat-views/d' "$dir/world.scene" >"$dir/one_cloud.scene"
+# one_flat.scene: flat ground of albedo A under a uniform sky S, no sun: radiance A·S.
+sed -e 's/height 20 seed 1/height 0 seed 1/' \
+    -e 's/^window 320x180/window 320x180\nsky uniform <0.3, 0.2, 0.1> sun colour <0, 0, 0> ground albedo <0.5, 0.25, 0.8>/' \
+    "$dir/bare.scene" >"$dir/one_flat.scene"
+# one_black.scene: the 60° blob over a black world (black sky, black ground).
+sed -e 's/height 20 seed 1/height 0 seed 1/' -e 's#blob-views/blob.views#tblob-views/tblob.views#' -e '/flat-views/d' \
+    -e 's/^window 320x180/window 320x180\nsky uniform <0, 0, 0> ground albedo <0, 0, 0>/' \
+    "$dir/world.scene" >"$dir/one_black.scene"
 echo "scene fixture in $dir"

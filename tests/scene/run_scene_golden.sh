@@ -5,6 +5,10 @@
 #   beside   the blob seen from 100 units on its −z side at its height (view 0 alone)
 #   under    straight under the blob, looking up (the view from below alone)
 #   shadow   from 600 above the ground at pitch −89, the blob and its shadow both in the frame
+# and of one world (SPEC §10; one_sky.scene and one_cloud.scene, a Preetham sky):
+#   world_sky      the sky alone, looking up away from the sun
+#   world_terrain  the terrain under sun and sky from 300 above it, looking down at 40°
+#   world_cloud    the blob baked under that sky (method full), seen beside it over the sky
 #
 # Compared on the 8-bit bytes with png_diff (not cloudcompare, which reads a PNG back as
 # linear radiance through the inverse tone curve and so magnifies differences in bright
@@ -41,18 +45,28 @@ trap 'rm -rf "$work"' EXIT
 failures=0
 fail() { echo "FAIL: $*" >&2; failures=$((failures + 1)); }
 
-names=(beside under shadow)
+names=(beside under shadow world_sky world_terrain world_cloud)
 camera_of() {
     case $1 in
         beside) echo 256,156,220,0,0 ;;
         under) echo 256,256,60,0,89 ;;
         shadow) echo 330,330,600,0,-89 ;;
+        world_sky) echo 256,256,20,60,35 ;;
+        world_terrain) echo 100,100,300,45,-40 ;;
+        world_cloud) echo 256,156,220,0,5 ;;
+    esac
+}
+scene_of() {
+    case $1 in
+        world_sky | world_terrain) echo one_sky.scene ;;
+        world_cloud) echo one_cloud.scene ;;
+        *) echo world.scene ;;
     esac
 }
 mkdir -p "$golden_dir" 2>/dev/null
 for name in "${names[@]}"; do
     frame=$work/$name.png
-    if ! "$cloudscene" "$world/world.scene" --headless --size 320x180 --camera "$(camera_of "$name")" \
+    if ! "$cloudscene" "$world/$(scene_of "$name")" --headless --size 320x180 --camera "$(camera_of "$name")" \
         -o "$frame" 2>"$work/$name.err"; then
         fail "$name: cloudscene failed: $(head -c 500 "$work/$name.err")"
         continue

@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# scene.world — closed forms of frames of one world (SPEC §10) in the fixture of
+# make_fixture.sh, checked by world_check:
+#   sky      one_sky.scene looking up (heading 60, pitch 50): each sky pixel is the
+#            renderer's sky radiance in its direction, tone-mapped, to 8-bit rounding;
+#   flat     one_flat.scene straight down over flat ground of albedo A under a uniform sky S
+#            and no sun: every pixel is the tone map of A·S = <0.15, 0.05, 0.08>;
+#   picture  one_black.scene from view 0's camera (64x64, the pictures' 60° field): a cloud
+#            over a black world is the tone map of its picture, pixel for pixel.
+# Usage: world_test.sh CLOUDSCENE WORLD_CHECK WORLD_DIR
+set -u
+export LC_ALL=C
+[ $# -eq 3 ] || { echo "Usage: world_test.sh CLOUDSCENE WORLD_CHECK WORLD_DIR" >&2; exit 2; }
+cloudscene=$1
+check=$2
+world=$3
+export GALLIUM_DRIVER=${GALLIUM_DRIVER:-llvmpipe}
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+failures=0
+fail() { echo "FAIL: $*" >&2; failures=$((failures + 1)); }
+frame() { # frame SCENE SIZE CAMERA OUT
+    "$cloudscene" "$world/$1" --headless --size "$2" --camera "$3" -o "$4" 2>"$work/err" ||
+        { fail "cloudscene $1: $(head -c 400 "$work/err")"; return 1; }
+}
+frame one_sky.scene 320x180 256,256,20,60,50 "$work/sky.png" &&
+    { "$check" sky "$work/sky.png" 60 50 || fail "the sky is not the renderer's sky"; }
+frame one_flat.scene 160x90 256,256,100,0,-89 "$work/flat.png" &&
+    { "$check" flat "$work/flat.png" 0.15 0.05 0.08 || fail "flat ground under a uniform sky is not A·S"; }
+frame one_black.scene 64x64 256,156,220,0,0 "$work/picture.png" &&
+    { "$check" picture "$work/picture.png" "$world/tblob-views/tblob_view00.exr" || fail "a cloud over black is not its picture"; }
+[ "$failures" -eq 0 ] || { echo "$failures failure(s)" >&2; exit 1; }
