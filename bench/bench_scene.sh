@@ -4,7 +4,8 @@
 #   2. the same terrain under 20 clouds (the 4 view sets placed 5 times each).
 # The view sets are baked into a temporary copy of examples/ (cloudgen each NAME.cloud,
 # then `cloudrender NAME.render --views 8`), so the checkout is left as it is.
-# Target: >= 30 frames per second. Frames go through OSMesa (GALLIUM_DRIVER, default
+# valley.scene is one world (SPEC §10: float framebuffer, sky cube map, one tone map).
+# Targets (issue 14): >= 100 frames per second with the 4 clouds, >= 60 with 20. Frames go through OSMesa (GALLIUM_DRIVER, default
 # llvmpipe: the CPU), --benchmark 120 turning 0.5° a frame.
 # Usage: bench/bench_scene.sh BUILD_DIR      (e.g. build; needs cloudgen, cloudrender, cloudscene)
 set -u
@@ -45,6 +46,6 @@ twenty=$(cd "$work" && fps twenty.scene)
 echo "cloudscene --headless 1280x720 (GALLIUM_DRIVER=$GALLIUM_DRIVER, $(nproc) CPUs):"
 echo "  valley.scene, 4 clouds:  ${valley:-?} frames per second"
 echo "  20 clouds:               ${twenty:-?} frames per second"
-echo "  target:                  >= 30 frames per second"
+echo "  targets:                 >= 100 (4 clouds) and >= 60 (20 clouds) frames per second"
 [ -n "$valley" ] && [ -n "$twenty" ] || exit 1
-awk -v a="$valley" -v b="$twenty" 'BEGIN { exit !(a >= 30 && b >= 30) }' || { echo "below the target"; exit 1; }
+awk -v a="$valley" -v b="$twenty" 'BEGIN { exit !(a >= 100 && b >= 60) }' || { echo "below the target"; exit 1; }

@@ -1,0 +1,84 @@
+#!/usr/bin/env bash
+# validate_scene.sh — cloudscene's frames of one world (SPEC §10) against a path tracer's
+# picture of the same world, and docs/validation_scene.md with the figures and images.
+#
+# examples/valley.scene's view sets are baked in a temporary copy of examples/ (cloudgen,
+# then `cloudrender NAME.render --views 8`: method full under the scene's sky and sun),
+# then for each viewpoint below cloudscene draws a frame (headless, llvmpipe) and
+# ../shared/tools/world_ref.py path-traces the world (Mitsuba 3: the terrain mesh, the
+# Preetham sky, the sun, each cloud's grid as a medium) through cloudscene's camera;
+# ../shared/tools/framecmp.py gives FLIP over the whole frame and over cloud pixels. The
+# frames, references and FLIP maps go to docs/images/scene_*.png.
+# These tools are measuring instruments, not test dependencies: nothing in CTest runs this.
+#
+# Usage: bench/validate_scene.sh BUILD_DIR [SPP] [WxH]   (defaults 1024 and 320x180)
+set -u
+export LC_ALL=C
+build=$(cd "${1:-build}" && pwd) || { echo "validate_scene: no build folder ${1:-build}" >&2; exit 2; }
+spp=${2:-1024}
+size=${3:-320x180}
+src=$(cd "$(dirname "$0")/.." && pwd)
+tools=$src/../shared/tools
+[ -d "$tools" ] || tools=/work/shared/tools
+py=$("$tools/setup_reference.sh") || { echo "validate_scene: no reference python" >&2; exit 1; }
+export GALLIUM_DRIVER=${GALLIUM_DRIVER:-llvmpipe}
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cp "$src"/examples/* "$work/"
+for name in cumulus towering wispy noisy_cumulus; do
+    (cd "$work" && "$build/src/generator/cloudgen" "$name.cloud" -o "$name.txt" &&
+        "$build/src/renderer/cloudrender" --quiet "$name.render" --views 8) ||
+        { echo "validate_scene: cannot bake $name" >&2; exit 1; }
+done
+# name | camera X,Z,EYE,HEADING,PITCH | what it shows
+views=(
+    "observer|700,20,90,10,12|the scene's observer"
+    "horizon|300,300,25,45,3|the horizon over the terrain"
+    "below|450,500,20,0,80|up at the cumulus from below"
+    "above|450,300,600,0,-55|down on the cumulus from above"
+    "beside|1100,470,330,0,2|beside the towering cloud"
+)
+images=$src/docs/images
+mkdir -p "$images"
+table=$work/table.md
+for entry in "${views[@]}"; do
+    IFS='|' read -r name camera what <<<"$entry"
+    (cd "$work" && "$build/src/scene/cloudscene" valley.scene --headless --size "$size" --camera "$camera" \
+        -o "$work/$name.png" 2>"$work/$name.err") || { echo "cloudscene $name failed: $(cat "$work/$name.err")" >&2; exit 1; }
+    t0=$(date +%s)
+    "$py" "$tools/world_ref.py" "$work/valley.scene" "$work/${name}_ref" --size "$size" --camera "$camera" \
+        --spp "$spp" >"$work/$name.ref.log" 2>&1 || { echo "world_ref $name failed: $(tail -5 "$work/$name.ref.log")" >&2; exit 1; }
+    t1=$(date +%s)
+    line=$("$py" "$tools/framecmp.py" "$work/$name.png" "$work/${name}_ref.png" --clouds "$work/${name}_ref.npz" \
+        --map "$images/scene_${name}_flip.png")
+    cp "$work/$name.png" "$images/scene_${name}.png"
+    cp "$work/${name}_ref.png" "$images/scene_${name}_ref.png"
+    flip=$(echo "$line" | sed -n 's/.*flip \([0-9.]*\).*/\1/p')
+    clouds=$(echo "$line" | sed -n 's/.*flip_clouds \([0-9.na]*\).*/\1/p')
+    share=$(echo "$line" | sed -n 's/.*flip_clouds [0-9.na]* *(\{0,1\}\([0-9.]*\) *%\{0,1\}.*/\1/p')
+    ratio=$(echo "$line" | sed -n 's/.*mean_ratio \([0-9.]*\).*/\1/p')
+    echo "$name: $line (reference $((t1 - t0)) s)"
+    echo "| $name ($what, \`--camera $camera\`) | $flip | ${clouds:-—} | $ratio |" >>"$table"
+    echo "| ![](images/scene_${name}.png) | ![](images/scene_${name}_ref.png) | ![](images/scene_${name}_flip.png) |" >>"$work/gallery.md"
+done
+{
+    echo "# Validation: cloudscene's frames of one world"
+    echo
+    echo "Made by \`bench/validate_scene.sh\` ($(date -u +%Y-%m-%d), $size, world_ref.py at $spp samples per"
+    echo "pixel, cloudscene headless on llvmpipe). \`examples/valley.scene\`: the terrain, a Preetham sky of"
+    echo "turbidity 3, the sun <1,-2,1>, four clouds whose view sets were baked by \`method full\` under"
+    echo "that sky and sun. FLIP: NVIDIA's perceptual error (0 = identical; two path-traced renders of"
+    echo "the same world differ by 0.013–0.018). Target: ≤ 0.05 over the whole frame, ≤ 0.10 over cloud"
+    echo "pixels (those whose ray crosses an optical depth ≥ 0.05 of cloud in the reference)."
+    echo
+    echo "| viewpoint | FLIP, whole frame | FLIP over cloud pixels | mean luminance, frame / reference |"
+    echo "|---|---|---|---|"
+    cat "$table"
+    echo
+    echo "| cloudscene | world_ref.py | FLIP map |"
+    echo "|---|---|---|"
+    cat "$work/gallery.md"
+    echo
+    cat "$src/bench/validation_scene_notes.md" 2>/dev/null
+} >"$src/docs/validation_scene.md"
+echo "wrote $src/docs/validation_scene.md"
