@@ -47,6 +47,8 @@
     X(void, TexGenfv, (GLenum, GLenum, const GLfloat *))                                 \
     X(void, BlendFunc, (GLenum, GLenum))                                                 \
     X(void, DepthMask, (GLboolean))                                                      \
+    X(void, DepthFunc, (GLenum))                                                         \
+    X(void, DepthRange, (GLclampd, GLclampd))                                            \
     X(void, GetIntegerv, (GLenum, GLint *))                                              \
     X(void, ReadPixels, (GLint, GLint, GLsizei, GLsizei, GLenum, GLenum, GLvoid *))      \
     X(void, PixelStorei, (GLenum, GLint))                                                \

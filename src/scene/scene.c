@@ -529,7 +529,9 @@ struct SceneWorld {
     unsigned sky_cube;
     unsigned fbo, colour, depth;      /* the linear frame */
     int width, height;                /* its size; 0: none yet */
-    float *frame;                     /* read back, RGBA floats */
+    uint16_t *frame;                  /* read back, RGBA half floats */
+    float *frame_float;               /* or RGBA floats, where the driver reads no halves */
+    int read_half;                    /* GL_ARB_half_float_pixel */
     unsigned char *bytes;             /* tone-mapped */
 };
 
@@ -570,8 +572,10 @@ static void world_release_frame(const GLApi *gl, SceneWorld *w)
     w->fbo = w->colour = w->depth = 0;
     w->width = w->height = 0;
     free(w->frame);
+    free(w->frame_float);
     free(w->bytes);
     w->frame = NULL;
+    w->frame_float = NULL;
     w->bytes = NULL;
 }
 
@@ -605,6 +609,7 @@ static CloudStatus world_gl_init(Scene *s, const GLApi *gl, Diagnostic *d)
         missing = "glSecondaryColorPointer (GL 1.4)";
     else if (!gl->WindowPos2i)
         missing = "glWindowPos2i (GL 1.4)";
+    w->read_half = has_extension(gl, "GL_ARB_half_float_pixel");
     if (missing)
         return diag_set(d, CLOUD_ERR_IO, NULL, 0, 0,
                         "a scene of one world (sky preetham or uniform) draws in linear light and needs "
@@ -624,7 +629,7 @@ static CloudStatus world_gl_init(Scene *s, const GLApi *gl, Diagnostic *d)
     gl->TexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
     gl->PixelStorei(GL_UNPACK_ALIGNMENT, 1);
     for (int f = 0; f < 6; f++)
-        gl->TexImage2D(GL_TEXTURE_CUBE_MAP_POSITIVE_X + (GLenum)f, 0, GL_RGB32F_ARB, SKY_CUBE_SIZE, SKY_CUBE_SIZE, 0,
+        gl->TexImage2D(GL_TEXTURE_CUBE_MAP_POSITIVE_X + (GLenum)f, 0, GL_RGB16F_ARB, SKY_CUBE_SIZE, SKY_CUBE_SIZE, 0,
                        GL_RGB, GL_FLOAT, texels + (size_t)f * face * 3);
     gl->BindTexture(GL_TEXTURE_CUBE_MAP, 0);
     free(texels);
@@ -638,9 +643,13 @@ static int world_begin(Scene *s, int width, int height)
     SceneWorld *w = s->world;
     if (w->width != width || w->height != height || !w->fbo) {
         world_release_frame(gl, w);
-        w->frame = malloc((size_t)width * (size_t)height * 4 * sizeof *w->frame);
-        w->bytes = malloc((size_t)width * (size_t)height * 4);
-        if (!w->frame || !w->bytes) {
+        size_t pixels = (size_t)width * (size_t)height;
+        if (w->read_half)
+            w->frame = malloc(pixels * 4 * sizeof *w->frame);
+        else
+            w->frame_float = malloc(pixels * 4 * sizeof *w->frame_float);
+        w->bytes = malloc(pixels * 4);
+        if ((!w->frame && !w->frame_float) || !w->bytes) {
             world_release_frame(gl, w);
             return 0;
         }
@@ -649,7 +658,9 @@ static int world_begin(Scene *s, int width, int height)
         gl->GenRenderbuffersEXT(1, &w->depth);
         gl->BindFramebufferEXT(GL_FRAMEBUFFER_EXT, w->fbo);
         gl->BindRenderbufferEXT(GL_RENDERBUFFER_EXT, w->colour);
-        gl->RenderbufferStorageEXT(GL_RENDERBUFFER_EXT, GL_RGBA32F_ARB, width, height);
+        /* half floats: radiance to 0.05 %, half the memory traffic of 32-bit floats in a
+         * software rasteriser's blending, and the tone map one table load per channel */
+        gl->RenderbufferStorageEXT(GL_RENDERBUFFER_EXT, GL_RGBA16F_ARB, width, height);
         gl->FramebufferRenderbufferEXT(GL_FRAMEBUFFER_EXT, GL_COLOR_ATTACHMENT0_EXT, GL_RENDERBUFFER_EXT, w->colour);
         gl->BindRenderbufferEXT(GL_RENDERBUFFER_EXT, w->depth);
         gl->RenderbufferStorageEXT(GL_RENDERBUFFER_EXT, GL_DEPTH_COMPONENT24, width, height);
@@ -678,9 +689,15 @@ static void world_end(Scene *s)
     const GLApi *gl = s->gl;
     SceneWorld *w = s->world;
     gl->PixelStorei(GL_PACK_ALIGNMENT, 4);
-    gl->ReadPixels(0, 0, w->width, w->height, GL_RGBA, GL_FLOAT, w->frame);
+    size_t pixels = (size_t)w->width * (size_t)w->height;
+    if (w->read_half) {
+        gl->ReadPixels(0, 0, w->width, w->height, GL_RGBA, GL_HALF_FLOAT_ARB, w->frame);
+        world_tonemap_half(&w->tone, w->frame, pixels, w->bytes);
+    } else {
+        gl->ReadPixels(0, 0, w->width, w->height, GL_RGBA, GL_FLOAT, w->frame_float);
+        world_tonemap(&w->tone, w->frame_float, pixels, w->bytes);
+    }
     gl->BindFramebufferEXT(GL_FRAMEBUFFER_EXT, 0);
-    world_tonemap(&w->tone, w->frame, (size_t)w->width * (size_t)w->height, w->bytes);
     gl->Disable(GL_DEPTH_TEST);
     gl->Disable(GL_BLEND);
     gl->PixelStorei(GL_UNPACK_ALIGNMENT, 4);
@@ -1122,21 +1139,30 @@ void scene_draw(Scene *s, int width, int height)
     gl->MatrixMode(GL_MODELVIEW);
     gl->LoadMatrixf((const GLfloat *)view);
 
-    gl->Disable(GL_DEPTH_TEST);
     gl->Disable(GL_BLEND);
-    if (s->world)
-        draw_world_sky(s, eye, 0.4f * far);
-    else
-        draw_sky(s, eye, 0.4f * far);
-    gl->Enable(GL_DEPTH_TEST);
     float sun[3] = {(float)s->desc.light_vector[0], (float)s->desc.light_vector[1], (float)s->desc.light_vector[2]};
     float len = sqrtf(sun[0] * sun[0] + sun[1] * sun[1] + sun[2] * sun[2]);
     for (int a = 0; a < 3; a++)
         sun[a] /= len;
-    if (s->world)
+    if (s->world) {
+        /* The terrain first, then the sky at the far plane where no terrain is: the
+         * rasteriser's early depth test then skips the sky's texture lookups behind the
+         * hills (one world's sky is a float cube map, the costliest pixels of a frame). */
+        gl->Enable(GL_DEPTH_TEST);
         draw_world_terrain(s);
-    else
+        gl->DepthFunc(GL_LEQUAL);
+        gl->DepthRange(1.0, 1.0);
+        gl->DepthMask(GL_FALSE);
+        draw_world_sky(s, eye, 0.4f * far);
+        gl->DepthMask(GL_TRUE);
+        gl->DepthRange(0.0, 1.0);
+        gl->DepthFunc(GL_LESS);
+    } else {
+        gl->Disable(GL_DEPTH_TEST);
+        draw_sky(s, eye, 0.4f * far);
+        gl->Enable(GL_DEPTH_TEST);
         draw_terrain(s, sun);
+    }
 
     /* clouds back to front, over what is drawn, without writing depth */
     CloudOrder order[SCENE_MAX_CLOUDS];

@@ -168,6 +168,34 @@ void world_tone_table(double exposure_ev, ToneTable *table)
         memcpy(&v, &bits, sizeof v);
         table->code[i] = image_tonemap_byte((double)v, exposure_ev);
     }
+#pragma omp parallel for schedule(static)
+    for (int h = 0; h < 1 << 16; h++)
+        table->half_code[h] = image_tonemap_byte((double)world_half_to_float((uint16_t)h), exposure_ev);
+}
+
+float world_half_to_float(uint16_t half)
+{
+    int sign = half >> 15, exponent = (half >> 10) & 0x1f, mantissa = half & 0x3ff;
+    float v;
+    if (exponent == 0)
+        v = ldexpf((float)mantissa, -24); /* subnormal */
+    else if (exponent == 31)
+        v = mantissa ? NAN : INFINITY;
+    else
+        v = ldexpf((float)(mantissa | 0x400), exponent - 25);
+    return sign ? -v : v;
+}
+
+void world_tonemap_half(const ToneTable *t, const uint16_t *rgba, size_t pixels, unsigned char *out)
+{
+    for (size_t i = 0; i < pixels; i++) {
+        const uint16_t *p = rgba + 4 * i;
+        unsigned char *o = out + 4 * i;
+        o[0] = t->half_code[p[0]];
+        o[1] = t->half_code[p[1]];
+        o[2] = t->half_code[p[2]];
+        o[3] = 255;
+    }
 }
 
 unsigned char world_tone_lookup(const ToneTable *t, float radiance)
@@ -187,7 +215,6 @@ unsigned char world_tone_lookup(const ToneTable *t, float radiance)
 
 void world_tonemap(const ToneTable *t, const float *rgba, size_t pixels, unsigned char *out)
 {
-#pragma omp parallel for schedule(static)
     for (long long i = 0; i < (long long)pixels; i++) {
         const float *p = rgba + 4 * i;
         unsigned char *o = out + 4 * i;

@@ -18,6 +18,7 @@
 #define CLOUD_SCENE_WORLD_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 #include "scene_file.h"
 #include "sky_model.h"
@@ -62,9 +63,19 @@ void world_cube_direction(int face, double s, double t, double dir[3]);
 typedef struct ToneTable {
     int low_exponent;  /* the biased exponent of the table's first octave */
     unsigned char code[WORLD_TONE_TABLE];
+    /* The code of every half-float value (IEEE binary16 bits): the frame is a half-float
+     * buffer, so this is the exact tone map of what it holds, one load per channel. */
+    unsigned char half_code[1 << 16];
 } ToneTable;
 void world_tone_table(double exposure_ev, ToneTable *table);
 void world_tonemap(const ToneTable *table, const float *rgba, size_t pixels, unsigned char *out);
 unsigned char world_tone_lookup(const ToneTable *table, float radiance);
+
+/* The same for a frame of RGBA half floats. One thread: it runs once a frame, between
+ * the GL driver's own threads, where OpenMP's waiting workers would take their cores. */
+void world_tonemap_half(const ToneTable *table, const uint16_t *rgba, size_t pixels, unsigned char *out);
+
+/* A binary16 value as a float (exact). */
+float world_half_to_float(uint16_t half);
 
 #endif
