@@ -20,7 +20,7 @@
 
 enum {
     ORDER_MAX = 1000,
-    EXTENSION_COUNT = 16 /* the RENDER_SET_* bits */
+    EXTENSION_COUNT = 18 /* the RENDER_SET_* bits */
 };
 
 #define MAX_PIXELS ((double)CLOUD_IMAGE_MAX_PIXELS)
@@ -34,13 +34,50 @@ typedef struct Parser {
     char *folder;                     /* the parameter file's folder; owned */
     Triple up_vector;                 /* as written, for the cross-field check */
     int set_line[EXTENSION_COUNT];    /* where each extension was given */
+    size_t set_offset[EXTENSION_COUNT];
 } Parser;
 
 /* The extensions, by their RENDER_SET_* bit index. */
 static const char *const extension_keyword[EXTENSION_COUNT] = {
     "voxel size", "extinction",   "asymmetry", "mie weight", "albedo",   "up vector", "method",
     "order",      "pattern size", "samples",   "seed",       "exposure", "output",
-    "sky",        "sun colour", "photons"};
+    "sky",        "sun colour", "photons",  "liquid water content", "droplet radius"};
+
+enum { SET_EXTINCTION = 1, SET_LIQUID_WATER = 16, SET_DROPLET_RADIUS = 17 }; /* bit indices */
+
+/* Liquid water content and droplet radius are the alternative to `extinction`: a file
+ * gives one or the other; refused at whichever of them comes second. */
+static CloudStatus check_optics_conflict(Parser *p, int which, const Token *first)
+{
+    int other = which == SET_EXTINCTION
+                    ? (p->set_line[SET_LIQUID_WATER] ? SET_LIQUID_WATER
+                                                     : p->set_line[SET_DROPLET_RADIUS] ? SET_DROPLET_RADIUS : -1)
+                    : (p->set_line[SET_EXTINCTION] ? SET_EXTINCTION : -1);
+    if (other < 0)
+        return CLOUD_OK;
+    return lexer_error_at(&p->lx, CLOUD_ERR_SYNTAX, first->offset,
+                          "'%s' cannot be given with '%s' (line %d): the extinction comes from "
+                          "one or the other",
+                          extension_keyword[which], extension_keyword[other], p->set_line[other]);
+}
+
+/* β = 1.5·W / (ρ_w·R), ρ_w = 10^6 g/m³, R in metres, in per km: 1500·W/R with R in µm. */
+static CloudStatus optics_from_water(Parser *p)
+{
+    int lwc = p->set_line[SET_LIQUID_WATER] != 0, radius = p->set_line[SET_DROPLET_RADIUS] != 0;
+    if (!lwc && !radius)
+        return CLOUD_OK;
+    if (lwc != radius) {
+        int given = lwc ? SET_LIQUID_WATER : SET_DROPLET_RADIUS;
+        return lexer_error_at(&p->lx, CLOUD_ERR_SYNTAX, p->set_offset[given],
+                              "'%s' needs '%s' too", extension_keyword[given],
+                              extension_keyword[lwc ? SET_DROPLET_RADIUS : SET_LIQUID_WATER]);
+    }
+    RenderParams *r = &p->params;
+    r->extinction_per_km = 1500.0 * r->liquid_water_g_m3 / r->droplet_radius_um;
+    r->set |= RENDER_SET_EXTINCTION;
+    return CLOUD_OK;
+}
 
 /* An integer in lo..hi for `what`. */
 static CloudStatus integer_in(Parser *p, const char *what, double lo, double hi, double *out)
@@ -304,7 +341,8 @@ static CloudStatus method(Parser *p)
  *           | "method" Method | "order" integer | "pattern size" integer
  *           | "samples" integer | "seed" integer | "exposure" number | "output" name
  *           | "sky" ("uniform" Colour | "preetham" "turbidity" number ["scale" number])
- *             ["below" Colour] | "sun colour" Colour | "photons" integer .
+ *             ["below" Colour] | "sun colour" Colour | "photons" integer
+ *           | "liquid water content" number | "droplet radius" number .
  * (all extensions; each at most once) */
 static CloudStatus extension(Parser *p, const Token *first)
 {
@@ -331,6 +369,12 @@ static CloudStatus extension(Parser *p, const Token *first)
         return lexer_error_at(&p->lx, CLOUD_ERR_SYNTAX, first->offset,
                               "'%s' given twice (first at line %d)", keyword, p->set_line[which]);
     p->set_line[which] = first->line;
+    p->set_offset[which] = first->offset;
+    if (which == SET_EXTINCTION || which == SET_LIQUID_WATER || which == SET_DROPLET_RADIUS) {
+        status = check_optics_conflict(p, which, first);
+        if (status != CLOUD_OK)
+            return status;
+    }
 
     RenderParams *r = &p->params;
     double v = 0;
@@ -425,6 +469,14 @@ static CloudStatus extension(Parser *p, const Token *first)
         status = integer_in(p, keyword, 1, (double)RENDER_MAX_PHOTONS, &v);
         r->photons = (long long)v;
         break;
+    case RENDER_SET_LIQUID_WATER:
+        status = number_in(p, keyword, BOUND_OPEN, 0, BOUND_CLOSED, 10,
+                           "greater than 0 and at most 10", &r->liquid_water_g_m3);
+        break;
+    case RENDER_SET_DROPLET_RADIUS:
+        status = number_in(p, keyword, BOUND_CLOSED, 1, BOUND_CLOSED, 100,
+                           "between 1 and 100", &r->droplet_radius_um);
+        break;
     default:
         break;
     }
@@ -485,6 +537,8 @@ static CloudStatus render_parameters(Parser *p)
     }
     if (status == CLOUD_OK && (p->params.set & RENDER_SET_UP_VECTOR))
         status = check_up_vector(p);
+    if (status == CLOUD_OK)
+        status = optics_from_water(p);
     return status;
 }
 

@@ -36,7 +36,9 @@ enum {
     RENDER_SET_OUTPUT = 1u << 12,
     RENDER_SET_SKY = 1u << 13,
     RENDER_SET_SUN_COLOUR = 1u << 14,
-    RENDER_SET_PHOTONS = 1u << 15
+    RENDER_SET_PHOTONS = 1u << 15,
+    RENDER_SET_LIQUID_WATER = 1u << 16,   /* with RENDER_SET_DROPLET_RADIUS, sets the extinction */
+    RENDER_SET_DROPLET_RADIUS = 1u << 17
 };
 
 typedef enum SkyKind {
@@ -58,7 +60,9 @@ typedef struct RenderParams {
 
     /* Extensions, with their defaults. */
     double voxel_size_m;           /* 10 */
-    double extinction_per_km;      /* β, 16.33 */
+    double extinction_per_km;      /* β, 16.33; or 1500·W/R from the two below */
+    double liquid_water_g_m3;      /* W, liquid water content at density 1; 0: not given */
+    double droplet_radius_um;      /* R, effective droplet radius; 0: not given */
     double asymmetry;              /* g of the Mie (Cornette–Shanks) part, 0.75; |g| < 1 */
     double mie_weight;             /* 0.95; the rest is Rayleigh */
     double albedo;                 /* single-scattering albedo, 1 */

@@ -36,6 +36,8 @@ static void check_defaults(const RenderParams *r)
     CHECK(r->seed == 1);
     CHECK_NEAR(r->exposure_ev, 0, 0);
     CHECK(r->output == NULL);
+    CHECK_NEAR(r->liquid_water_g_m3, 0, 0);
+    CHECK_NEAR(r->droplet_radius_um, 0, 0);
     CHECK(r->set == 0);
 }
 
@@ -393,6 +395,29 @@ static const BadCase bad_cases[] = {
     {HEAD "photons 2e6", 9, 9, SYN, "expected an integer for the photons, found '2e6'"},
     {HEAD "seed 4294967296", 9, 6, VAL, "seed must be between 0 and 4294967295, not 4294967296"},
     {HEAD "seed -1", 9, 6, VAL, "seed must be between 0 and 4294967295, not -1"},
+    /* issue 15: liquid water content and droplet radius, the alternative to extinction */
+    {HEAD "liquid water content 0.3", 9, 1, SYN, "'liquid water content' needs 'droplet radius' too"},
+    {HEAD "albedo 1\ndroplet radius 10", 10, 1, SYN, "'droplet radius' needs 'liquid water content' too"},
+    {HEAD "extinction 40\nliquid water content 0.3 droplet radius 10", 10, 1, SYN,
+     "'liquid water content' cannot be given with 'extinction' (line 9): the extinction comes "
+     "from one or the other"},
+    {HEAD "droplet radius 10 liquid water content 0.3\n  extinction 40", 10, 3, SYN,
+     "'extinction' cannot be given with 'liquid water content' (line 9): the extinction comes "
+     "from one or the other"},
+    {HEAD "liquid water content 0.3 droplet radius 10 liquid water content 0.4", 9, 44, SYN,
+     "'liquid water content' given twice (first at line 9)"},
+    {HEAD "liquid water 0.3", 9, 14, SYN,
+     "expected 'liquid water content', found '0.3'"},
+    {HEAD "liquid water content 0 droplet radius 10", 9, 22, VAL,
+     "liquid water content must be greater than 0 and at most 10, not 0"},
+    {HEAD "liquid water content 11 droplet radius 10", 9, 22, VAL,
+     "liquid water content must be greater than 0 and at most 10, not 11"},
+    {HEAD "liquid water content 0.3 droplet radius 0.5", 9, 41, VAL,
+     "droplet radius must be between 1 and 100, not 0.5"},
+    {HEAD "liquid water content 0.3 droplet radius 101", 9, 41, VAL,
+     "droplet radius must be between 1 and 100, not 101"},
+    {HEAD "liquid water content 0.3 droplet radius", 9, 40, SYN,
+     "expected a number for the droplet radius, found end of file"},
 };
 
 static void test_bad_table(void)
@@ -506,8 +531,35 @@ static void test_light_extensions(void)
     CHECK_STR(line, "t.render:4:1: error: 'sun colour' given twice (first at line 3)");
 }
 
+/* Issue 15: β = 1.5·W/(ρ_w·R) per km, the alternative to `extinction`. */
+static void test_optics_from_water(void)
+{
+    RenderParams r;
+    Diagnostic d;
+    CHECK(parse(HEAD "liquid water content 0.3\ndroplet radius 10\n", &r, &d) == CLOUD_OK);
+    CHECK_NEAR(r.extinction_per_km, 45.0, 1e-12); /* 1.5·0.3/(1e6·1e-5) = 0.045 /m */
+    CHECK_NEAR(r.liquid_water_g_m3, 0.3, 0);
+    CHECK_NEAR(r.droplet_radius_um, 10, 0);
+    CHECK((r.set & RENDER_SET_EXTINCTION) && (r.set & RENDER_SET_LIQUID_WATER) &&
+          (r.set & RENDER_SET_DROPLET_RADIUS));
+    render_params_free(&r);
+    /* Either order, with other items between; the bounds themselves. */
+    CHECK(parse(HEAD "DROPLET RADIUS 1 voxel size 5 liquid water content 10\n", &r, &d) == CLOUD_OK);
+    CHECK_NEAR(r.extinction_per_km, 15000.0, 1e-9);
+    render_params_free(&r);
+    CHECK(parse(HEAD "droplet radius 100 liquid water content 1e-3\n", &r, &d) == CLOUD_OK);
+    CHECK_NEAR(r.extinction_per_km, 0.015, 1e-15);
+    render_params_free(&r);
+    /* Without them, the thesis default stays. */
+    CHECK(parse(HEAD, &r, &d) == CLOUD_OK);
+    CHECK_NEAR(r.extinction_per_km, 16.33, 0);
+    CHECK(!(r.set & RENDER_SET_EXTINCTION));
+    render_params_free(&r);
+}
+
 int main(void)
 {
+    test_optics_from_water();
     test_light_extensions();
     test_init();
     test_thesis_spellings();
