@@ -1,5 +1,5 @@
-# cloudgenlib: noise and the ellipsoid generator; cloudgen: its command-line front.
-add_library(cloudgenlib STATIC noise.c generator.c)
+# cloudgenlib: noise, the cumulus shape model and the ellipsoid generator; cloudgen: its command-line front.
+add_library(cloudgenlib STATIC noise.c cumulus.c generator.c)
 target_include_directories(cloudgenlib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cloudgenlib PUBLIC cloudparse cloudcore)
 cloud_target_defaults(cloudgenlib)

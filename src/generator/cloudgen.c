@@ -38,6 +38,28 @@ static void print_usage(FILE *stream)
           "      --summary       print a short summary of the grid on standard error\n"
           "  -h, --help          show this help and exit\n"
           "  -V, --version       show the version and exit\n"
+          "\n"
+          "The description (grammars/cloud.ebnf): 'cloud', 'minimal coordinates <x,y,z>',\n"
+          "'maximal coordinates <x,y,z>', optional settings, then any number of\n"
+          "'ellipsoid center <x,y,z> semiaxis <a,b,c> [center density D] [border density D]\n"
+          "[noise factor PERCENT]'. Settings: 'noise factor PERCENT', 'noise seed N' (or\n"
+          "'seed N'), 'noise octaves N', 'noise scale VOXELS', 'noise interpolation\n"
+          "cosine|cubic|gradient', 'noise smoothing', and the shape model:\n"
+          "  shape ellipsoids    the default: each ellipsoid's density falls linearly to\n"
+          "                      its surface (the thesis)\n"
+          "  shape cumulus       billowing cumulus from the same ellipsoids: each surface\n"
+          "                      moves out and in by multi-scale round lobes (Worley\n"
+          "                      noise), a flat base, wisps at the bottom; then, optional:\n"
+          "    billows A         how far, as a fraction of each radius (0..0.5, 0.2)\n"
+          "    lobe size VOXELS  the largest lobes (default 0.6 x each ellipsoid's mean\n"
+          "                      semi-axis)\n"
+          "    roughness G       each octave of half-size lobes G times as strong as the\n"
+          "                      last (0.3..0.8, 0.6)\n"
+          "    base Y            the flat base's y (default: the ellipsoids' lowest point)\n"
+          "    wisps F           the lowest fraction of the height that is wispy (0..1,\n"
+          "                      0.1)\n"
+          "  Give the ellipsoids a border density (0.5-0.8) for a cumulus' sharp edge; a\n"
+          "  description without 'shape cumulus' gives the thesis' densities exactly.\n"
           "\n",
           stream);
     fprintf(stream,
@@ -52,8 +74,9 @@ static void print_usage(FILE *stream)
           "SIGHUP remove the temporaries.\n"
           "\n"
           "Exit status: 0 on success, 1 on bad input or a failed write, 2 on a usage error.\n"
-          "Example:\n"
-          "  cloudgen examples/cumulus.cloud -o cumulus.txt --summary\n",
+          "Examples:\n"
+          "  cloudgen examples/cumulus.cloud -o cumulus.txt --summary\n"
+          "  cloudgen examples/cumulus_mediocris.cloud -o cumulus_mediocris.vdb\n",
           stream);
 }
 

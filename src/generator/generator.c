@@ -4,6 +4,7 @@
 #include <math.h>
 #include <stdlib.h>
 
+#include "cumulus.h"
 #include "noise.h"
 
 #ifdef _OPENMP
@@ -27,20 +28,20 @@ static double clamp01(double v)
     return v < 0.0 ? 0.0 : (v > 1.0 ? 1.0 : v);
 }
 
-/* The rows of ellipsoid e that voxel row (j,k) crosses: [*first, *last] in i, empty when
+/* The rows of ellipsoid e (with the given semi-axes) that voxel row (j,k) crosses: [*first, *last] in i, empty when
  * first > last. Computed from the ellipsoid equation, widened by one voxel on each side
  * so rounding can never drop a voxel that generator_ellipsoid_density would count. */
-static void ellipsoid_row_span(const Ellipsoid *e, const int min[3], int nx, double py, double pz,
-                               int *first, int *last)
+static void ellipsoid_row_span(const Ellipsoid *e, const double semiaxis[3], const int min[3],
+                               int nx, double py, double pz, int *first, int *last)
 {
-    double v = (py - e->center[1]) / e->semiaxis[1];
-    double w = (pz - e->center[2]) / e->semiaxis[2];
+    double v = (py - e->center[1]) / semiaxis[1];
+    double w = (pz - e->center[2]) / semiaxis[2];
     double rest = 1.0 - v * v - w * w;
     *first = 1;
     *last = 0;
     if (rest < 0.0)
         return;
-    double half = e->semiaxis[0] * sqrt(rest);
+    double half = semiaxis[0] * sqrt(rest);
     double lo = floor(e->center[0] - half) - 1.0 - min[0];
     double hi = ceil(e->center[0] + half) + 1.0 - min[0];
     if (hi < 0.0 || lo > (double)(nx - 1))
@@ -59,6 +60,15 @@ CloudStatus generator_build_grid(const CloudDesc *desc, const GeneratorOptions *
     if (status != CLOUD_OK)
         return status;
 
+    const int cumulus = desc->shape.kind == CLOUD_SHAPE_CUMULUS;
+    CumulusModel model = {0};
+    if (cumulus) {
+        status = cumulus_model_init(&model, desc, d);
+        if (status != CLOUD_OK) {
+            grid_free(out);
+            return status;
+        }
+    }
     int any_ellipsoid_noise = 0;
     for (size_t e = 0; e < desc->ellipsoid_count; e++)
         if (desc->ellipsoids[e].noise_factor_percent > 0.0)
@@ -67,6 +77,7 @@ CloudStatus generator_build_grid(const CloudDesc *desc, const GeneratorOptions *
     if (desc->noise.factor_percent > 0.0) {
         cloud_noise = noise_field_create(&desc->noise, 0, desc->min, desc->max, d);
         if (!cloud_noise) {
+            cumulus_model_free(&model);
             grid_free(out);
             return d ? d->status : CLOUD_ERR_NOMEM;
         }
@@ -75,6 +86,7 @@ CloudStatus generator_build_grid(const CloudDesc *desc, const GeneratorOptions *
         ellipsoid_noise = noise_field_create(&desc->noise, 1, desc->min, desc->max, d);
         if (!ellipsoid_noise) {
             noise_field_destroy(cloud_noise);
+            cumulus_model_free(&model);
             grid_free(out);
             return d ? d->status : CLOUD_ERR_NOMEM;
         }
@@ -91,6 +103,7 @@ CloudStatus generator_build_grid(const CloudDesc *desc, const GeneratorOptions *
 #endif
     double *rows = malloc((size_t)threads * (size_t)n[0] * sizeof *rows);
     if (!rows) {
+        cumulus_model_free(&model);
         noise_field_destroy(cloud_noise);
         noise_field_destroy(ellipsoid_noise);
         grid_free(out);
@@ -112,7 +125,8 @@ CloudStatus generator_build_grid(const CloudDesc *desc, const GeneratorOptions *
         for (size_t e = 0; e < desc->ellipsoid_count; e++) {
             const Ellipsoid *el = &desc->ellipsoids[e];
             int first, last;
-            ellipsoid_row_span(el, desc->min, n[0], py, pz, &first, &last);
+            ellipsoid_row_span(el, cumulus ? model.ellipsoids[e].outer : el->semiaxis, desc->min,
+                               n[0], py, pz, &first, &last);
             if (first > last)
                 continue;
             if (!touched) {
@@ -122,8 +136,13 @@ CloudStatus generator_build_grid(const CloudDesc *desc, const GeneratorOptions *
             }
             double factor = el->noise_factor_percent / 100.0;
             for (int i = first; i <= last; i++) {
+                /* A sum at 1 stays 1 (densities are never negative, the sum is clamped):
+                 * the cumulus model, costly per voxel, skips the rest exactly. */
+                if (cumulus && sum[i] >= 1.0)
+                    continue;
                 double px = desc->min[0] + i;
-                double rho = generator_ellipsoid_density(el, px, py, pz);
+                double rho = cumulus ? cumulus_density(&model, e, px, py, pz)
+                                     : generator_ellipsoid_density(el, px, py, pz);
                 if (rho <= 0.0)
                     continue;
                 if (factor > 0.0)
@@ -145,6 +164,7 @@ CloudStatus generator_build_grid(const CloudDesc *desc, const GeneratorOptions *
         }
     }
     free(rows);
+    cumulus_model_free(&model);
     noise_field_destroy(cloud_noise);
     noise_field_destroy(ellipsoid_noise);
     return CLOUD_OK;

@@ -37,12 +37,41 @@ typedef enum NoiseItem {
 static const char *const item_word[ITEM_COUNT] = {"factor", "seed", "octaves",
                                                   "scale", "interpolation", "smoothing"};
 
+/* The items of `shape cumulus`, for "given twice" messages. */
+typedef enum CumulusItem {
+    CUMULUS_BILLOWS,
+    CUMULUS_LOBE_SIZE,
+    CUMULUS_ROUGHNESS,
+    CUMULUS_BASE,
+    CUMULUS_WISPS,
+    CUMULUS_COUNT
+} CumulusItem;
+
+static const char *const cumulus_keyword[CUMULUS_COUNT] = {"billows", "lobe size", "roughness",
+                                                           "base", "wisps"};
+
 typedef struct Parser {
     Lexer lx;
     CloudDesc desc;
     size_t capacity;            /* of desc.ellipsoids */
     int item_line[ITEM_COUNT];  /* where each noise setting was first given; 0: not yet */
+    int shape_line;             /* where `shape` was given; 0: not yet */
+    int cumulus_line[CUMULUS_COUNT];
 } Parser;
+
+/* The cumulus item a word starts, or CUMULUS_COUNT. */
+static CumulusItem cumulus_item(const Parser *p, const Token *tok)
+{
+    for (int i = 0; i < CUMULUS_COUNT; i++) {
+        char word[16];
+        size_t n = strcspn(cumulus_keyword[i], " ");
+        memcpy(word, cumulus_keyword[i], n);
+        word[n] = '\0';
+        if (token_is_word(&p->lx, tok, word))
+            return (CumulusItem)i;
+    }
+    return CUMULUS_COUNT;
+}
 
 static const char axis_name[3] = {'x', 'y', 'z'};
 
@@ -208,6 +237,94 @@ static CloudStatus noise_setting(Parser *p)
     return status;
 }
 
+/* A number for `what` within [lo, hi], "must be <rule>" otherwise. */
+static CloudStatus number_between(Parser *p, const char *what, double lo, double hi,
+                                  const char *rule, double *out)
+{
+    Token tok;
+    char expected[48];
+    snprintf(expected, sizeof expected, "the %s", what);
+    CloudStatus status = lexer_expect_number(&p->lx, expected, &tok);
+    if (status == CLOUD_OK && !(tok.number >= lo && tok.number <= hi))
+        status = lexer_bad_value(&p->lx, &tok, what, rule);
+    if (status == CLOUD_OK)
+        *out = tok.number;
+    return status;
+}
+
+/* CumulusItem = "billows" number | "lobe" "size" number | "roughness" number
+ *             | "base" number | "wisps" number .   (extension) */
+static CloudStatus cumulus_setting(Parser *p, CumulusItem item, const Token *first)
+{
+    const char *keyword = cumulus_keyword[item];
+    CloudStatus status = lexer_expect_keyword(&p->lx, keyword, "", NULL);
+    if (status != CLOUD_OK)
+        return status;
+    if (p->cumulus_line[item])
+        return lexer_error_at(&p->lx, CLOUD_ERR_SYNTAX, first->offset,
+                              "'%s' given twice (first at line %d)", keyword,
+                              p->cumulus_line[item]);
+    p->cumulus_line[item] = first->line;
+    ShapeSettings *shape = &p->desc.shape;
+    switch (item) {
+    case CUMULUS_BILLOWS:
+        return number_between(p, "billows", 0.0, 0.5, "between 0 and 0.5", &shape->billows);
+    case CUMULUS_LOBE_SIZE:
+        return number_between(p, "lobe size", 2.0, CLOUD_DESC_MAX_EXTENT, "between 2 and 4096",
+                              &shape->lobe_size_voxels);
+    case CUMULUS_ROUGHNESS:
+        return number_between(p, "roughness", 0.3, 0.8, "between 0.3 and 0.8",
+                              &shape->roughness);
+    case CUMULUS_BASE:
+        shape->has_base = 1;
+        return number_between(p, "base", -COORD_LIMIT, COORD_LIMIT,
+                              "between -1000000000 and 1000000000", &shape->base_y);
+    case CUMULUS_WISPS:
+        return number_between(p, "wisps", 0.0, 1.0, "between 0 and 1", &shape->wisps);
+    case CUMULUS_COUNT:
+        break;
+    }
+    return CLOUD_OK;
+}
+
+/* Shape = "shape" ( "ellipsoids" | "cumulus" {CumulusItem} ) .   (extension) */
+static CloudStatus shape(Parser *p)
+{
+    Token first, word;
+    CloudStatus status = lexer_peek(&p->lx, &first);
+    if (status != CLOUD_OK)
+        return status;
+    lexer_consume(&p->lx); /* "shape" */
+    if (p->shape_line)
+        return lexer_error_at(&p->lx, CLOUD_ERR_SYNTAX, first.offset,
+                              "'shape' given twice (first at line %d)", p->shape_line);
+    p->shape_line = first.line;
+    status = lexer_peek(&p->lx, &word);
+    if (status != CLOUD_OK)
+        return status;
+    if (token_is_word(&p->lx, &word, "ellipsoids")) {
+        lexer_consume(&p->lx);
+        p->desc.shape.kind = CLOUD_SHAPE_ELLIPSOIDS;
+        return CLOUD_OK;
+    }
+    if (!token_is_word(&p->lx, &word, "cumulus"))
+        return lexer_error_found(&p->lx, &word, "expected 'ellipsoids' or 'cumulus' after 'shape'");
+    lexer_consume(&p->lx);
+    p->desc.shape.kind = CLOUD_SHAPE_CUMULUS;
+    for (;;) {
+        Token tok;
+        status = lexer_peek(&p->lx, &tok);
+        if (status != CLOUD_OK)
+            return status;
+        CumulusItem item = cumulus_item(p, &tok);
+        if (item == CUMULUS_COUNT)
+            return CLOUD_OK;
+        status = cumulus_setting(p, item, &tok);
+        if (status != CLOUD_OK)
+            return status;
+    }
+}
+
 /* Center = "center" Tripple . */
 static CloudStatus center(Parser *p, Ellipsoid *e)
 {
@@ -335,8 +452,8 @@ static CloudStatus ellipsoid(Parser *p)
     return CLOUD_OK;
 }
 
-/* Cloud = "cloud" Minimal Maximal {NoiseSetting} {Ellipsoid} .
- * (thesis: [Noise] instead of {NoiseSetting}) */
+/* Cloud = "cloud" Minimal Maximal {NoiseSetting | Shape} {Ellipsoid} .
+ * (thesis: [Noise] instead of {NoiseSetting}; Shape is an extension) */
 static CloudStatus cloud(Parser *p)
 {
     Token tok;
@@ -348,8 +465,24 @@ static CloudStatus cloud(Parser *p)
         status = maximal(p);
     while (status == CLOUD_OK) {
         status = lexer_peek(&p->lx, &tok);
-        if (status != CLOUD_OK || !(token_is_word(&p->lx, &tok, "noise") ||
-                                    token_is_word(&p->lx, &tok, "seed")))
+        if (status != CLOUD_OK)
+            break;
+        if (token_is_word(&p->lx, &tok, "shape")) {
+            status = shape(p);
+            continue;
+        }
+        CumulusItem item = cumulus_item(p, &tok);
+        if (item != CUMULUS_COUNT && p->desc.shape.kind == CLOUD_SHAPE_CUMULUS) {
+            status = cumulus_setting(p, item, &tok);
+            continue;
+        }
+        if (item != CUMULUS_COUNT) {
+            char text[LEXER_FOUND_MAX + 4];
+            token_text(&p->lx, &tok, text, sizeof text);
+            return lexer_error_at(&p->lx, CLOUD_ERR_SYNTAX, tok.offset,
+                                  "'%s' must follow 'shape cumulus'", text);
+        }
+        if (!(token_is_word(&p->lx, &tok, "noise") || token_is_word(&p->lx, &tok, "seed")))
             break;
         status = noise_setting(p);
     }
@@ -361,6 +494,9 @@ static CloudStatus cloud(Parser *p)
     }
     if (status != CLOUD_OK)
         return status;
+    if (tok.kind != TOKEN_EOF && p->desc.ellipsoid_count > 0 && token_is_word(&p->lx, &tok, "shape"))
+        return lexer_error_at(&p->lx, CLOUD_ERR_SYNTAX, tok.offset,
+                              "'shape' must come before the first ellipsoid");
     if (tok.kind != TOKEN_EOF)
         return lexer_error_found(&p->lx, &tok,
                                  p->desc.ellipsoid_count == 0
@@ -378,6 +514,13 @@ void cloud_desc_init(CloudDesc *desc)
     desc->noise.scale_voxels = 32.0;
     desc->noise.interpolation = NOISE_INTERP_COSINE;
     desc->noise.smoothing = 0;
+    desc->shape.kind = CLOUD_SHAPE_ELLIPSOIDS;
+    desc->shape.billows = 0.2;
+    desc->shape.lobe_size_voxels = 0.0;
+    desc->shape.roughness = 0.6;
+    desc->shape.has_base = 0;
+    desc->shape.base_y = 0.0;
+    desc->shape.wisps = 0.1;
     desc->ellipsoids = NULL;
     desc->ellipsoid_count = 0;
 }

@@ -27,6 +27,30 @@ typedef struct NoiseSettings {
     int smoothing;                     /* 1: lattice values smoothed (thesis 3.2.2); default 0 */
 } NoiseSettings;
 
+/* The shape model (grammars/cloud.ebnf, "shape"). CLOUD_SHAPE_ELLIPSOIDS is the thesis:
+ * every ellipsoid's density falls off linearly to its surface. CLOUD_SHAPE_CUMULUS moves
+ * each ellipsoid's surface in and out by a multi-scale billow field (src/generator/
+ * cumulus.h), cuts a flat base and makes the lowest part of the cloud wispy. */
+typedef enum CloudShape {
+    CLOUD_SHAPE_ELLIPSOIDS = 0, /* the default: exactly the thesis' densities */
+    CLOUD_SHAPE_CUMULUS
+} CloudShape;
+
+typedef struct ShapeSettings {
+    CloudShape kind;           /* default CLOUD_SHAPE_ELLIPSOIDS; the rest is read only for
+                                  CLOUD_SHAPE_CUMULUS */
+    double billows;            /* the surface moves by up to this fraction of each
+                                  ellipsoid's radius, out and in; 0..0.5, default 0.2 */
+    double lobe_size_voxels;   /* the largest lobes' size; 0 (default): 0.6 times each
+                                  ellipsoid's mean semi-axis */
+    double roughness;          /* amplitude ratio of successive octaves of lobes (each half
+                                  the size of the last); 0.3..0.8, default 0.6 */
+    int has_base;              /* 1: base_y given; 0: the lowest point of the ellipsoids */
+    double base_y;             /* object y of the flat base */
+    double wisps;              /* the lowest fraction of the cloud's height that is wispy
+                                  (eroded, not billowed); 0..1, default 0.1 */
+} ShapeSettings;
+
 typedef struct Ellipsoid {
     double center[3];             /* object coordinates */
     double semiaxis[3];           /* > 0 */
@@ -39,6 +63,7 @@ typedef struct Ellipsoid {
 typedef struct CloudDesc {
     int min[3], max[3];           /* grid spans min..max inclusive: n = max − min + 1 */
     NoiseSettings noise;
+    ShapeSettings shape;
     Ellipsoid *ellipsoids;        /* owned */
     size_t ellipsoid_count;
 } CloudDesc;

@@ -219,6 +219,62 @@ static void test_extensions(void)
     cloud_desc_free(&c);
 }
 
+/* Issue 15: the shape model, its defaults and every item. */
+static void test_shape(void)
+{
+    CloudDesc c;
+    Diagnostic d;
+    CHECK(parse("cloud minimal coordinates <0,0,0> maximal coordinates <9,9,9>\n"
+                "ellipsoid center <1,1,1> semiaxis <2,2,2>\n",
+                &c, &d) == CLOUD_OK);
+    CHECK(c.shape.kind == CLOUD_SHAPE_ELLIPSOIDS);
+    CHECK_NEAR(c.shape.billows, 0.2, 0);
+    CHECK_NEAR(c.shape.lobe_size_voxels, 0, 0);
+    CHECK_NEAR(c.shape.roughness, 0.6, 0);
+    CHECK(c.shape.has_base == 0);
+    CHECK_NEAR(c.shape.wisps, 0.1, 0);
+    cloud_desc_free(&c);
+
+    CHECK(parse("cloud minimal coordinates <0,0,0> maximal coordinates <9,9,9>\n"
+                "noise seed 3\n"
+                "shape cumulus billows 0.35 lobe size 24 roughness 0.7 base -2.5 wisps 0.15\n"
+                "noise octaves 4\n"
+                "ellipsoid center <1,1,1> semiaxis <2,2,2>\n",
+                &c, &d) == CLOUD_OK);
+    CHECK(c.shape.kind == CLOUD_SHAPE_CUMULUS);
+    CHECK_NEAR(c.shape.billows, 0.35, 0);
+    CHECK_NEAR(c.shape.lobe_size_voxels, 24, 0);
+    CHECK_NEAR(c.shape.roughness, 0.7, 0);
+    CHECK(c.shape.has_base == 1);
+    CHECK_NEAR(c.shape.base_y, -2.5, 0);
+    CHECK_NEAR(c.shape.wisps, 0.15, 0);
+    CHECK(c.noise.seed == 3 && c.noise.octaves == 4);
+    CHECK(c.ellipsoid_count == 1);
+    cloud_desc_free(&c);
+
+    /* Items in any order, after other settings too; the bounds themselves; case. */
+    CHECK(parse("cloud minimal coordinates <0,0,0> maximal coordinates <9,9,9>\n"
+                "SHAPE Cumulus wisps 1 noise factor 5 billows 0 roughness 0.3 lobe size 2\n",
+                &c, &d) == CLOUD_OK);
+    CHECK(c.shape.kind == CLOUD_SHAPE_CUMULUS);
+    CHECK_NEAR(c.shape.wisps, 1, 0);
+    CHECK_NEAR(c.shape.billows, 0, 0);
+    CHECK_NEAR(c.shape.roughness, 0.3, 0);
+    CHECK_NEAR(c.shape.lobe_size_voxels, 2, 0);
+    CHECK_NEAR(c.noise.factor_percent, 5, 0);
+    CHECK(c.shape.has_base == 0);
+    cloud_desc_free(&c);
+    CHECK(parse("cloud minimal coordinates <0,0,0> maximal coordinates <9,9,9>\n"
+                "shape cumulus billows 0.5 roughness 0.8 lobe size 4096 wisps 0 base 1e9",
+                &c, &d) == CLOUD_OK);
+    CHECK_NEAR(c.shape.billows, 0.5, 0);
+    CHECK_NEAR(c.shape.base_y, 1e9, 0);
+    cloud_desc_free(&c);
+    CHECK(parse("cloud minimal coordinates <0,0,0> maximal coordinates <9,9,9>\nshape ellipsoids",
+                &c, &d) == CLOUD_OK);
+    CHECK(c.shape.kind == CLOUD_SHAPE_ELLIPSOIDS);
+    cloud_desc_free(&c);
+}
 
 #define HEAD "cloud minimal coordinates <0,0,0> maximal coordinates <9,9,9>\n"
 #define ELL "ellipsoid center <1,1,1> semiaxis <2,2,2>\n"
@@ -345,6 +401,32 @@ static const BadCase bad_cases[] = {
     {HEAD ELL "border density -0.1", 3, 16, VAL,
      "border density must be between 0 and 1, not -0.1"},
     {HEAD ELL "noise factor -1", 3, 14, VAL, "noise factor must be 0 or more, not -1"},
+    /* issue 15: the shape model */
+    {HEAD "shape", 2, 6, SYN, "expected 'ellipsoids' or 'cumulus' after 'shape', found end of file"},
+    {HEAD "shape stratus", 2, 7, SYN,
+     "expected 'ellipsoids' or 'cumulus' after 'shape', found 'stratus'"},
+    {HEAD "shape cumulus\nshape ellipsoids", 3, 1, SYN, "'shape' given twice (first at line 2)"},
+    {HEAD "billows 0.3", 2, 1, SYN, "'billows' must follow 'shape cumulus'"},
+    {HEAD "shape ellipsoids base 3", 2, 18, SYN, "'base' must follow 'shape cumulus'"},
+    {HEAD ELL "shape cumulus", 3, 1, SYN, "'shape' must come before the first ellipsoid"},
+    {HEAD "shape cumulus billows", 2, 22, SYN, "expected a number for the billows, found end of file"},
+    {HEAD "shape cumulus lobe 3", 2, 20, SYN, "expected 'lobe size', found '3'"},
+    {HEAD "shape cumulus billows 0.2\n wisps 0.1 billows 0.3", 3, 12, SYN,
+     "'billows' given twice (first at line 2)"},
+    {HEAD "shape cumulus billows 0.6", 2, 23, VAL, "billows must be between 0 and 0.5, not 0.6"},
+    {HEAD "shape cumulus billows -0.1", 2, 23, VAL, "billows must be between 0 and 0.5, not -0.1"},
+    {HEAD "shape cumulus lobe size 1.5", 2, 25, VAL,
+     "lobe size must be between 2 and 4096, not 1.5"},
+    {HEAD "shape cumulus lobe size 5000", 2, 25, VAL,
+     "lobe size must be between 2 and 4096, not 5000"},
+    {HEAD "shape cumulus roughness 0.9", 2, 25, VAL,
+     "roughness must be between 0.3 and 0.8, not 0.9"},
+    {HEAD "shape cumulus roughness 0.2", 2, 25, VAL,
+     "roughness must be between 0.3 and 0.8, not 0.2"},
+    {HEAD "shape cumulus base 2e9", 2, 20, VAL,
+     "base must be between -1000000000 and 1000000000, not 2e9"},
+    {HEAD "shape cumulus wisps 1.5", 2, 21, VAL, "wisps must be between 0 and 1, not 1.5"},
+    {HEAD "shape cumulus wisps x", 2, 21, SYN, "expected a number for the wisps, found 'x'"},
     /* CRLF: columns count from the LF */
     {"cloud\r\nminimal coordinates <0,0,0>\r\nmaximal coordinates <1,1\r\n", 4, 1, SYN,
      "expected ',' between the triple's numbers, found end of file"},
@@ -457,6 +539,7 @@ int main(void)
     test_empty_cloud();
     test_decimal_triples();
     test_extensions();
+    test_shape();
     test_bad_table();
     test_bytes();
     test_ellipsoid_limit();

@@ -1,9 +1,11 @@
 /* test_generator — densities against SPEC §3's closed form at chosen voxels, clamping,
  * and the noise rules: deterministic, bounded, zero outside, thread-count independent. */
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "check.h"
+#include "cumulus.h"
 #include "generator.h"
 
 static CloudDesc make_cloud(int n)
@@ -202,8 +204,105 @@ static void test_per_ellipsoid_noise(void)
     grid_free(&g);
 }
 
+/* Issue 15: `shape cumulus` — bounded by its grown ellipsoid, a flat base, seeded and
+ * thread-count independent, hardly an isolated voxel, and `shape
+ * ellipsoids` is exactly the thesis. */
+static void test_cumulus(void)
+{
+    CloudDesc desc = make_cloud(40);
+    Ellipsoid e[2] = {ellipsoid(0, 0, 0, 30, 16, 26, 1.0, 0.7), ellipsoid(8, 14, 4, 16, 14, 15, 1.0, 0.7)};
+    desc.ellipsoids = e;
+    desc.ellipsoid_count = 2;
+    VoxelGrid plain, explicit_plain;
+    CHECK(generator_build_grid(&desc, NULL, &plain, NULL) == CLOUD_OK);
+    desc.shape.kind = CLOUD_SHAPE_ELLIPSOIDS;
+    desc.shape.billows = 0.4; /* read only for cumulus */
+    CHECK(generator_build_grid(&desc, NULL, &explicit_plain, NULL) == CLOUD_OK);
+    CHECK(memcmp(plain.density, explicit_plain.density, grid_voxel_count(&plain) * sizeof(float)) == 0);
+
+    desc.shape.kind = CLOUD_SHAPE_CUMULUS;
+    desc.shape.billows = 0.3;
+    desc.shape.has_base = 1;
+    desc.shape.base_y = -8;
+    desc.noise.seed = 7;
+    VoxelGrid one, two, again, other;
+    GeneratorOptions t1 = {.threads = 1}, t2 = {.threads = 2};
+    CHECK(generator_build_grid(&desc, &t1, &one, NULL) == CLOUD_OK);
+    CHECK(generator_build_grid(&desc, &t2, &two, NULL) == CLOUD_OK);
+    CHECK(generator_build_grid(&desc, &t2, &again, NULL) == CLOUD_OK);
+    size_t bytes = grid_voxel_count(&one) * sizeof(float);
+    CHECK(memcmp(one.density, two.density, bytes) == 0);
+    CHECK(memcmp(two.density, again.density, bytes) == 0);
+    desc.noise.seed = 8;
+    CHECK(generator_build_grid(&desc, &t2, &other, NULL) == CLOUD_OK);
+    CHECK(memcmp(one.density, other.density, bytes) != 0);
+
+    /* Zero below the base (its half-voxel ramp aside) and outside the grown ellipsoids;
+     * the billows do differ from the plain ellipsoids; no isolated occupied voxel. */
+    int below = 0, outside = 0, differs = 0, isolated = 0, occupied = 0, bounded = 1;
+    double A = desc.shape.billows;
+    for (int z = -40; z <= 40; z++)
+        for (int y = -40; y <= 40; y++)
+            for (int x = -40; x <= 40; x++) {
+                float v = at(&desc, &one, x, y, z);
+                if (v < 0.0f || v > 1.0f)
+                    bounded = 0;
+                if (v != at(&desc, &plain, x, y, z))
+                    differs = 1;
+                if (v <= 0.0f)
+                    continue;
+                occupied++;
+                if (y < -8)
+                    below = 1;
+                int in_any = 0;
+                for (int k = 0; k < 2; k++) {
+                    double r2 = 0;
+                    double p[3] = {x, y, z};
+                    for (int a = 0; a < 3; a++) {
+                        double q = (p[a] - e[k].center[a]) / (e[k].semiaxis[a] * (1 + A) + 3.0);
+                        r2 += q * q;
+                    }
+                    in_any |= r2 <= 1.0;
+                }
+                if (!in_any)
+                    outside = 1;
+                int neighbours = 0;
+                const int dx[6] = {-1, 1, 0, 0, 0, 0}, dy[6] = {0, 0, -1, 1, 0, 0}, dz[6] = {0, 0, 0, 0, -1, 1};
+                for (int n = 0; n < 6; n++) {
+                    int a = x + dx[n], b = y + dy[n], c = z + dz[n];
+                    if (a >= -40 && a <= 40 && b >= -40 && b <= 40 && c >= -40 && c <= 40 &&
+                        at(&desc, &one, a, b, c) > 0.0f)
+                        neighbours++;
+                }
+                if (neighbours == 0)
+                    isolated++;
+            }
+    CHECK(bounded);
+    CHECK(!below);
+    CHECK(!outside);
+    CHECK(differs);
+    CHECK(occupied > 10000);
+    CHECK(isolated * 1000 <= occupied); /* speckle: at most 0.1 % (the bench measures ~0.005 %) */
+    /* The billow basis stays in [0,1] and is a pure function of its arguments. */
+    int basis_ok = 1;
+    for (int i = 0; i < 2000; i++) {
+        double x = i * 0.37, y = i * 0.11 - 50, z = -i * 0.23;
+        double b = cumulus_billow(3, i % 5, x, y, z);
+        if (!(b >= 0.0 && b <= 1.0) || b != cumulus_billow(3, i % 5, x, y, z))
+            basis_ok = 0;
+    }
+    CHECK(basis_ok);
+    grid_free(&plain);
+    grid_free(&explicit_plain);
+    grid_free(&one);
+    grid_free(&two);
+    grid_free(&again);
+    grid_free(&other);
+}
+
 int main(void)
 {
+    test_cumulus();
     test_single_ellipsoid();
     test_offset_grid_and_decimal_ellipsoid();
     test_overlap_clamps();
