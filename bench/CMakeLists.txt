@@ -9,6 +9,10 @@ cloud_target_defaults(bench_render)
 add_custom_target(bench
     COMMAND bench_generator ${CMAKE_CURRENT_SOURCE_DIR}/ten_ellipsoids.cloud
     COMMAND bench_render ${CMAKE_CURRENT_SOURCE_DIR}/ten_ellipsoids.cloud
-    DEPENDS bench_generator bench_render
+    DEPENDS bench_generator bench_render silhouette_dimension
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
     USES_TERMINAL)
+# Issue 15: the silhouette edge's box-counting dimension (bench/silhouette_dimension.sh).
+add_executable(silhouette_dimension EXCLUDE_FROM_ALL silhouette_dimension.c)
+target_link_libraries(silhouette_dimension PRIVATE cloudcore)
+cloud_target_defaults(silhouette_dimension)

@@ -4,7 +4,10 @@
  * Each phase runs in a child process of its own, so its peak resident memory
  * (wait4's ru_maxrss) is its own, and is compared with the grid's size (4 bytes a voxel).
  * Times are the best of --repeat runs (default 5) of wall-clock time.
- * Usage: bench_generator [BENCH.cloud] [--repeat N]
+ * Usage: bench_generator [BENCH.cloud] [--repeat N] [--generate-only [--target S]]
+ * --generate-only times generation alone (the description as written, its shape model
+ * included, without noise) against a target of S seconds (default 2, issue 15's for a
+ * 256×192×256 cumulus).
  */
 #define _DEFAULT_SOURCE /* wait4, for the peak memory of each phase */
 #include <stdint.h>
@@ -44,10 +47,14 @@ static void fill_dense(VoxelGrid *grid)
     }
 }
 
+/* A phase's child leaves with _exit: OpenVDB's logging library (log4cplus, linked through
+ * cloudcore) joins its thread pool in an atexit handler, and in a forked child those
+ * threads do not exist, so exit() would wait forever. */
 static void fail(const Diagnostic *d)
 {
     diag_write(stderr, d);
-    exit(1);
+    fflush(NULL);
+    _exit(1);
 }
 
 /* Runs one phase `repeat` times in this (child) process; prints the best time on the pipe. */
@@ -101,8 +108,8 @@ static void run_phase(Phase phase, const char *cloud_path, const char *text_path
     }
     cloud_desc_free(&desc);
     if (write(fd, &best, sizeof best) != (ssize_t)sizeof best)
-        exit(1);
-    exit(0);
+        _exit(1);
+    _exit(0);
 }
 
 static void measure(Phase phase, const char *label, const char *cloud_path, const char *text_path,
@@ -151,10 +158,15 @@ static double file_mb(const char *path)
 int main(int argc, char **argv)
 {
     const char *cloud_path = "ten_ellipsoids.cloud";
-    int repeat = 5;
+    int repeat = 5, generate_only = 0;
+    double target = 2.0;
     for (int a = 1; a < argc; a++) {
         if (strcmp(argv[a], "--repeat") == 0 && a + 1 < argc)
             repeat = atoi(argv[++a]);
+        else if (strcmp(argv[a], "--generate-only") == 0)
+            generate_only = 1;
+        else if (strcmp(argv[a], "--target") == 0 && a + 1 < argc)
+            target = atof(argv[++a]);
         else
             cloud_path = argv[a];
     }
@@ -185,6 +197,11 @@ int main(int argc, char **argv)
            threads == 1 ? "" : "s", repeat);
     cloud_desc_free(&desc);
 
+    if (generate_only) {
+        measure(PHASE_GENERATE, "generate, no noise", cloud_path, text_path, repeat, target, grid_mb);
+        unlink(text_path);
+        return 0;
+    }
     measure(PHASE_GENERATE, "generate, no noise", cloud_path, text_path, repeat, 0.1, grid_mb);
     measure(PHASE_GENERATE_NOISE, "generate, noise 30 %", cloud_path, text_path, repeat, 0.3, grid_mb);
     measure(PHASE_WRITE, "write text (noisy grid)", cloud_path, text_path, repeat, 0.5, grid_mb);
