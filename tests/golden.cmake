@@ -11,7 +11,9 @@ foreach(render ${golden_renders})
         add_test(NAME golden.${stem}
             COMMAND bash ${golden_script} ${golden_tools} ${PROJECT_SOURCE_DIR} ${stem}
             WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-        set_tests_properties(golden.${stem} PROPERTIES LABELS "golden" TIMEOUT 120)
+        # The issue-15 examples are 256x192x256-voxel grids rendered with method full: tens
+        # of seconds here, minutes under the sanitizers.
+        set_tests_properties(golden.${stem} PROPERTIES LABELS "golden" TIMEOUT 600)
     endif()
 endforeach()
 
