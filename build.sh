@@ -43,9 +43,12 @@ demo() {
     mkdir -p "$demo"
     cp examples/*.cloud examples/*.render examples/valley.scene "$demo"/
     cd "$demo"
-    for cloud in cumulus towering wispy noisy_cumulus; do
-        echo "==> cloudgen $cloud.cloud, cloudrender $cloud.render --method full --views 8"
-        "$bin/generator/cloudgen" "$cloud.cloud" -o "$cloud.txt" --summary
+    # the clouds of valley.scene: cumulus of real optical depths at 5 m voxels (issue 15)
+    for cloud in cumulus_mediocris cumulus_congestus cumulus_humilis stratocumulus; do
+        local data
+        data=$(awk '$1 == "cloud" { print $2; exit }' "$cloud.render") # the grid the .render names
+        echo "==> cloudgen $cloud.cloud -o $data, cloudrender $cloud.render --method full --views 8"
+        "$bin/generator/cloudgen" "$cloud.cloud" -o "$data" --summary
         # every order (method full), not the thesis' three
         "$bin/renderer/cloudrender" "$cloud.render" --method full --order 0 --quiet   # $cloud.png, .exr
         "$bin/renderer/cloudrender" "$cloud.render" --method full --order 0 --views 8 # $cloud-views/

@@ -22,9 +22,10 @@ export GALLIUM_DRIVER=${GALLIUM_DRIVER:-llvmpipe}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cp "$src"/examples/* "$work/"
-names=(cumulus towering wispy noisy_cumulus)
+names=(cumulus_mediocris cumulus_congestus cumulus_humilis stratocumulus)
 for name in "${names[@]}"; do
-    (cd "$work" && "$cloudgen" "$name.cloud" -o "$name.txt" && "$cloudrender" --quiet "$name.render" --views 8) ||
+    data=$(awk '$1 == "cloud" { print $2; exit }' "$work/$name.render")
+    (cd "$work" && "$cloudgen" "$name.cloud" -o "$data" && "$cloudrender" --quiet "$name.render" --views 8) ||
         { echo "bench_scene: cannot bake the view set of $name" >&2; exit 1; }
 done
 # 20 clouds: the terrain, sun, window and observer of valley.scene, then a 5 x 4 grid

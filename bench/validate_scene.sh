@@ -25,8 +25,9 @@ export GALLIUM_DRIVER=${GALLIUM_DRIVER:-llvmpipe}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cp "$src"/examples/* "$work/"
-for name in cumulus towering wispy noisy_cumulus; do
-    (cd "$work" && "$build/src/generator/cloudgen" "$name.cloud" -o "$name.txt" &&
+for name in cumulus_mediocris cumulus_congestus cumulus_humilis stratocumulus; do
+    data=$(awk '$1 == "cloud" { print $2; exit }' "$work/$name.render")
+    (cd "$work" && "$build/src/generator/cloudgen" "$name.cloud" -o "$data" &&
         "$build/src/renderer/cloudrender" --quiet "$name.render" --views 8) ||
         { echo "validate_scene: cannot bake $name" >&2; exit 1; }
 done
@@ -34,9 +35,9 @@ done
 views=(
     "observer|700,20,90,10,12|the scene's observer"
     "horizon|300,300,25,45,3|the horizon over the terrain"
-    "below|450,500,20,0,80|up at the cumulus from below"
-    "above|450,300,600,0,-55|down on the cumulus from above"
-    "beside|1100,470,330,0,2|beside the towering cloud"
+    "below|520,620,20,0,80|up at the mediocris from below"
+    "above|520,380,700,0,-55|down on the mediocris from above"
+    "beside|1150,600,450,0,2|beside the congestus"
 )
 images=$src/docs/images
 mkdir -p "$images"

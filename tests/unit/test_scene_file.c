@@ -513,12 +513,13 @@ static void test_load(const char *example)
     CHECK(s.terrain_size == 96);
     CHECK_NEAR(s.terrain_spacing, 16, 0);
     CHECK_NEAR(s.height_scale, 25, 0);
-    CHECK(triple_is(s.light_vector, 1, -2, 1));
+    CHECK(triple_is(s.light_vector, 0.35, -0.866, 0.35));
     CHECK(s.window_width == 1280 && s.window_height == 720);
     double extent = (s.terrain_size - 1) * s.terrain_spacing;
     CHECK(s.observer[0] >= 0 && s.observer[0] <= extent);
     CHECK(s.observer[2] >= 0 && s.observer[2] <= extent);
-    static const char *const stems[4] = {"cumulus", "towering", "wispy", "noisy_cumulus"};
+    static const char *const stems[4] = {"cumulus_mediocris", "cumulus_congestus", "cumulus_humilis",
+                                         "stratocumulus"};
     CHECK(s.cloud_count == 4);
     for (size_t i = 0; i < s.cloud_count && i < 4; i++) {
         char want[64];
@@ -529,7 +530,7 @@ static void test_load(const char *example)
               s.clouds[i].manifest_path[n - m - 1] == '/');
         const double *p = s.clouds[i].position;
         CHECK(p[0] > 0 && p[0] < extent && p[2] > 0 && p[2] < extent);
-        CHECK(p[1] >= 250 && p[1] <= 400);
+        CHECK(p[1] >= 150 && p[1] <= 500); /* above the terrain (within ±25), below 2.5 km */
     }
     scene_desc_free(&s);
 }
