@@ -15,9 +15,9 @@ typedef struct CastContext {
     int sun_continuous; /* no zero component in to_sun: τ_sun is continuous across faces */
 } CastContext;
 
-static float sun_at(const CastContext *cx, vec3s o, vec3s dir, float t)
+static float sun_at(const CastContext *cx, vec3s o, vec3s dir, float t, float limit)
 {
-    return sun_tracer_depth(cx->in->shadow, glms_vec3_add(o, glms_vec3_scale(dir, t)));
+    return sun_tracer_depth_to(cx->in->shadow, glms_vec3_add(o, glms_vec3_scale(dir, t)), limit);
 }
 
 /* ∫₀^len σ e^{−σs} e^{−(τa + (τb−τa)s/len)} ds: single scattering of sunlight over a piece
@@ -57,18 +57,24 @@ static void cast_pixel(const CastContext *cx, int u, int v, float *pixel)
             /* τ_sun is traced a hair inside the voxel at both ends of its piece of ray: a sun
              * ray from a point on a face it runs along would see two columns of voxels. */
             float inset = 1e-3f * length;
-            float tau_a = reuse_t == t0 ? reuse_tau : sun_at(cx, o, dir, t0 + inset);
-            float tau_b = sun_at(cx, o, dir, t1 - inset);
+            /* Sunlight arriving through τ_sun reaches the eye as T·e^{−τ_sun}: beyond τ_sun =
+             * SUN_TAU_MAX + ln T it is below e^{−SUN_TAU_MAX} of the sun, and the trace stops
+             * there (in a dense cloud most sun rays from the shaded side would otherwise walk
+             * to τ = 16). */
+            float limit = SUN_TAU_MAX + logf(transmittance);
+            float tau_a = reuse_t == t0 ? reuse_tau : sun_at(cx, o, dir, t0 + inset, limit);
+            float tau_b = sun_at(cx, o, dir, t1 - inset, limit);
             /* τ_sun is piecewise linear along the ray, with a kink wherever the sun ray
              * from it slides past a voxel edge upstream. Traced at the middle too; where
              * the middle is off the straight line by more than BEND (a shadow edge), at
              * the quarter points as well. Each piece between traced points is closed-form. */
-            float tau_m = sun_at(cx, o, dir, 0.5f * (t0 + t1));
+            int dark = tau_a > limit && tau_b > limit; /* no sunlight worth tracing here */
+            float tau_m = dark ? 0.5f * (tau_a + tau_b) : sun_at(cx, o, dir, 0.5f * (t0 + t1), limit);
             float ts[5] = {tau_a, 0.0f, tau_m, 0.0f, tau_b};
             int pieces = 2;
-            if (fabsf(tau_m - 0.5f * (tau_a + tau_b)) > BEND) {
-                ts[1] = sun_at(cx, o, dir, t0 + 0.25f * length);
-                ts[3] = sun_at(cx, o, dir, t0 + 0.75f * length);
+            if (!dark && fabsf(tau_m - 0.5f * (tau_a + tau_b)) > BEND) {
+                ts[1] = sun_at(cx, o, dir, t0 + 0.25f * length, limit);
+                ts[3] = sun_at(cx, o, dir, t0 + 0.75f * length, limit);
                 pieces = 4;
             }
             float piece = length / (float)pieces, through = 1.0f, piece_keep = expf(-sigma * piece);

@@ -71,6 +71,11 @@ void sun_tracer_free(SunTracer *tracer)
 
 float sun_tracer_depth(const SunTracer *tracer, vec3s point)
 {
+    return sun_tracer_depth_to(tracer, point, SUN_TAU_MAX);
+}
+
+float sun_tracer_depth_to(const SunTracer *tracer, vec3s point, float tau_limit)
+{
     const Medium *volume = tracer->volume;
     VoxelWalk begun;
     if (!voxel_walk_begin(&begun, volume, point, tracer->to_sun, 0.0f, FLT_MAX))
@@ -81,7 +86,7 @@ float sun_tracer_depth(const SunTracer *tracer, vec3s point)
      * voxel_walk_begin, and its floats could alias the densities). */
     VoxelWalk walk = begun;
     const unsigned char *full_sun = tracer->full_sun;
-    const float limit = SUN_TAU_MAX / volume->sigma_per_density;
+    const float limit = tau_limit / volume->sigma_per_density;
     float depth = 0.0f; /* ∫ρ ds */
     MediumPiece piece;
     while (medium_walk_next(&walk, volume, &piece)) {
