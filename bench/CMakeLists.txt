@@ -12,6 +12,10 @@ add_custom_target(bench
     DEPENDS bench_generator bench_render silhouette_dimension
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
     USES_TERMINAL)
+# Issue 15: a cloud's base against its top (bench/base_top.sh).
+add_executable(base_top EXCLUDE_FROM_ALL base_top.c)
+target_link_libraries(base_top PRIVATE cloudcore)
+cloud_target_defaults(base_top)
 # Issue 15: the silhouette edge's box-counting dimension (bench/silhouette_dimension.sh).
 add_executable(silhouette_dimension EXCLUDE_FROM_ALL silhouette_dimension.c)
 target_link_libraries(silhouette_dimension PRIVATE cloudcore)
