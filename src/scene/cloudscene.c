@@ -51,6 +51,18 @@ static void print_usage(FILE *stream)
           "                          limit)\n"
           "  -h, --help              show this help and exit\n"
           "  -V, --version           show the version and exit\n"
+          "\n"
+          "The scene file (grammars/scene.ebnf): terrain, sun, window, observer, clouds\n"
+          "with their view sets, and either the thesis' painted sky ('sky horizon <r,g,b>\n"
+          "zenith <r,g,b>', the default look) or one world (SPEC 10), where every pixel is\n"
+          "the tone-mapped radiance of the same sun and sky the view sets were baked under:\n"
+          "  sky preetham turbidity T [scale S] [below <r,g,b>]   the sky of cloudrender\n"
+          "  sky uniform <r,g,b> [below <r,g,b>]\n"
+          "  sun colour <r,g,b>      the sun's RGB irradiance (default <1,1,1>)\n"
+          "  ground albedo <r,g,b>   the Lambertian terrain (default <0.2,0.3,0.12>)\n"
+          "  exposure EV             the tone map's stops (default 0)\n"
+          "One world draws in linear light (a half-float framebuffer object) and warns when\n"
+          "a view set was baked under another sun or sky than the scene's.\n"
           "\n",
           stream);
     fprintf(stream,
