@@ -269,7 +269,7 @@ int main(int argc, char **argv)
             return 1;
         char out_dir[64];
         snprintf(out_dir, sizeof out_dir, "%s/set", folder);
-        ViewSetOptions options = {8, 0, 0.0, out_dir, "bench"};
+        ViewSetOptions options = {.views = 8, .out_dir = out_dir, .name = "bench"};
         ViewSetStats vs;
         memset(&vs, 0, sizeof vs);
         Diagnostic d;

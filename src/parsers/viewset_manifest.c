@@ -97,6 +97,11 @@ static CloudStatus placement(Parser *p, ViewPicture *v, const char *what)
             return lexer_bad_value(&p->lx, &tok, "the offset", COORDINATE_RULE);
         v->offset[a] = tok.number;
     }
+    int has_depth = 0;
+    if (status == CLOUD_OK)
+        status = lexer_accept_word(&p->lx, "depth", &has_depth);
+    if (status == CLOUD_OK && has_depth)
+        status = picture_name(p, "after 'depth'", &v->depth_file, &v->depth_path);
     return status;
 }
 
@@ -200,6 +205,29 @@ static CloudStatus baked(Parser *p)
     return status;
 }
 
+/* Layout = "layout" ( "ring" | "octahedral" integer ) .  (optional: older manifests are rings) */
+static CloudStatus layout(Parser *p)
+{
+    int matched = 0;
+    CloudStatus status = lexer_accept_word(&p->lx, "layout", &matched);
+    if (status != CLOUD_OK || !matched)
+        return status;
+    status = lexer_accept_word(&p->lx, "ring", &matched);
+    if (status != CLOUD_OK || matched)
+        return status;
+    status = lexer_expect_keyword(&p->lx, "octahedral", "after 'layout' (or 'ring')", NULL);
+    Token tok;
+    if (status == CLOUD_OK)
+        status = lexer_expect_number(&p->lx, "the views per side", &tok);
+    if (status != CLOUD_OK)
+        return status;
+    if (!(tok.number >= 2 && tok.number <= VIEWSET_MAX_GRID && tok.number == floor(tok.number)))
+        return lexer_bad_value(&p->lx, &tok, "the views per side", "a whole number from 2 to 32");
+    p->m.layout = VIEWSET_LAYOUT_OCTAHEDRAL;
+    p->m.grid = (int)tok.number;
+    return CLOUD_OK;
+}
+
 /* Shadow = "shadow" name "ground" number "x" number "to" number "z" number "to" number . */
 static CloudStatus shadow(Parser *p)
 {
@@ -229,7 +257,47 @@ static CloudStatus shadow(Parser *p)
     return status;
 }
 
-/* ViewSet = "view set" Cloud Light View {View} Below [Above] Shadow EOF .
+static CloudStatus shadow_to_end(Parser *p, const char *context)
+{
+    Token tok;
+    CloudStatus status = lexer_expect_keyword(&p->lx, "shadow", context, NULL);
+    if (status == CLOUD_OK)
+        status = shadow(p);
+    if (status == CLOUD_OK)
+        status = lexer_peek(&p->lx, &tok);
+    if (status == CLOUD_OK && tok.kind != TOKEN_EOF)
+        status = lexer_error_found(&p->lx, &tok, "expected end of file after the shadow picture");
+    return status;
+}
+
+/* An octahedral set: n² views, row by row, each from (within 0.01° of) its cell's centre
+ * direction, then the shadow (no picture from below or above: the grid covers them). */
+static CloudStatus octahedral_rest(Parser *p, size_t expected)
+{
+    if (p->m.view_count != expected)
+        return lexer_error_at(&p->lx, CLOUD_ERR_VALUE, p->lx.pos,
+                              "an octahedral set of %d per side has %zu views, not %zu", p->m.grid, expected,
+                              p->m.view_count);
+    int n = p->m.grid;
+    for (size_t k = 0; k < p->m.view_count; k++) {
+        const ViewPicture *v = &p->m.views[k];
+        double want[3], got[3], az = v->azimuth_deg * 3.14159265358979323846 / 180.0,
+                                el = v->elevation_deg * 3.14159265358979323846 / 180.0;
+        viewset_octahedral_direction(((double)(k % (size_t)n) + 0.5) / n, ((double)(k / (size_t)n) + 0.5) / n, want);
+        got[0] = cos(el) * sin(az);
+        got[1] = sin(el);
+        got[2] = cos(el) * cos(az);
+        double dot = want[0] * got[0] + want[1] * got[1] + want[2] * got[2];
+        if (!(dot > cos(0.01 * 3.14159265358979323846 / 180.0)))
+            return lexer_error_at(&p->lx, CLOUD_ERR_VALUE, p->view_offset[k],
+                                  "view %zu of an octahedral set must look from its cell's direction "
+                                  "(azimuth and elevation of the octahedral map's cell %zu, %zu)",
+                                  k, k % (size_t)n, k / (size_t)n);
+    }
+    return shadow_to_end(p, "after the last view of an octahedral set");
+}
+
+/* ViewSet = "view set" Cloud Light [Baked] [Layout] View {View} ( Below [Above] | ) Shadow EOF .
  * View = "view" name Placement .  Below = "below" name Placement .  Above = "above" … */
 static CloudStatus view_set(Parser *p)
 {
@@ -240,6 +308,10 @@ static CloudStatus view_set(Parser *p)
         status = light(p);
     if (status == CLOUD_OK)
         status = baked(p);
+    if (status == CLOUD_OK)
+        status = layout(p);
+    int octahedral = p->m.layout == VIEWSET_LAYOUT_OCTAHEDRAL;
+    size_t limit = octahedral ? (size_t)p->m.grid * (size_t)p->m.grid : VIEWSET_MAX_RING;
     size_t capacity = 0;
     for (;;) {
         if (status != CLOUD_OK)
@@ -250,9 +322,11 @@ static CloudStatus view_set(Parser *p)
             return status;
         if (!matched)
             break;
-        if (p->m.view_count == VIEWSET_MAX_VIEWS)
-            return lexer_error_at(&p->lx, CLOUD_ERR_LIMIT, p->lx.pos, "too many views (limit is %d)",
-                                  VIEWSET_MAX_VIEWS);
+        if (p->m.view_count == limit)
+            return lexer_error_at(&p->lx, CLOUD_ERR_LIMIT, p->lx.pos,
+                                  octahedral ? "too many views (an octahedral set of %zu per side has %zu)"
+                                             : "too many views (limit is %zu)",
+                                  octahedral ? (size_t)p->m.grid : limit, limit);
         if (p->m.view_count == capacity) {
             capacity = capacity ? 2 * capacity : 8;
             ViewPicture *grown = realloc(p->m.views, capacity * sizeof *grown);
@@ -272,6 +346,8 @@ static CloudStatus view_set(Parser *p)
             status = placement(p, v, "view");
     }
     Token tok;
+    if (octahedral)
+        return octahedral_rest(p, limit);
     /* The viewer blends neighbours in list order: the views must go round once, in
      * increasing azimuth, at one elevation. */
     for (size_t i = 1; i < p->m.view_count; i++)
@@ -315,13 +391,7 @@ static CloudStatus view_set(Parser *p)
             status = placement(p, &p->m.above, "above");
     }
     if (status == CLOUD_OK)
-        status = lexer_expect_keyword(&p->lx, "shadow", p->m.has_above ? "after the picture from above" : "after the picture from below", NULL);
-    if (status == CLOUD_OK)
-        status = shadow(p);
-    if (status == CLOUD_OK)
-        status = lexer_peek(&p->lx, &tok);
-    if (status == CLOUD_OK && tok.kind != TOKEN_EOF)
-        status = lexer_error_found(&p->lx, &tok, "expected end of file after the shadow picture");
+        status = shadow_to_end(p, p->m.has_above ? "after the picture from above" : "after the picture from below");
     return status;
 }
 
@@ -329,7 +399,41 @@ static void free_picture(ViewPicture *v)
 {
     free(v->file);
     free(v->path);
-    v->file = v->path = NULL;
+    free(v->depth_file);
+    free(v->depth_path);
+    v->file = v->path = v->depth_file = v->depth_path = NULL;
+}
+
+static double sign_of(double x)
+{
+    return x < 0.0 ? -1.0 : 1.0;
+}
+
+void viewset_octahedral_direction(double s, double t, double out[3])
+{
+    double x = 2.0 * s - 1.0, z = 2.0 * t - 1.0, y = 1.0 - fabs(x) - fabs(z);
+    if (y < 0.0) { /* the lower half, folded out into the corners */
+        double fx = (1.0 - fabs(z)) * sign_of(x), fz = (1.0 - fabs(x)) * sign_of(z);
+        x = fx;
+        z = fz;
+    }
+    double n = sqrt(x * x + y * y + z * z);
+    out[0] = x / n;
+    out[1] = y / n;
+    out[2] = z / n;
+}
+
+void viewset_octahedral_point(const double d[3], double *s, double *t)
+{
+    double l1 = fabs(d[0]) + fabs(d[1]) + fabs(d[2]);
+    double x = l1 > 0.0 ? d[0] / l1 : 0.0, z = l1 > 0.0 ? d[2] / l1 : 0.0;
+    if (d[1] < 0.0) {
+        double fx = (1.0 - fabs(z)) * sign_of(x), fz = (1.0 - fabs(x)) * sign_of(z);
+        x = fx;
+        z = fz;
+    }
+    *s = 0.5 * (x + 1.0);
+    *t = 0.5 * (z + 1.0);
 }
 
 void viewset_manifest_free(ViewSetManifest *m)
@@ -401,6 +505,10 @@ static void write_placement(FILE *f, const char *keyword, const ViewPicture *v)
             v->azimuth_deg, v->elevation_deg, v->distance, v->width, v->height);
     if (v->offset[0] != 0.0 || v->offset[1] != 0.0)
         fprintf(f, " offset %.17g %.17g", v->offset[0], v->offset[1]);
+    if (v->depth_file) {
+        fputs(" depth ", f);
+        write_name(f, v->depth_file);
+    }
     fputc('\n', f);
 }
 
@@ -421,11 +529,15 @@ CloudStatus viewset_manifest_write(const ViewSetManifest *m, FILE *f, const char
             fputs("none", f);
         fprintf(f, " below <%.17g, %.17g, %.17g>\n", m->sky_below[0], m->sky_below[1], m->sky_below[2]);
     }
+    if (m->layout == VIEWSET_LAYOUT_OCTAHEDRAL)
+        fprintf(f, "layout octahedral %d\n", m->grid);
     for (size_t i = 0; i < m->view_count; i++)
         write_placement(f, "view", &m->views[i]);
-    write_placement(f, "below", &m->below);
-    if (m->has_above)
-        write_placement(f, "above", &m->above);
+    if (m->layout != VIEWSET_LAYOUT_OCTAHEDRAL) {
+        write_placement(f, "below", &m->below);
+        if (m->has_above)
+            write_placement(f, "above", &m->above);
+    }
     fputs("shadow ", f);
     write_name(f, m->shadow_file);
     fprintf(f, " ground %.17g x %.17g to %.17g z %.17g to %.17g\n", m->ground, m->shadow_x[0],

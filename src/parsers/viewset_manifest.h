@@ -28,7 +28,17 @@ typedef struct ViewPicture {
     double offset[2];      /* where the cloud's centre lies in the picture, from its centre,
                               along its right and up, in world units at the cloud's depth
                               (0, 0 when the camera aims at the centre) */
+    char *depth_file;      /* the picture's depth (an EXR: per pixel, how far in front of (−) or
+                              behind (+) the plane through the cloud's centre its light was
+                              scattered, world units along the view); NULL: none; owned */
+    char *depth_path;      /* relative to the manifest's folder; owned */
 } ViewPicture;
+
+/* How the views are laid out over the directions a viewer can come from. */
+typedef enum ViewSetLayout {
+    VIEWSET_LAYOUT_RING = 0,  /* one ring at the observer's elevation, plus below (and above) */
+    VIEWSET_LAYOUT_OCTAHEDRAL /* n × n views over the whole sphere by the octahedral map */
+} ViewSetLayout;
 
 /* The light a set was baked under (SPEC §10: cloudscene warns when a scene's differs). */
 typedef enum ViewSetSky {
@@ -48,9 +58,12 @@ typedef struct ViewSetManifest {
     double sky_radiance[3];    /* uniform */
     double sky_turbidity, sky_scale; /* preetham */
     double sky_below[3];       /* radiance from below the horizon */
-    ViewPicture *views;        /* owned; at least one, in azimuth order */
+    ViewSetLayout layout;      /* a manifest without `layout` (older): the ring */
+    int grid;                  /* octahedral: views per side n; view j·n + i is cell (i, j) */
+    ViewPicture *views;        /* owned; at least one: the ring in azimuth order, or the
+                                  octahedral grid row by row */
     size_t view_count;
-    ViewPicture below;
+    ViewPicture below;         /* the ring's; none in an octahedral set */
     int has_above;
     ViewPicture above;
     char *shadow_file, *shadow_path;  /* owned */
@@ -59,7 +72,18 @@ typedef struct ViewSetManifest {
                                          its first row is at z1, its first column at x0 */
 } ViewSetManifest;
 
-enum { VIEWSET_MAX_VIEWS = 360, VIEWSET_MAX_FILE_BYTES = 1 << 20 };
+enum {
+    VIEWSET_MAX_RING = 360,     /* views of a ring */
+    VIEWSET_MAX_GRID = 32,      /* views per side of an octahedral set */
+    VIEWSET_MAX_VIEWS = VIEWSET_MAX_GRID * VIEWSET_MAX_GRID,
+    VIEWSET_MAX_FILE_BYTES = 1 << 20
+};
+
+/* The octahedral map (full sphere, +y at the square's centre, −y at its corners): the unit
+ * direction of point (s, t) ∈ [0,1]², and back. View (i, j) of an n × n set looks from
+ * the direction of its cell's centre ((i + ½)/n, (j + ½)/n). */
+void viewset_octahedral_direction(double s, double t, double out[3]);
+void viewset_octahedral_point(const double direction[3], double *s, double *t);
 
 CloudStatus viewset_manifest_parse(const char *path, const char *text, size_t length,
                                    ViewSetManifest *out, Diagnostic *d);

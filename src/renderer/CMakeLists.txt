@@ -16,6 +16,7 @@ add_library(cloudrenderlib STATIC
     viewset_folder.c
     sky.c
     lighttrace.c
+    sh.c
     full.c
     method.c)
 target_include_directories(cloudrenderlib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -66,8 +66,15 @@ static void print_usage(FILE *stream)
           "      --views=N           make a view set instead of one picture: N pictures\n"
           "                          around the cloud (the first at the file's observer),\n"
           "                          one from below, the shadow on the ground, a manifest\n"
-          "                          NAME.views (see grammars/viewset.ebnf); nishita or\n"
-          "                          full (which traces its light once for the whole set)\n"
+          "                          NAME.views (see grammars/viewset.ebnf); any method\n"
+          "                          (full traces its light once for the whole set)\n"
+          "                          N = oct:S (e.g. oct:16): an octahedral set instead,\n"
+          "                          S x S views (S from 2 to 32) over the whole sphere\n"
+          "                          (the octahedral map of game impostors), each framing\n"
+          "                          the cloud tightly, each with a depth picture for the\n"
+          "                          fly-through's parallax\n"
+          "      --view-size=PX      octahedral: pixels a side of each view (default: the\n"
+          "                          file's resolution)\n"
           "      --out-dir=DIR       the view set's folder (default: NAME-views, here)\n"
           "      --above             the view set also gets a picture from straight above\n"
           "      --ground=HEIGHT     the view set's ground plane height (default 0)\n"
@@ -257,13 +264,13 @@ static const char *methods_reading(unsigned flag)
 
 static char *default_output(const char *params_path, const char *ext);
 
-static int make_view_set(const char *params_path, const RenderParams *params, int views, const char *out_dir,
-                         int above, double ground, int threads, int quiet, int stats)
+static int make_view_set(const char *params_path, const RenderParams *params, ViewSetOptions options,
+                         int threads, int quiet, int stats)
 {
     Diagnostic diag;
     diag_clear(&diag);
     char *name = default_output(params_path, "");
-    char *folder = out_dir ? strdup(out_dir) : default_output(params_path, "-views");
+    char *folder = options.out_dir ? strdup(options.out_dir) : default_output(params_path, "-views");
     int exit_code = 1;
     VoxelGrid grid = {0, 0, 0, NULL};
     if (!name || !folder) {
@@ -273,7 +280,8 @@ static int make_view_set(const char *params_path, const RenderParams *params, in
         if (diag.status == CLOUD_ERR_IO && strstr(diag.message, "cannot open"))
             fprintf(stderr, "note: density grids are made by cloudgen: cloudgen NAME.cloud -o %s\n", params->data_path);
     } else {
-        ViewSetOptions options = {views, above, ground, folder, name};
+        options.out_dir = folder;
+        options.name = name;
         RenderOptions render_options = {threads, NULL, NULL};
         ViewSetStats set_stats;
         if (viewset_render(&grid, params, &options, &render_options, &set_stats, &diag) != CLOUD_OK) {
@@ -396,6 +404,7 @@ int main(int argc, char **argv)
         {"views", required_argument, NULL, 'W'},
         {"out-dir", required_argument, NULL, 'D'},
         {"above", no_argument, NULL, 'A'},
+        {"view-size", required_argument, NULL, 'Z'},
         {"ground", required_argument, NULL, 'G'},
         {"threads", required_argument, NULL, 'j'},
         {"stats", no_argument, NULL, 'S'},
@@ -407,7 +416,7 @@ int main(int argc, char **argv)
     cleanup_install_signal_handlers(); /* no temporary outlives Ctrl-C */
     const char *output = NULL, *error_image = NULL;
     int order = -1, pattern_size = -1, threads = 0, stats = 0, quiet = 0, spp = 0, order_images = 0;
-    int method = -1, views = 0, above = 0, have_ground = 0;
+    int method = -1, views = 0, above = 0, have_ground = 0, grid = 0, view_size = 0;
     long long seed = -1, photons = 0;
     const char *out_dir = NULL;
     double ground = 0.0;
@@ -464,8 +473,25 @@ int main(int argc, char **argv)
         }
         case 'O': order_images = 1; break;
         case 'W':
-            if (!parse_int(optarg, 1, VIEWSET_MAX_VIEWS, &views)) {
-                fprintf(stderr, "cloudrender: --views wants an integer from 1 to %d, not '%s'\n", VIEWSET_MAX_VIEWS, optarg);
+            if (strncmp(optarg, "oct:", 4) == 0) {
+                if (!parse_int(optarg + 4, 2, VIEWSET_MAX_GRID, &grid)) {
+                    fprintf(stderr, "cloudrender: --views oct:N wants N from 2 to %d views a side, not '%s'\n",
+                            VIEWSET_MAX_GRID, optarg + 4);
+                    return 2;
+                }
+                views = grid * grid;
+            } else if (!parse_int(optarg, 1, VIEWSET_MAX_RING, &views)) {
+                fprintf(stderr, "cloudrender: --views wants an integer from 1 to %d, or oct:N, not '%s'\n",
+                        VIEWSET_MAX_RING, optarg);
+                return 2;
+            } else {
+                grid = 0;
+            }
+            break;
+        case 'Z':
+            if (!parse_int(optarg, 1, CLOUD_IMAGE_MAX_SIDE, &view_size)) {
+                fprintf(stderr, "cloudrender: --view-size wants pixels from 1 to %d, not '%s'\n", CLOUD_IMAGE_MAX_SIDE,
+                        optarg);
                 return 2;
             }
             break;
@@ -521,6 +547,15 @@ int main(int argc, char **argv)
     }
     if (!views && (out_dir || above || have_ground)) {
         fputs("cloudrender: --out-dir, --above and --ground are for view sets (--views N)\n", stderr);
+        return 2;
+    }
+    if (view_size && !grid) {
+        fputs("cloudrender: --view-size is for octahedral view sets (--views oct:N)\n", stderr);
+        return 2;
+    }
+    if (grid && above) {
+        fputs("cloudrender: an octahedral view set (--views oct:N) sees the cloud from every side: no --above\n",
+              stderr);
         return 2;
     }
     if (views && output) {
@@ -584,7 +619,10 @@ int main(int argc, char **argv)
         goto finish;
     }
     if (views) {
-        exit_code = make_view_set(params_path, &params, views, out_dir, above, ground, threads, quiet, stats);
+        ViewSetOptions set = {.views = views, .layout = grid ? VIEWSET_LAYOUT_OCTAHEDRAL : VIEWSET_LAYOUT_RING,
+                              .grid = grid, .picture_size = view_size, .above = above, .ground = ground,
+                              .out_dir = out_dir};
+        exit_code = make_view_set(params_path, &params, set, threads, quiet, stats);
         goto finish;
     }
     exit_code = render_picture(params_path, &params, chosen, output, threads, quiet, stats, order_images,

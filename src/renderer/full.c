@@ -9,6 +9,7 @@
 #include "method.h"
 #include "clock.h"
 #include "lighttrace.h"
+#include "sh.h"
 #include "raycast.h"
 #include "phase.h"
 #include "sky.h"
@@ -28,6 +29,14 @@ struct FullScene {
 CloudStatus full_scene_create(const CloudPhysics *physics, const CameraSpec *views, int view_count,
                               const RenderOptions *options, FullScene **out, Diagnostic *d)
 {
+    return full_scene_create_band(physics, views, view_count, options, -1, out, d);
+}
+
+CloudStatus full_scene_create_band(const CloudPhysics *physics, const CameraSpec *views, int view_count,
+                                   const RenderOptions *options, int band, FullScene **out, Diagnostic *d)
+{
+    if (band < 0)
+        band = view_count > FULL_EXACT_EYES ? FULL_SH_BAND : 0;
     *out = NULL;
     if (view_count < 1)
         return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "method full needs a view to trace its light for");
@@ -66,7 +75,7 @@ CloudStatus full_scene_create(const CloudPhysics *physics, const CameraSpec *vie
     if (status == CLOUD_OK && scene->traced) {
         double t = clock_seconds();
         /* the smallest cell whose sums fit each thread's share of memory */
-        size_t per_cell = (size_t)view_count * (has_sky ? 4u : 1u) * sizeof(float);
+        size_t per_cell = (size_t)(band > 0 ? sh_count(band) : view_count) * (has_sky ? 4u : 1u) * sizeof(float);
         int cell = 1;
         for (;; cell++) {
             size_t cells = 1;
@@ -78,7 +87,7 @@ CloudStatus full_scene_create(const CloudPhysics *physics, const CameraSpec *vie
                 break;
         }
         LightTraceInput in = {volume, &physics->phase, physics_sun(physics), sky, physics->albedo, physics->order,
-                              eyes, view_count, physics->photons, physics->seed, cell};
+                              eyes, view_count, physics->photons, physics->seed, cell, band};
         status = light_trace(&in, &scene->scattered, d);
         size_t cells = (size_t)scene->scattered.cells[0] * (size_t)scene->scattered.cells[1] * (size_t)scene->scattered.cells[2];
         scene->prepared.bytes[STAGE_SCATTERING] = cells * per_cell + cells * sizeof(unsigned);

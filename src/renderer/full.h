@@ -28,12 +28,24 @@
 
 #define FULL_SUMS_BYTES (96u << 20) /* for two lanes of sums (the two halves of the estimate) */
 
+/* Up to FULL_EXACT_EYES eyes (a ring of 8–12 with below and above) every piece of flight
+ * scores each eye's phase weight exactly, so tracing costs grow with the eyes; beyond it
+ * (an octahedral set: 64–1024) the light's direction is scored as spherical harmonics to
+ * band FULL_SH_BAND (lighttrace.h), whose cost does not depend on the eyes. */
+#define FULL_EXACT_EYES 24
+#define FULL_SH_BAND 8
+
 typedef struct FullScene FullScene;
 
 /* Traces the light of physics (which must outlive the scene) for the observers of
  * `views` (copied). */
 CloudStatus full_scene_create(const CloudPhysics *physics, const CameraSpec *views, int view_count,
                               const RenderOptions *options, FullScene **out, Diagnostic *d);
+
+/* The same with the band chosen (0: exact per eye; −1: by the eye count, as above), for
+ * measuring one against the other. */
+CloudStatus full_scene_create_band(const CloudPhysics *physics, const CameraSpec *views, int view_count,
+                                   const RenderOptions *options, int band, FullScene **out, Diagnostic *d);
 
 /* Renders view number `view` of those the scene was made for. stats (may be NULL) hold
  * the scene's light tracing in STAGE_SCATTERING. */

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "random.h"
+#include "sh.h"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -35,6 +36,7 @@ typedef struct Emitter {
 typedef struct Tally {
     float *sums;
     float *eye_along, *eye_distance2; /* per eye, for the flight under way: (eye − x)·d, |eye − x|² */
+    float *basis;                     /* with a band: p_l·Y_lm(d) of the flight under way */
 } Tally;
 
 typedef struct Tracer {
@@ -43,6 +45,7 @@ typedef struct Tracer {
     Emitter emit;
     size_t eye_stride;      /* floats per cell: eyes × channels */
     size_t *cell_of[3];     /* per voxel coordinate on each axis, its part of the cell's index */
+    float moments[SH_MAX_BAND + 1]; /* with a band: the phase function's p_l */
 } Tracer;
 
 static void basis_across(vec3s d, vec3s *a, vec3s *b)
@@ -180,7 +183,14 @@ static bool fly(const Tracer *t, Random *rng, Tally *tally, bool from_event, vec
     VoxelWalk walk = begun; /* a local no call sees: kept in registers (sunlight.c) */
     float target = -logf((float)(1.0 - random_uniform(rng))); /* 1 − u ≥ 2^−32: finite */
     float tau = 0.0f;
-    if (score)
+    const int band = in->band, coefficients = band > 0 ? sh_count(band) : 0;
+    if (score && band > 0) {
+        sh_eval(band, d, tally->basis);
+        for (int l = 0; l <= band; l++)
+            for (int k = l * l; k < (l + 1) * (l + 1); k++)
+                tally->basis[k] *= t->moments[l];
+    }
+    if (score && band == 0)
         for (int e = 0; e < in->eye_count; e++) {
             vec3s to_eye = glms_vec3_sub(in->eyes[e], x);
             tally->eye_along[e] = glms_vec3_dot(to_eye, d);
@@ -210,7 +220,19 @@ static bool fly(const Tracer *t, Random *rng, Tally *tally, bool from_event, vec
             size_t cell = t->cell_of[0][voxel[0]] + t->cell_of[1][voxel[1]] + t->cell_of[2][voxel[2]];
             float *slot = tally->sums + cell * t->eye_stride;
             float track = t1 - t0, mid = 0.5f * (t0 + t1);
-            for (int e = 0; e < in->eye_count; e++) {
+            if (band > 0) {
+                const size_t channels = (size_t)out->channels;
+                float tw[3];
+                for (int k = 0; k < count; k++)
+                    tw[k] = track * w[k];
+                for (int k = 0; k < coefficients; k++) {
+                    float *channel = slot + (size_t)k * channels + (size_t)first;
+                    float b = tally->basis[k];
+                    for (int c = 0; c < count; c++)
+                        channel[c] += b * tw[c];
+                }
+            }
+            for (int e = 0; band == 0 && e < in->eye_count; e++) {
                 /* towards the eye from x + mid·d: cos = (a − mid)/|eye − x − mid·d| */
                 float along = tally->eye_along[e] - mid;
                 float distance2 = tally->eye_distance2[e] - mid * (2.0f * tally->eye_along[e] - mid);
@@ -437,6 +459,8 @@ void scattered_light_free(ScatteredLight *light)
     free(light->value);
     free(light->occupied);
     free(light->smoothing_passes);
+    free(light->eyes);
+    light->eyes = NULL;
     light->value = NULL;
     light->occupied = NULL;
     light->smoothing_passes = NULL;
@@ -495,8 +519,10 @@ static float *trace_lanes(const Tracer *t, size_t floats, long long *events_out)
         for (int lane = me; lane < lanes; lane += threads) {
             if (lane > 0)
                 sums[lane] = calloc(floats, sizeof(float));
-            float *eye_scratch = malloc(2 * (size_t)in->eye_count * sizeof *eye_scratch);
-            Tally mine = {sums[lane], eye_scratch, eye_scratch ? eye_scratch + in->eye_count : NULL};
+            size_t scratch = 2 * (size_t)in->eye_count + (in->band > 0 ? (size_t)sh_count(in->band) : 0);
+            float *eye_scratch = malloc(scratch * sizeof *eye_scratch);
+            Tally mine = {sums[lane], eye_scratch, eye_scratch ? eye_scratch + in->eye_count : NULL,
+                          eye_scratch ? eye_scratch + 2 * in->eye_count : NULL};
             if (!mine.sums || !eye_scratch) {
                 free(eye_scratch);
                 failed = 1;
@@ -563,15 +589,120 @@ static bool smooth_halves(ScatteredLight *out, const float *other_half, size_t e
     return true;
 }
 
+/* With a band: eye `eye`'s field per cell, [cell][channel], from the spherical-harmonic
+ * sums `value` (raw or normalised alike: the evaluation is linear), the direction to the
+ * eye taken at each cell's centre; clamped at 0 when asked. */
+static void sh_field_of_eye(const ScatteredLight *light, const Medium *volume, const float *value, vec3s eye,
+                            float *field, int clamp)
+{
+    const int coefficients = light->coefficients, channels = light->channels;
+    const size_t stride = (size_t)coefficients * (size_t)channels;
+#pragma omp parallel for schedule(static)
+    for (int z = 0; z < light->cells[2]; z++) {
+        float basis[(SH_MAX_BAND + 1) * (SH_MAX_BAND + 1)];
+        for (int y = 0; y < light->cells[1]; y++)
+            for (int x = 0; x < light->cells[0]; x++) {
+                int c[3] = {x, y, z};
+                size_t cell = (size_t)x + (size_t)light->cells[0] * ((size_t)y + (size_t)light->cells[1] * (size_t)z);
+                float *out = field + cell * (size_t)channels;
+                for (int ch = 0; ch < channels; ch++)
+                    out[ch] = 0.0f;
+                if (!light->occupied[cell])
+                    continue;
+                vec3s centre;
+                for (int a = 0; a < 3; a++) {
+                    float q = (float)light->lo[a] + ((float)c[a] + 0.5f) * (float)light->cell;
+                    float hi = (float)volume->hi[a];
+                    centre.raw[a] = volume->origin.raw[a] + (q < hi ? q : 0.5f * ((float)light->lo[a] + (float)c[a] * (float)light->cell + hi));
+                }
+                vec3s to_eye = glms_vec3_sub(eye, centre);
+                float len = glms_vec3_norm(to_eye);
+                to_eye = len > 0.0f ? glms_vec3_scale(to_eye, 1.0f / len) : (vec3s){{0.0f, 1.0f, 0.0f}};
+                sh_eval(light->band, to_eye, basis);
+                const float *v = value + cell * stride;
+                for (int k = 0; k < coefficients; k++)
+                    for (int ch = 0; ch < channels; ch++)
+                        out[ch] += basis[k] * v[(size_t)k * (size_t)channels + (size_t)ch];
+                if (clamp)
+                    for (int ch = 0; ch < channels; ch++)
+                        out[ch] = out[ch] > 0.0f ? out[ch] : 0.0f;
+            }
+    }
+}
+
+static int compare_ints(const void *a, const void *b)
+{
+    int x = *(const int *)a, y = *(const int *)b;
+    return (x > y) - (x < y);
+}
+
+/* With a band: one smoothing for every coefficient (so for every eye: the evaluation is
+ * linear), the median of the passes cross-validation chooses for up to five eyes spread
+ * over the set; then the sums become means over occupied voxels. */
+static bool smooth_halves_sh(ScatteredLight *out, const Medium *volume, const float *other_half, size_t floats)
+{
+    size_t cell_count = (size_t)out->cells[0] * (size_t)out->cells[1] * (size_t)out->cells[2];
+    const size_t channels = (size_t)out->channels, stride = (size_t)out->coefficients * channels;
+    float *a = malloc(cell_count * channels * sizeof *a), *b = malloc(cell_count * channels * sizeof *b);
+    float *weight = malloc(cell_count * sizeof *weight);
+    int *passes = calloc((size_t)out->eye_count, sizeof *passes);
+    int chosen[5], tries = out->eye_count < 5 ? out->eye_count : 5;
+    bool ok = a && b && weight && passes;
+    for (int i = 0; ok && i < tries; i++) {
+        int eye = tries > 1 ? (int)((long long)i * (out->eye_count - 1) / (tries - 1)) : 0;
+        sh_field_of_eye(out, volume, out->value, out->eyes[eye], a, 0);
+        sh_field_of_eye(out, volume, other_half, out->eyes[eye], b, 0);
+        chosen[i] = choose_passes(a, b, channels, 0, channels, out->occupied, out->cells);
+        ok = chosen[i] >= 0;
+    }
+    int median = 0;
+    if (ok) {
+        qsort(chosen, (size_t)tries, sizeof *chosen, compare_ints);
+        median = chosen[tries / 2];
+        for (size_t i = 0; i < floats; i++)
+            out->value[i] += other_half[i];
+    }
+    for (size_t group = 0; ok && group < stride; group += 4) {
+        for (size_t cell = 0; cell < cell_count; cell++)
+            weight[cell] = (float)out->occupied[cell];
+        size_t count = stride - group < 4 ? stride - group : 4;
+        ok = smooth_cells(out->value, stride, group, count, weight, out->cells, median) == 0;
+    }
+    if (ok) {
+        if (median == 0)
+            for (size_t cell = 0; cell < cell_count; cell++)
+                weight[cell] = (float)out->occupied[cell];
+        for (size_t cell = 0; cell < cell_count; cell++) {
+            float inv = out->occupied[cell] && weight[cell] > 0.0f ? 1.0f / weight[cell] : 0.0f;
+            for (size_t k = 0; k < stride; k++)
+                out->value[cell * stride + k] *= inv;
+        }
+        for (int e = 0; e < out->eye_count; e++)
+            passes[e] = median;
+    }
+    free(a);
+    free(b);
+    free(weight);
+    if (!ok) {
+        free(passes);
+        return false;
+    }
+    out->smoothing_passes = passes;
+    return true;
+}
+
 CloudStatus light_trace(const LightTraceInput *in, ScatteredLight *out, Diagnostic *d)
 {
     memset(out, 0, sizeof *out);
-    if (in->eye_count < 1 || in->photons < 1 || in->cell < 1)
-        return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "light tracing needs an eye, a photon and a cell size");
+    if (in->eye_count < 1 || in->photons < 1 || in->cell < 1 || in->band < 0 || in->band > SH_MAX_BAND)
+        return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "light tracing needs an eye, a photon, a cell size and a band "
+                                                          "from 0 to %d", SH_MAX_BAND);
     const Medium *vol = in->volume;
     out->eye_count = in->eye_count;
     out->channels = in->sky ? 4 : 1;
     out->cell = in->cell;
+    out->band = in->band;
+    out->coefficients = in->band > 0 ? sh_count(in->band) : 0;
     size_t cell_count = 1;
     for (int a = 0; a < 3; a++) {
         out->lo[a] = vol->lo[a];
@@ -584,11 +715,20 @@ CloudStatus light_trace(const LightTraceInput *in, ScatteredLight *out, Diagnost
     memset(&t, 0, sizeof t);
     t.in = in;
     t.out = out;
-    t.eye_stride = (size_t)in->eye_count * (size_t)out->channels;
+    t.eye_stride = (size_t)(in->band > 0 ? out->coefficients : in->eye_count) * (size_t)out->channels;
+    if (in->band > 0) {
+        double moments[SH_MAX_BAND + 1];
+        sh_phase_moments(in->phase, in->band, moments);
+        for (int l = 0; l <= in->band; l++)
+            t.moments[l] = (float)moments[l];
+        out->eyes = malloc((size_t)in->eye_count * sizeof *out->eyes);
+        if (out->eyes)
+            memcpy(out->eyes, in->eyes, (size_t)in->eye_count * sizeof *out->eyes);
+    }
     size_t floats = cell_count * t.eye_stride;
     out->value = calloc(floats, sizeof *out->value);
     out->occupied = calloc(cell_count, sizeof *out->occupied);
-    if (!out->value || !out->occupied) {
+    if (!out->value || !out->occupied || (in->band > 0 && !out->eyes)) {
         scattered_light_free(out);
         return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory for the traced light (%zu cells)", cell_count);
     }
@@ -604,7 +744,8 @@ CloudStatus light_trace(const LightTraceInput *in, ScatteredLight *out, Diagnost
         out->photons_sun = t.emit.sun_photons;
         out->photons_sky = t.emit.sky_photons;
         other_half = trace_lanes(&t, floats, &out->events);
-        if (!other_half || !smooth_halves(out, other_half, t.eye_stride, floats))
+        if (!other_half || !(in->band > 0 ? smooth_halves_sh(out, vol, other_half, floats)
+                                          : smooth_halves(out, other_half, t.eye_stride, floats)))
             failure = "out of memory for the traced light";
     }
     free(other_half);
@@ -634,7 +775,23 @@ CloudStatus scattered_light_voxels(const ScatteredLight *light, const Medium *vo
     }
     float *sun = sun_field.value, *sky = sky_field.value;
     const int s = light->cell;
-    const size_t stride = (size_t)light->eye_count * (size_t)light->channels;
+    size_t stride = (size_t)light->eye_count * (size_t)light->channels;
+    const float *values = light->value;
+    float *evaluated = NULL;
+    if (light->band > 0) {
+        /* this eye's field per cell, then interpolated as a one-eye light */
+        size_t cell_count = (size_t)light->cells[0] * (size_t)light->cells[1] * (size_t)light->cells[2];
+        evaluated = malloc(cell_count * (size_t)light->channels * sizeof *evaluated);
+        if (!evaluated) {
+            voxel_field_free(&sun_field);
+            voxel_field_free(&sky_field);
+            return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory for the scattered light");
+        }
+        sh_field_of_eye(light, volume, light->value, light->eyes[eye], evaluated, 1);
+        values = evaluated;
+        stride = (size_t)light->channels;
+        eye = 0;
+    }
 #pragma omp parallel for schedule(static)
     for (int k = volume->lo[2]; k < volume->hi[2]; k++)
         for (int j = volume->lo[1]; j < volume->hi[1]; j++)
@@ -669,7 +826,7 @@ CloudStatus scattered_light_voxels(const ScatteredLight *light, const Medium *vo
                     size_t cell = (size_t)c[0] + (size_t)light->cells[0] * ((size_t)c[1] + (size_t)light->cells[1] * (size_t)c[2]);
                     if (!light->occupied[cell])
                         continue;
-                    const float *v = light->value + cell * stride + (size_t)eye * (size_t)light->channels;
+                    const float *v = values + cell * stride + (size_t)eye * (size_t)light->channels;
                     for (int ch = 0; ch < light->channels; ch++)
                         sum[ch] += w * v[ch];
                     total += w;
@@ -681,6 +838,7 @@ CloudStatus scattered_light_voxels(const ScatteredLight *light, const Medium *vo
                     for (int ch = 0; ch < 3; ch++)
                         sky[3 * index + (size_t)ch] = sum[1 + ch] / total;
             }
+    free(evaluated);
     *sun_out = sun_field;
     *sky_out = sky_field;
     return CLOUD_OK;

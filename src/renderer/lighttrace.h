@@ -57,6 +57,9 @@ typedef struct LightTraceInput {
     long long photons;          /* sun and sky photons together, ≥ 1 */
     uint64_t seed;
     int cell;                   /* cell edge in voxels, ≥ 1 */
+    int band;                   /* 0: sums per eye; 1..SH_MAX_BAND: per cell, the light's
+                                   direction as spherical harmonics to this band, whatever
+                                   the number of eyes (see below) */
 } LightTraceInput;
 
 typedef struct ScatteredLight {
@@ -65,12 +68,24 @@ typedef struct ScatteredLight {
     int cell;                   /* edge in voxels */
     int lo[3];                  /* the first voxel of cell (0,0,0): the occupied box's corner */
     int cells[3];
-    float *value;               /* [cell][eye][channel], owned */
+    int band;                   /* 0: value per eye; else spherical harmonics (sh.h) */
+    int coefficients;           /* band > 0: (band + 1)² */
+    vec3s *eyes;                /* band > 0: the eyes, for evaluating each one's field; owned */
+    float *value;               /* [cell][eye][channel], or with a band [cell][coefficient][channel];
+                                   owned */
     unsigned *occupied;         /* per cell, its voxels with density > 0; owned */
     long long photons_sun, photons_sky, events;
     int *smoothing_passes;      /* per eye, the binomial passes its cross-validation chose; owned */
 } ScatteredLight;
 
+/* With a band, every piece of flight scores p_l·Y_lm(d)·w·ℓ into (band + 1)² sums per
+ * channel (the light's direction d expanded by the addition theorem, sh.h), so tracing
+ * costs the same for any number of eyes; each eye's field is then Σ S_lm·Y_lm(ω_eye),
+ * evaluated per cell with the direction to the eye at the cell's centre (clamped at 0:
+ * the truncated series rings where the light is peaked). The expansion drops the phase
+ * function's moments above the band (p_l ≈ g^l: 0.1 at l = 8 for g = 0.75, squared by
+ * the second scattering that most of this light has had). One smoothing for all eyes,
+ * the median of what cross-validation chose for a few eyes spread over the set. */
 CloudStatus light_trace(const LightTraceInput *in, ScatteredLight *out, Diagnostic *d);
 
 /* The per-voxel fields the ray caster takes for eye `eye`: *sun (one channel; the sun's

@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "atomic_file.h"
+#include "cloud_limits.h"
 #include "camera.h"
 #include "clock.h"
 #include "full.h"
@@ -71,6 +72,68 @@ CameraSpec viewset_vertical_view(const RenderParams *base, int looking_up)
     view.up_vector[1] = 1.0;
     view.up_vector[2] = 0.0;
     return view;
+}
+
+CameraSpec viewset_octahedral_view(const RenderParams *base, int n, int i, int j, double radius, int size)
+{
+    CameraSpec view = camera_spec_of(base);
+    double dir[3];
+    viewset_octahedral_direction((i + 0.5) / n, (j + 0.5) / n, dir);
+    double distance = distance_to_cloud(base);
+    for (int a = 0; a < 3; a++) {
+        view.observer[a] = base->cloud_position[a] + distance * dir[a];
+        view.view_direction[a] = -dir[a];
+        view.up_vector[a] = a == 1 ? 1.0 : 0.0;
+    }
+    if (size > 0)
+        view.width = view.height = size;
+    else
+        view.width = view.height = view.width > view.height ? view.width : view.height;
+    double half = radius < 0.999 * distance ? asin(radius / distance) : asin(0.999);
+    view.pixel_distance = 2.0 * view.picture_plane_distance * tan(half) / view.width;
+    return view;
+}
+
+CloudStatus viewset_depth_picture(const Medium *volume, const CameraSpec *view, const double centre[3],
+                                  Image *out, Diagnostic *d)
+{
+    out->rgba = NULL;
+    Camera camera;
+    CloudStatus status = camera_init(&camera, view, d);
+    if (status == CLOUD_OK)
+        status = image_create(out, view->width, view->height, d);
+    if (status != CLOUD_OK)
+        return status;
+    double centre_depth = 0.0;
+    for (int a = 0; a < 3; a++)
+        centre_depth += (centre[a] - (double)camera.origin.raw[a]) * (double)camera.forward.raw[a];
+#pragma omp parallel for schedule(dynamic, 4)
+    for (int v = 0; v < view->height; v++)
+        for (int u = 0; u < view->width; u++) {
+            vec3s dir = camera_ray(&camera, u, v);
+            float along = glms_vec3_dot(dir, camera.forward);
+            double weight = 0.0, weighted = 0.0, tau = 0.0;
+            VoxelWalk begun;
+            if (voxel_walk_begin(&begun, volume, camera.origin, dir, 0.0f, FLT_MAX)) {
+                VoxelWalk walk = begun;
+                MediumPiece at;
+                while (medium_walk_next(&walk, volume, &at) && tau < 16.0) {
+                    if (!(at.sigma > 0.0f) || !(at.t1 > at.t0))
+                        continue;
+                    double optical = (double)at.sigma * (double)(at.t1 - at.t0);
+                    /* ∫σe^{−τ}ds over the piece, placed at its optical middle (near enough) */
+                    double w = exp(-tau) * -expm1(-optical);
+                    weight += w;
+                    weighted += w * 0.5 * ((double)at.t0 + (double)at.t1);
+                    tau += optical;
+                }
+            }
+            float *px = image_pixel(out, u, v);
+            float z = weight > 0.0 ? (float)(weighted / weight * (double)along - centre_depth) : 0.0f;
+            px[0] = px[1] = px[2] = z;
+            px[3] = (float)-expm1(-tau);
+        }
+    return CLOUD_OK;
 }
 
 void viewset_describe(const CameraSpec *view, const double cloud_position[3], ViewPicture *out)
@@ -209,6 +272,25 @@ static CloudStatus write_picture(SetWriter *w, const Image *image, const char *s
     return status;
 }
 
+/* NAME_suffix.exr alone (a depth picture), its name into *exr_name. */
+static CloudStatus write_exr_only(SetWriter *w, const Image *image, const char *suffix, char **exr_name,
+                                  Diagnostic *d)
+{
+    size_t n = strlen(w->name) + strlen(suffix) + 8;
+    char *exr = malloc(n);
+    if (!exr)
+        return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
+    snprintf(exr, n, "%s_%s.exr", w->name, suffix);
+    char *path = path_join(w->temp_dir, exr);
+    CloudStatus status = path ? image_write_exr(image, path, d) : diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
+    free(path);
+    if (status == CLOUD_OK)
+        *exr_name = exr;
+    else
+        free(exr);
+    return status;
+}
+
 static char *duplicate(const char *s)
 {
     size_t n = strlen(s) + 1;
@@ -227,9 +309,20 @@ CloudStatus viewset_render(const VoxelGrid *grid, const RenderParams *params,
         stats = &local;
     memset(stats, 0, sizeof *stats);
     double start = clock_seconds();
-    if (options->views < 1 || options->views > VIEWSET_MAX_VIEWS)
+    int octahedral = options->layout == VIEWSET_LAYOUT_OCTAHEDRAL;
+    if (octahedral && (options->grid < 2 || options->grid > VIEWSET_MAX_GRID))
+        return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "an octahedral view set needs 2 to %d views a side, not %d",
+                        VIEWSET_MAX_GRID, options->grid);
+    if (octahedral && options->above)
+        return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0,
+                        "an octahedral view set has views from every side: it takes no picture from above");
+    if (octahedral && (options->picture_size < 0 || options->picture_size > CLOUD_IMAGE_MAX_SIDE))
+        return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "a view's picture needs 1 to %d pixels a side, not %d",
+                        CLOUD_IMAGE_MAX_SIDE, options->picture_size);
+    int view_count = octahedral ? options->grid * options->grid : options->views;
+    if (!octahedral && (options->views < 1 || options->views > VIEWSET_MAX_RING))
         return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "a view set needs 1 to %d views, not %d",
-                        VIEWSET_MAX_VIEWS, options->views);
+                        VIEWSET_MAX_RING, options->views);
     const CloudMethod *method = cloud_method_of(params->method);
     if (!method)
         return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "no method %d", (int)params->method);
@@ -270,7 +363,9 @@ CloudStatus viewset_render(const VoxelGrid *grid, const RenderParams *params,
     Image image = {0, 0, NULL};
     CloudStatus status = w.name ? CLOUD_OK : diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
     m.cloud_file = duplicate(params->data_file ? params->data_file : "-"); /* "-": not from a file */
-    m.views = calloc((size_t)options->views, sizeof *m.views);
+    m.views = calloc((size_t)view_count, sizeof *m.views);
+    m.layout = options->layout;
+    m.grid = octahedral ? options->grid : 0;
     if (status == CLOUD_OK && (!m.cloud_file || !m.views))
         status = diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
     memcpy(m.position, params->cloud_position, sizeof m.position);
@@ -288,19 +383,31 @@ CloudStatus viewset_render(const VoxelGrid *grid, const RenderParams *params,
 
     /* Every camera of the set, known before any light is traced: method full traces its
      * light once for all of them. */
-    int vertical = options->above ? 2 : 1, camera_count = options->views + vertical;
+    int vertical = octahedral ? 0 : options->above ? 2 : 1, camera_count = view_count + vertical;
     CameraSpec *cameras = calloc((size_t)camera_count, sizeof *cameras);
     if (status == CLOUD_OK && !cameras)
         status = diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
+    /* the octahedral views frame the occupied box's bounding sphere (plus a voxel) */
+    const Medium *vol = &physics.medium;
+    double box_centre[3], radius = 0.0;
+    for (int a = 0; a < 3; a++) {
+        double lo = (double)vol->origin.raw[a] + vol->lo[a], hi = (double)vol->origin.raw[a] + vol->hi[a];
+        box_centre[a] = params->cloud_position[a];
+        double far = fmax(fabs(lo - box_centre[a]), fabs(hi - box_centre[a]));
+        radius += far * far;
+    }
+    radius = sqrt(radius) + 1.0;
     for (int i = 0; cameras && i < camera_count; i++)
-        cameras[i] = i < options->views ? viewset_rotated_view(params, 360.0 * i / options->views)
-                                        : viewset_vertical_view(params, i == options->views);
+        cameras[i] = octahedral ? viewset_octahedral_view(params, options->grid, i % options->grid, i / options->grid,
+                                                          radius, options->picture_size)
+                     : i < view_count ? viewset_rotated_view(params, 360.0 * i / view_count)
+                                      : viewset_vertical_view(params, i == view_count);
     double t = clock_seconds();
     if (status == CLOUD_OK)
         status = method->prepare(&physics, cameras, camera_count, render_options, &scene, d);
     stats->seconds_sunlight = clock_seconds() - t;
     t = clock_seconds();
-    int digits = options->views > 100 ? 3 : 2;
+    int digits = view_count > 100 ? 3 : 2;
     for (int i = 0; i < camera_count && status == CLOUD_OK; i++) {
         const CameraSpec *view = &cameras[i];
         MethodOutput rendered;
@@ -309,23 +416,32 @@ CloudStatus viewset_render(const VoxelGrid *grid, const RenderParams *params,
         rendered.image.rgba = NULL;
         method_output_free(&rendered);
         char suffix[16];
-        ViewPicture *pic = i < options->views ? &m.views[i] : i == options->views ? &m.below : &m.above;
-        if (i < options->views)
+        ViewPicture *pic = i < view_count ? &m.views[i] : i == view_count ? &m.below : &m.above;
+        if (i < view_count)
             snprintf(suffix, sizeof suffix, "view%0*d", digits, i);
         else
-            snprintf(suffix, sizeof suffix, "%s", i == options->views ? "below" : "above");
+            snprintf(suffix, sizeof suffix, "%s", i == view_count ? "below" : "above");
         if (status == CLOUD_OK)
             status = write_picture(&w, &image, suffix, 0, &pic->file, d);
         image_free(&image);
+        if (status == CLOUD_OK && octahedral) {
+            /* the depth the fly-through reprojects the picture by */
+            char depth_suffix[32];
+            snprintf(depth_suffix, sizeof depth_suffix, "%s_depth", suffix);
+            status = viewset_depth_picture(vol, view, params->cloud_position, &image, d);
+            if (status == CLOUD_OK)
+                status = write_exr_only(&w, &image, depth_suffix, &pic->depth_file, d);
+            image_free(&image);
+        }
         if (status != CLOUD_OK)
             break;
         viewset_describe(view, params->cloud_position, pic);
         stats->pictures++;
-        if (i < options->views) {
+        if (i < view_count) {
             m.view_count++;
         } else {
             pic->azimuth_deg = 0.0;
-            m.has_above = i > options->views;
+            m.has_above = i > view_count;
         }
     }
     stats->seconds_views = clock_seconds() - t;

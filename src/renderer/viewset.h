@@ -31,11 +31,14 @@
 #include "medium.h"
 
 typedef struct ViewSetOptions {
-    int views;              /* ≥ 1 */
+    int views;              /* the ring: its views, ≥ 1; octahedral: grid² */
     int above;              /* also a picture from straight above */
     double ground;          /* height of the ground plane */
     const char *out_dir;    /* the set's folder */
     const char *name;       /* stem of the file names */
+    ViewSetLayout layout;   /* VIEWSET_LAYOUT_RING (0) or _OCTAHEDRAL */
+    int grid;               /* octahedral: views per side, 2..VIEWSET_MAX_GRID */
+    int picture_size;       /* octahedral: pixels a side (0: the file's resolution's larger side) */
 } ViewSetOptions;
 
 typedef struct ViewSetStats {
@@ -49,6 +52,20 @@ typedef struct ViewSetStats {
  * up from below, −1 looks down from above). */
 CameraSpec viewset_rotated_view(const RenderParams *base, double rotation_deg);
 CameraSpec viewset_vertical_view(const RenderParams *base, int looking_up);
+
+/* The camera of view (i, j) of an n × n octahedral set: from the direction of the cell's
+ * centre (viewset_octahedral_direction) at the file's observer distance, aimed at the
+ * cloud's position, `size` pixels square, the pixel distance chosen so that a sphere of
+ * `radius` about the cloud's position just fills the picture (the cloud framed tightly,
+ * every view at the same world size). */
+CameraSpec viewset_octahedral_view(const RenderParams *base, int n, int i, int j, double radius, int size);
+
+/* The depth picture of a camera: per pixel R = G = B = the mean, weighted by where the
+ * ray's light can come from (σ·e^{−τ} along the ray), of the depth along the camera's
+ * forward axis minus the depth of `centre` (world units: < 0 in front of the plane through
+ * the cloud's centre), 0 where the ray meets no cloud; A = 1 − the ray's transmittance. */
+CloudStatus viewset_depth_picture(const Medium *volume, const CameraSpec *view, const double centre[3],
+                                  Image *out, Diagnostic *d);
 
 /* Where a view stands: azimuth, elevation, distance and world size at the cloud centre. */
 void viewset_describe(const CameraSpec *view, const double cloud_position[3], ViewPicture *out);

@@ -38,10 +38,12 @@ static int named_by_set(const ViewSetManifest *m, const char *manifest_name, con
 {
     if (strcmp(name, manifest_name) == 0)
         return 1;
-    const char *pictures[VIEWSET_MAX_VIEWS + 3];
+    const char *pictures[2 * VIEWSET_MAX_VIEWS + 3];
     size_t n = 0;
-    for (size_t i = 0; i < m->view_count && n < VIEWSET_MAX_VIEWS; i++)
+    for (size_t i = 0; i < m->view_count && i < VIEWSET_MAX_VIEWS; i++) {
         pictures[n++] = m->views[i].file;
+        pictures[n++] = m->views[i].depth_file;
+    }
     pictures[n++] = m->below.file;
     if (m->has_above)
         pictures[n++] = m->above.file;

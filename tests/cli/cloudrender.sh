@@ -69,6 +69,7 @@ value_for() { # a valid value for an option's argument
         views) echo 2 ;;
         out-dir) echo "$work/optset" ;;
         ground) echo -5 ;;
+        view-size) echo 8 ;;
         *) return 1 ;;
     esac
 }
@@ -96,17 +97,18 @@ while IFS= read -r line; do
             views) extra=(--out-dir "$work/optset") ;;
             out-dir) extra=(--views 2) ;;
             above | ground) extra=(--views 2 --out-dir "$work/optset") ;;
+            view-size) extra=(--views oct:2 --out-dir "$work/optset") ;;
         esac
         rm -rf "$work/optset"
         case $long in
             help | version) expect 0 "$cloudrender" $form ;;
             output) expect 0 "$cloudrender" $form "$work/base.render" ;;
-            views | out-dir | above | ground) expect 0 "$cloudrender" "${extra[@]}" $form "$work/base.render" ;;
+            views | out-dir | above | ground | view-size) expect 0 "$cloudrender" "${extra[@]}" $form "$work/base.render" ;;
             *) expect 0 "$cloudrender" "${extra[@]}" $form "$work/base.render" -o "$work/opt.exr" ;;
         esac
         case $long in
             help | version) [ -s "$work/out" ] || fail "'$form' printed nothing" ;;
-            views | out-dir | above | ground) [ -s "$work/optset/base.views" ] || fail "'$form' wrote no view set" ;;
+            views | out-dir | above | ground | view-size) [ -s "$work/optset/base.views" ] || fail "'$form' wrote no view set" ;;
             *) is_exr "$work/opt.exr" || fail "'$form' wrote no EXR image" ;;
         esac
     done

@@ -165,6 +165,25 @@ leftovers=$(find "$work" -name '*.tmp-*' -o -name '*.old-*')
     expect 0 "$cloudrender" base.render --views 2 --method pathtrace --spp 2 --out-dir pt --quiet
     [ -e pt/base.views ] && [ -e pt/base_view01.exr ] || fail "a pathtrace view set is missing files"
     rm -rf pt
+    # the octahedral layout: oct:S, S from 2 to 32; --view-size only with it; no --above
+    for bad in oct:1 oct:33 oct:x oct: oct:2.5; do
+        expect 2 "$cloudrender" base.render --views "$bad"
+    done
+    err_has "--views oct:N wants N from 2 to 32"
+    expect 2 "$cloudrender" base.render --views 3 --view-size 16
+    err_has "--view-size is for octahedral view sets"
+    expect 2 "$cloudrender" base.render --views oct:2 --above
+    err_has "no --above"
+    [ "$(listing .)" = "base.render tiny.txt " ] || fail "usage errors left files: $(listing .)"
+    expect 0 "$cloudrender" base.render --views oct:3 --view-size 12 --out-dir oct --quiet
+    [ "$(ls oct | wc -l)" = 30 ] || fail "an oct:3 set should hold 9 views (PNG, EXR, depth EXR), the shadow and the manifest: $(listing oct)"
+    grep -q '^layout octahedral 3$' oct/base.views || fail "the octahedral manifest does not say its layout"
+    [ "$(grep -c '^view .* depth "base_view0[0-8]_depth.exr"$' oct/base.views)" = 9 ] || fail "the octahedral manifest names no depth pictures"
+    grep -q '^below' oct/base.views && fail "an octahedral set has no picture from below"
+    # a second run replaces it (the manifest names every file, the depths too)
+    expect 0 "$cloudrender" base.render --views oct:2 --out-dir oct --quiet
+    [ "$(ls oct | wc -l)" = 15 ] || fail "an oct:2 set replacing oct:3 left: $(listing oct)"
+    rm -rf oct
     exit "$failures"
 )
 failures=$((failures + $?))

@@ -19,6 +19,8 @@
 #include "raycast.h"
 #include "render.h"
 #include "render_fixture.h"
+#include "sh.h"
+#include "method.h"
 
 enum { SIZE = 24 };
 
@@ -253,8 +255,84 @@ static void test_bad_input(void)
     grid_free(&g);
 }
 
+/* The real spherical harmonics keep the addition theorem, Σ_m Y_lm(a)·Y_lm(b) =
+ * (2l + 1)/(4π)·P_l(a·b), and the phase function's moments start at p_0 = 1 and fall
+ * about as g^l. */
+static void test_spherical_harmonics(void)
+{
+    const int band = 12;
+    float ya[(12 + 1) * (12 + 1)], yb[(12 + 1) * (12 + 1)];
+    vec3s a = glms_vec3_normalize((vec3s){{0.3f, -0.8f, 0.52f}}), b = glms_vec3_normalize((vec3s){{-0.6f, 0.1f, 0.79f}});
+    sh_eval(band, a, ya);
+    sh_eval(band, b, yb);
+    double mu = glms_vec3_dot(a, b), p0 = 1.0, p1 = mu;
+    for (int l = 0; l <= band; l++) {
+        double pl = l == 0 ? 1.0 : l == 1 ? mu : ((2.0 * l - 1.0) * mu * p1 - (l - 1.0) * p0) / l;
+        if (l >= 2) {
+            p0 = p1;
+            p1 = pl;
+        }
+        double sum = 0.0;
+        for (int k = l * l; k < (l + 1) * (l + 1); k++)
+            sum += (double)ya[k] * yb[k];
+        CHECK_NEAR(sum, (2.0 * l + 1.0) / (4.0 * 3.14159265358979323846) * pl, 2e-5);
+    }
+    PhaseTable phase;
+    phase_table_init(&phase, 0.75, 0.95);
+    double moments[13];
+    sh_phase_moments(&phase, band, moments);
+    CHECK_NEAR(moments[0], 1.0, 1e-4);
+    CHECK_NEAR(moments[1], 0.7612, 2e-3); /* the table's mean cosine */
+    for (int l = 2; l <= band; l++)
+        CHECK(moments[l] < moments[l - 1] && moments[l] > 0.0);
+}
+
+/* Many eyes: the light scored as spherical harmonics to band FULL_SH_BAND gives the
+ * pictures of the exact per-eye sums from the same photons to within 3 % relative RMSE
+ * and 1.5 % of brightness, side lit, back lit, from below and under a sky. */
+static void test_band_agrees_with_exact(void)
+{
+    static const Case cases[] = {
+        {"side lit", {10, 15, -70}, {-0.1, -0.2, 1}, {1, -1.5, 0.5}, SKY_NONE},
+        {"back lit", {10, 15, -70}, {-0.1, -0.2, 1}, {-0.2, -0.4, -1}, SKY_NONE},
+        {"seen from below", {5, -70, 3}, {0, 1, 0}, {0.4, -1, 0.3}, SKY_NONE},
+        {"Preetham sky", {10, 15, -70}, {-0.1, -0.2, 1}, {0.5, -0.6, 0.8}, SKY_PREETHAM},
+    };
+    VoxelGrid g = small_round_cloud();
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        const Case *c = &cases[i];
+        RenderParams p = base_params();
+        memcpy(p.observer, c->observer, sizeof p.observer);
+        memcpy(p.view_direction, c->view, sizeof p.view_direction);
+        memcpy(p.light_vector, c->light, sizeof p.light_vector);
+        p.sky = c->sky;
+        p.photons = 1600000;
+        CloudPhysics physics;
+        Diagnostic d;
+        CHECK(cloud_method_setup(&method_full, &g, &p, &physics, &d) == CLOUD_OK);
+        CameraSpec view = camera_spec_of(&p);
+        Image images[2];
+        for (int k = 0; k < 2; k++) {
+            FullScene *scene = NULL;
+            CHECK(full_scene_create_band(&physics, &view, 1, NULL, k ? FULL_SH_BAND : 0, &scene, &d) == CLOUD_OK);
+            CHECK(full_scene_render(scene, 0, NULL, &images[k], NULL, &d) == CLOUD_OK);
+            full_scene_destroy(scene);
+        }
+        Agreement a = compare(&images[1], &images[0]);
+        fprintf(stderr, "full, band %d vs exact per eye, %s: relative RMSE %.2f %%, brightness %.4f\n", FULL_SH_BAND,
+                c->name, 100 * a.relative_rmse, a.brightness);
+        CHECK(a.relative_rmse <= 0.03);
+        CHECK_NEAR(a.brightness, 1.0, 0.015);
+        image_free(&images[0]);
+        image_free(&images[1]);
+    }
+    grid_free(&g);
+}
+
 int main(void)
 {
+    test_spherical_harmonics();
+    test_band_agrees_with_exact();
     test_order_one_is_nishita();
     test_uniform_sky_all_round();
     test_seed_and_threads();

@@ -165,7 +165,7 @@ static Image read_image(const char *folder, const char *name)
 static CloudStatus make_set(const VoxelGrid *g, const RenderParams *p, int views, int above,
                             const char *out_dir, const char *name, Diagnostic *d)
 {
-    ViewSetOptions o = {views, above, 0.0, out_dir, name};
+    ViewSetOptions o = {.views = views, .above = above, .out_dir = out_dir, .name = name};
     RenderOptions ro = {0, NULL, NULL};
     ViewSetStats stats;
     CloudStatus s = viewset_render(g, p, &o, &ro, &stats, d);
@@ -720,6 +720,7 @@ static void test_manifest_round_trip(void)
                                 "back\\slash view.png", "from below.png", "from \"above\".png",
                                 "its shadow.png"};
     ViewPicture views[3];
+    memset(views, 0, sizeof views);
     for (int i = 0; i < 3; i++) {
         views[i].file = names[1 + i];
         views[i].path = NULL;
@@ -741,8 +742,8 @@ static void test_manifest_round_trip(void)
     set3(m.light_vector, 0.1, -1e-10, -PI);
     m.views = views;
     m.view_count = 3;
-    m.below = (ViewPicture){names[4], NULL, 0.0, -90.0, 12.25, 3.0000000000000004, 0.30000000000000004, {0.0, 0.0}};
-    m.above = (ViewPicture){names[5], NULL, 359.99999999999994, 90.0, 12.25, 1.0000000000000001e-9, 2.5e-9, {-1.5e-7, 3.25}};
+    m.below = (ViewPicture){names[4], NULL, 0.0, -90.0, 12.25, 3.0000000000000004, 0.30000000000000004, {0.0, 0.0}, NULL, NULL};
+    m.above = (ViewPicture){names[5], NULL, 359.99999999999994, 90.0, 12.25, 1.0000000000000001e-9, 2.5e-9, {-1.5e-7, 3.25}, NULL, NULL};
     m.shadow_file = names[6];
     m.ground = -0.0;
     m.shadow_x[0] = -1.0 / 3.0;

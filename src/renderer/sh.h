@@ -1,0 +1,29 @@
+/* sh.h — real spherical harmonics, for method full's light when a view set has many eyes.
+ *
+ * Y_k, k = l² + l + m (l = 0..band, m = −l..l), orthonormal over the sphere; the addition
+ * theorem Σ_m Y_lm(a)·Y_lm(b) = (2l + 1)/(4π)·P_l(a·b) makes a phase function of the angle
+ * p(a·b) = Σ_l p_l Σ_m Y_lm(a)·Y_lm(b), with p_l = 2π∫p(μ)P_l(μ)dμ its Legendre moments
+ * (p_0 = 1 for a normalised phase function).
+ */
+#ifndef CLOUD_SH_H
+#define CLOUD_SH_H
+
+#include <cglm/struct.h>
+
+#include "phase.h"
+
+enum { SH_MAX_BAND = 16 };
+
+/* (band + 1)² coefficients */
+static inline int sh_count(int band)
+{
+    return (band + 1) * (band + 1);
+}
+
+/* Y_k(d) for every k up to `band` (≤ SH_MAX_BAND) into out; d a unit vector. */
+void sh_eval(int band, vec3s d, float *out);
+
+/* The Legendre moments p_0 … p_band of the tabulated phase function. */
+void sh_phase_moments(const PhaseTable *phase, int band, double *out);
+
+#endif
