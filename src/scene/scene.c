@@ -30,9 +30,14 @@ typedef struct Picture {
     unsigned *textures;     /* tiles_x · tiles_y, x fastest */
 } Picture;
 
+/* An octahedral set's depth pictures, coarse: per view DEPTH_CELLS² alpha-weighted means
+ * of the depth behind the plane through the cloud's centre (0 where no cloud is). */
+enum { DEPTH_CELLS = 32, OCT_QUAD_CELLS = 8 };
+
 struct SceneCloudState {
     ViewSetManifest m;
     Picture *views;
+    float *depth;           /* octahedral: view_count · DEPTH_CELLS², or NULL */
     Picture below, above;
     float *shadow;          /* transmittance, shadow_width × shadow_height, row 0 at z1 */
     int shadow_width, shadow_height;
@@ -152,6 +157,44 @@ static void free_picture(Scene *s, Picture *p)
     memset(p, 0, sizeof *p);
 }
 
+/* The depth pictures of an octahedral set, each averaged into DEPTH_CELLS² cells weighted
+ * by alpha (so empty pixels do not pull the cloud's depth towards its centre). */
+static CloudStatus load_depths(SceneCloudState *c, Diagnostic *d)
+{
+    const size_t cells = DEPTH_CELLS * DEPTH_CELLS;
+    c->depth = calloc(c->m.view_count * cells, sizeof *c->depth);
+    double *sum = malloc(cells * 2 * sizeof *sum);
+    if (!c->depth || !sum) {
+        free(sum);
+        return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
+    }
+    for (size_t k = 0; k < c->m.view_count; k++) {
+        const ViewPicture *v = &c->m.views[k];
+        if (!v->depth_path)
+            continue; /* no depth: the picture stays at the plane through the centre */
+        Image image;
+        CloudStatus status = image_read(v->depth_path, &image, d);
+        if (status != CLOUD_OK) {
+            free(sum);
+            return status;
+        }
+        memset(sum, 0, cells * 2 * sizeof *sum);
+        for (int y = 0; y < image.height; y++)
+            for (int x = 0; x < image.width; x++) {
+                const float *px = image.rgba + 4 * ((size_t)y * (size_t)image.width + (size_t)x);
+                size_t cell = (size_t)(y * DEPTH_CELLS / image.height) * DEPTH_CELLS + (size_t)(x * DEPTH_CELLS / image.width);
+                double a = isfinite(px[3]) && isfinite(px[0]) ? px[3] : 0.0;
+                sum[2 * cell] += a * px[0];
+                sum[2 * cell + 1] += a;
+            }
+        for (size_t cell = 0; cell < cells; cell++)
+            c->depth[k * cells + cell] = sum[2 * cell + 1] > 1e-6 ? (float)(sum[2 * cell] / sum[2 * cell + 1]) : 0.0f;
+        image_free(&image);
+    }
+    free(sum);
+    return CLOUD_OK;
+}
+
 static CloudStatus load_cloud(const SceneCloud *sc, SceneCloudState *c, int linear, double *texel_bytes,
                               Diagnostic *d)
 {
@@ -164,10 +207,13 @@ static CloudStatus load_cloud(const SceneCloud *sc, SceneCloudState *c, int line
     /* The combiners blend pictures texel for texel: they must share their size, which the
      * first picture sets and each next one's header must repeat before it is decoded. */
     CloudStatus (*load)(const char *, int, int, Picture *, Diagnostic *) = linear ? load_linear : load_picture;
-    status = load(c->m.below.path, 0, 0, &c->below, d);
-    int w = c->below.width, h = c->below.height;
-    for (size_t i = 0; i < c->m.view_count && status == CLOUD_OK; i++)
+    int octahedral = c->m.layout == VIEWSET_LAYOUT_OCTAHEDRAL;
+    status = load(octahedral ? c->m.views[0].path : c->m.below.path, 0, 0, octahedral ? &c->views[0] : &c->below, d);
+    int w = octahedral ? c->views[0].width : c->below.width, h = octahedral ? c->views[0].height : c->below.height;
+    for (size_t i = octahedral ? 1 : 0; i < c->m.view_count && status == CLOUD_OK; i++)
         status = load(c->m.views[i].path, w, h, &c->views[i], d);
+    if (status == CLOUD_OK && octahedral)
+        status = load_depths(c, d);
     if (status == CLOUD_OK && c->m.has_above)
         status = load(c->m.above.path, w, h, &c->above, d);
     if (status == CLOUD_OK)
@@ -175,8 +221,9 @@ static CloudStatus load_cloud(const SceneCloud *sc, SceneCloudState *c, int line
     if (status != CLOUD_OK)
         return status;
     /* texels of 4 bytes, or of 4 half floats for one world */
-    double bytes = (linear ? 8.0 : 4.0) * w * h * (double)(c->m.view_count + 1 + (c->m.has_above ? 1 : 0)) +
-                   4.0 * c->shadow_width * c->shadow_height;
+    double pictures = octahedral ? (double)c->m.view_count * 4.0 / 3.0 /* mipmapped */
+                                 : (double)(c->m.view_count + 1 + (c->m.has_above ? 1 : 0));
+    double bytes = (linear ? 8.0 : 4.0) * w * h * pictures + 4.0 * c->shadow_width * c->shadow_height;
     *texel_bytes += bytes;
     if (*texel_bytes > CLOUD_SCENE_MAX_TEXEL_BYTES)
         return diag_set(d, CLOUD_ERR_LIMIT, sc->manifest_path, 0, 0,
@@ -190,6 +237,7 @@ static void free_cloud(Scene *s, SceneCloudState *c)
     for (size_t i = 0; c->views && i < c->m.view_count; i++)
         free_picture(s, &c->views[i]);
     free(c->views);
+    free(c->depth);
     free_picture(s, &c->below);
     free_picture(s, &c->above);
     free(c->shadow);
@@ -473,7 +521,21 @@ static int tile_extent(const Picture *p, int tile, int total)
     return total - start < p->tile_size ? total - start : p->tile_size;
 }
 
+#ifndef GL_GENERATE_MIPMAP
+#define GL_GENERATE_MIPMAP 0x8191
+#endif
+#ifndef GL_LINEAR_MIPMAP_LINEAR
+#define GL_LINEAR_MIPMAP_LINEAR 0x2703
+#endif
+
+static CloudStatus upload_picture_mip(const GLApi *gl, Picture *p, int limit, int mipmap, Diagnostic *d);
+
 static CloudStatus upload_picture(const GLApi *gl, Picture *p, int limit, Diagnostic *d)
+{
+    return upload_picture_mip(gl, p, limit, 0, d);
+}
+
+static CloudStatus upload_picture_mip(const GLApi *gl, Picture *p, int limit, int mipmap, Diagnostic *d)
 {
     p->tile_size = p->width <= limit && p->height <= limit ? (p->width > p->height ? p->width : p->height)
                                                            : limit - 2;
@@ -503,10 +565,12 @@ static CloudStatus upload_picture(const GLApi *gl, Picture *p, int limit, Diagno
                            source + texel * ((size_t)sy * (size_t)p->width + (size_t)sx), texel);
                 }
             gl->BindTexture(GL_TEXTURE_2D, p->textures[ty * p->tiles_x + tx]);
-            gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+            gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, mipmap ? GL_LINEAR_MIPMAP_LINEAR : GL_LINEAR);
             gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
             gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
             gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+            if (mipmap) /* GL 1.4: the levels follow the base level */
+                gl->TexParameteri(GL_TEXTURE_2D, GL_GENERATE_MIPMAP, GL_TRUE);
             if (p->linear)
                 gl->TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA16F_ARB, w, h, 0, GL_RGBA, GL_FLOAT, tile);
             else
@@ -718,9 +782,14 @@ CloudStatus scene_gl_init(Scene *s, const GLApi *gl, int max_texture, Diagnostic
     for (size_t i = 0; i < s->cloud_count; i++) {
         SceneCloudState *c = &s->clouds[i];
         CloudStatus status = CLOUD_OK;
+        int octahedral = c->m.layout == VIEWSET_LAYOUT_OCTAHEDRAL;
+        if (octahedral && (c->views[0].width > limit || c->views[0].height > limit))
+            return diag_set(d, CLOUD_ERR_LIMIT, s->desc.clouds[i].manifest_path, 0, 0,
+                            "an octahedral set's pictures must fit one texture (%d pixels a side here), not %d x %d",
+                            limit, c->views[0].width, c->views[0].height);
         for (size_t k = 0; k < c->m.view_count && status == CLOUD_OK; k++)
-            status = upload_picture(gl, &c->views[k], limit, d);
-        if (status == CLOUD_OK)
+            status = upload_picture_mip(gl, &c->views[k], limit, octahedral, d);
+        if (status == CLOUD_OK && !octahedral)
             status = upload_picture(gl, &c->below, limit, d);
         if (status == CLOUD_OK && c->m.has_above)
             status = upload_picture(gl, &c->above, limit, d);
@@ -855,10 +924,214 @@ static int farther_first(const void *a, const void *b)
     return da < db ? 1 : (da > db ? -1 : 0);
 }
 
+/* A view's camera, from the manifest: it stands at `distance` from the cloud's centre in
+ * the direction of its azimuth and elevation, looks at the centre with SPEC §5's up. */
+typedef struct OctView {
+    double origin[3], forward[3], right[3], up[3];
+    double scale_u, scale_v; /* texture units per unit of tangent */
+} OctView;
+
+static void oct_view_of(const ViewPicture *v, const double centre[3], OctView *o)
+{
+    double az = v->azimuth_deg * CLOUD_PI / 180.0, el = v->elevation_deg * CLOUD_PI / 180.0;
+    double dir[3] = {cos(el) * sin(az), sin(el), cos(el) * cos(az)};
+    for (int a = 0; a < 3; a++) {
+        o->origin[a] = centre[a] + v->distance * dir[a];
+        o->forward[a] = -dir[a];
+    }
+    /* right = forward × (0,1,0), up = right × forward */
+    double rx = -o->forward[2], rz = o->forward[0], rl = sqrt(rx * rx + rz * rz);
+    if (rl < 1e-9) { /* straight down or up: SPEC §5's vertical rule */
+        rx = o->forward[1] > 0.0 ? -1.0 : 1.0;
+        rz = 0.0;
+        rl = 1.0;
+    }
+    o->right[0] = rx / rl;
+    o->right[1] = 0.0;
+    o->right[2] = rz / rl;
+    o->up[0] = o->right[1] * o->forward[2] - o->right[2] * o->forward[1];
+    o->up[1] = o->right[2] * o->forward[0] - o->right[0] * o->forward[2];
+    o->up[2] = o->right[0] * o->forward[1] - o->right[1] * o->forward[0];
+    o->scale_u = v->distance / v->width;
+    o->scale_v = v->distance / v->height;
+}
+
+/* Where world point x falls in the view's picture (texture coordinates, t down from the
+ * top row); its depth along the view's axis in *along. */
+static void oct_project(const OctView *o, const double x[3], double *u, double *t, double *along)
+{
+    double v[3] = {x[0] - o->origin[0], x[1] - o->origin[1], x[2] - o->origin[2]};
+    double f = v[0] * o->forward[0] + v[1] * o->forward[1] + v[2] * o->forward[2];
+    double r = v[0] * o->right[0] + v[1] * o->right[1] + v[2] * o->right[2];
+    double up = v[0] * o->up[0] + v[1] * o->up[1] + v[2] * o->up[2];
+    f = f > 1e-6 ? f : 1e-6;
+    *u = 0.5 + r / f * o->scale_u;
+    *t = 0.5 - up / f * o->scale_v;
+    *along = f;
+}
+
+static double depth_sample(const float *depth, double u, double t)
+{
+    double x = u * DEPTH_CELLS - 0.5, y = t * DEPTH_CELLS - 0.5;
+    x = x < 0.0 ? 0.0 : (x > DEPTH_CELLS - 1 ? DEPTH_CELLS - 1 : x);
+    y = y < 0.0 ? 0.0 : (y > DEPTH_CELLS - 1 ? DEPTH_CELLS - 1 : y);
+    int i = (int)x, j = (int)y;
+    int i1 = i + 1 < DEPTH_CELLS ? i + 1 : i, j1 = j + 1 < DEPTH_CELLS ? j + 1 : j;
+    double fx = x - i, fy = y - j;
+    return (1 - fy) * ((1 - fx) * depth[j * DEPTH_CELLS + i] + fx * depth[j * DEPTH_CELLS + i1]) +
+           fy * ((1 - fx) * depth[j1 * DEPTH_CELLS + i] + fx * depth[j1 * DEPTH_CELLS + i1]);
+}
+
+/* Cell (i, j) of an n × n octahedral grid, indices one past either edge folded back the
+ * way the map folds its square's edges (the point (0, t) is the point (0, 1 − t)). */
+static int oct_cell(int n, int i, int j)
+{
+    if (i < 0) {
+        i = 0;
+        j = n - 1 - j;
+    } else if (i >= n) {
+        i = n - 1;
+        j = n - 1 - j;
+    }
+    if (j < 0) {
+        j = 0;
+        i = n - 1 - i;
+    } else if (j >= n) {
+        j = n - 1;
+        i = n - 1 - i;
+    }
+    return j * n + i;
+}
+
+void scene_cloud_octahedral_weights(const Scene *s, size_t cloud, int k[4], double w[4])
+{
+    const SceneCloudState *c = &s->clouds[cloud];
+    double p[3];
+    scene_cloud_position(s, cloud, p);
+    float eye[3];
+    scene_eye(s, eye);
+    double dir[3] = {eye[0] - p[0], eye[1] - p[1], eye[2] - p[2]};
+    double len = sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
+    if (len <= 0.0)
+        dir[1] = len = 1.0;
+    for (int a = 0; a < 3; a++)
+        dir[a] /= len;
+    double u, t;
+    viewset_octahedral_point(dir, &u, &t);
+    int n = c->m.grid;
+    double gx = u * n - 0.5, gy = t * n - 0.5;
+    int i0 = (int)floor(gx), j0 = (int)floor(gy);
+    double fx = gx - i0, fy = gy - j0;
+    for (int q = 0; q < 4; q++) {
+        int di = q & 1, dj = q >> 1;
+        k[q] = oct_cell(n, i0 + di, j0 + dj);
+        w[q] = (di ? fx : 1.0 - fx) * (dj ? fy : 1.0 - fy);
+    }
+}
+
+/* An octahedral set: the four views around the viewer's direction, bilinear in the
+ * octahedral map (continuous over the whole sphere, the folded edges included), each
+ * reprojected per vertex of a subdivided quad: the viewer's ray through the vertex is
+ * carried to the depth the view's depth picture gives there (two fixed-point steps), and
+ * the vertex takes, in that view's texture unit, where that point falls in its picture. */
+static void draw_cloud_octahedral(Scene *s, size_t ci, const float eye[3])
+{
+    const GLApi *gl = s->gl;
+    SceneCloudState *c = &s->clouds[ci];
+    int k[4];
+    double w[4];
+    scene_cloud_octahedral_weights(s, ci, k, w);
+    double pos[3];
+    scene_cloud_position(s, ci, pos);
+    OctView views[4];
+    for (int q = 0; q < 4; q++)
+        oct_view_of(&c->m.views[k[q]], pos, &views[q]);
+    /* the quad: facing the eye through the centre, as wide as the bounding sphere the
+     * pictures frame, seen from the eye's distance */
+    const ViewPicture *v0 = &c->m.views[0];
+    double half_angle = atan(0.5 * v0->width / v0->distance);
+    double radius = v0->distance * sin(half_angle);
+    double e[3] = {eye[0], eye[1], eye[2]}, to[3] = {pos[0] - e[0], pos[1] - e[1], pos[2] - e[2]};
+    double dist = sqrt(to[0] * to[0] + to[1] * to[1] + to[2] * to[2]);
+    if (dist <= 1e-6)
+        return;
+    double fwd[3] = {to[0] / dist, to[1] / dist, to[2] / dist};
+    double ratio = radius / dist < 0.95 ? radius / dist : 0.95;
+    double half = dist * tan(asin(ratio));
+    double right[3] = {-fwd[2], 0.0, fwd[0]}, rl = sqrt(right[0] * right[0] + right[2] * right[2]);
+    if (rl < 1e-6) {
+        right[0] = 1.0;
+        right[2] = 0.0;
+        rl = 1.0;
+    }
+    for (int a = 0; a < 3; a++)
+        right[a] /= rl;
+    double up[3] = {right[1] * fwd[2] - right[2] * fwd[1], right[2] * fwd[0] - right[0] * fwd[2],
+                    right[0] * fwd[1] - right[1] * fwd[0]};
+    /* the combiners' chain: lerp(previous, this, w_q / (w_0 + … + w_q)) */
+    double sum = 0.0;
+    for (int q = 0; q < 4; q++) {
+        sum += w[q];
+        float f = q == 0 ? 1.0f : (float)(sum > 0.0 ? w[q] / sum : 0.0);
+        setup_unit(gl, q, c->views[k[q]].textures[0], f);
+    }
+    enum { N = OCT_QUAD_CELLS + 1 };
+    static const int units = 4;
+    double tex[N * N][4][2];
+    double vert[N * N][3];
+    const size_t cells = DEPTH_CELLS * DEPTH_CELLS;
+    for (int j = 0; j < N; j++)
+        for (int i = 0; i < N; i++) {
+            double a = (2.0 * i / (N - 1) - 1.0) * half, b = (1.0 - 2.0 * j / (N - 1)) * half;
+            double *x = vert[j * N + i];
+            for (int d = 0; d < 3; d++)
+                x[d] = pos[d] + a * right[d] + b * up[d];
+            double ray[3] = {x[0] - e[0], x[1] - e[1], x[2] - e[2]};
+            for (int q = 0; q < units; q++) {
+                const OctView *o = &views[q];
+                double dot = ray[0] * o->forward[0] + ray[1] * o->forward[1] + ray[2] * o->forward[2];
+                double centre_along = v0->distance; /* the centre's depth in every view */
+                double point[3] = {x[0], x[1], x[2]}, u, t, along;
+                for (int step = 0; step < 2 && c->depth && fabs(dot) > 1e-6; step++) {
+                    oct_project(o, point, &u, &t, &along);
+                    double z = depth_sample(c->depth + (size_t)k[q] * cells, u, t);
+                    /* the point on the eye's ray whose depth in this view is centre + z */
+                    double eye_along = (e[0] - o->origin[0]) * o->forward[0] + (e[1] - o->origin[1]) * o->forward[1] +
+                                       (e[2] - o->origin[2]) * o->forward[2];
+                    double sray = (centre_along + z - eye_along) / dot;
+                    if (!(sray > 0.0))
+                        break;
+                    for (int d = 0; d < 3; d++)
+                        point[d] = e[d] + sray * ray[d];
+                }
+                oct_project(o, point, &u, &t, &along);
+                tex[j * N + i][q][0] = u;
+                tex[j * N + i][q][1] = t;
+            }
+        }
+    gl->Begin(GL_QUADS);
+    for (int j = 0; j + 1 < N; j++)
+        for (int i = 0; i + 1 < N; i++) {
+            int corner[4] = {j * N + i, j * N + i + 1, (j + 1) * N + i + 1, (j + 1) * N + i};
+            for (int m = 0; m < 4; m++) {
+                int at = corner[m];
+                for (int q = 0; q < units; q++)
+                    gl->MultiTexCoord2f(GL_TEXTURE0 + (GLenum)q, (float)tex[at][q][0], (float)tex[at][q][1]);
+                gl->Vertex3f((float)vert[at][0], (float)vert[at][1], (float)vert[at][2]);
+            }
+        }
+    gl->End();
+    disable_units(gl, units);
+}
+
 static void draw_cloud(Scene *s, size_t ci, const float eye[3])
 {
     const GLApi *gl = s->gl;
     SceneCloudState *c = &s->clouds[ci];
+    if (c->m.layout == VIEWSET_LAYOUT_OCTAHEDRAL) {
+        draw_cloud_octahedral(s, ci, eye);
+        return;
+    }
     int k0, k1, below;
     double w0, w1, vertical;
     scene_cloud_weights(s, ci, &k0, &k1, &w0, &w1, &vertical, &below);

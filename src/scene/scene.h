@@ -130,4 +130,8 @@ void scene_cloud_position(const Scene *scene, size_t cloud, double out[3]);
 void scene_cloud_weights(const Scene *scene, size_t cloud, int *k0, int *k1, double *w0, double *w1,
                          double *vertical, int *vertical_is_below);
 
+/* For an octahedral set: the four views blended for the current viewer and their
+ * weights (bilinear in the octahedral map; they sum to 1). */
+void scene_cloud_octahedral_weights(const Scene *scene, size_t cloud, int k[4], double w[4]);
+
 #endif
