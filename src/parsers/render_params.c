@@ -505,6 +505,7 @@ void render_params_init(RenderParams *params)
     params->order = 3;
     params->pattern_size = 11;
     params->samples_per_pixel = 64;
+    params->pixel_samples = 1;
     params->seed = 1;
     params->photons = RENDER_DEFAULT_PHOTONS;
     params->exposure_ev = 0.0;

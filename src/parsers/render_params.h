@@ -67,6 +67,7 @@ typedef struct RenderParams {
     int order;                     /* highest scattering order, 3; 0 = unlimited */
     int pattern_size;              /* odd, 11 */
     int samples_per_pixel;         /* path tracing, 64 */
+    int pixel_samples;             /* rays per pixel, stratified over it (box filter); 1: its centre */
     uint32_t seed;                 /* path tracing, 1 */
     double exposure_ev;            /* PNG tone mapping, 0 */
     char *output;                  /* output name relative to the parameter file's folder, or NULL; owned */

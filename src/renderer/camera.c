@@ -32,6 +32,7 @@ CameraSpec camera_spec_of(const RenderParams *params)
     spec.pixel_distance = params->pixel_distance;
     spec.width = params->width;
     spec.height = params->height;
+    spec.pixel_samples = params->pixel_samples;
     return spec;
 }
 
@@ -63,6 +64,12 @@ CloudStatus camera_init(Camera *c, const CameraSpec *params, Diagnostic *d)
     c->pixel = (float)params->pixel_distance;
     c->width = params->width;
     c->height = params->height;
+    c->samples = params->pixel_samples > 1 ? params->pixel_samples : 1;
+    /* the most nearly square grid of strata: columns the largest divisor ≤ √samples */
+    c->strata_x = 1;
+    for (int a = 1; a * a <= c->samples; a++)
+        if (c->samples % a == 0)
+            c->strata_x = c->samples / a;
     if (!(c->focal > 0.0f) || !(c->pixel > 0.0f))
         return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0,
                         "picture plane distance and pixel distance must be positive");

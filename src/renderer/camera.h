@@ -22,6 +22,8 @@ typedef struct CameraSpec {
     double picture_plane_distance; /* > 0 */
     double pixel_distance;         /* > 0 */
     int width, height;
+    int pixel_samples;             /* rays per pixel, at the centres of a grid of strata over
+                                      it, averaged (a box filter); 0 or 1: its centre */
 } CameraSpec;
 
 /* The camera items of a parameter file. */
@@ -32,6 +34,8 @@ typedef struct Camera {
     float focal;   /* picture plane distance */
     float pixel;   /* pixel distance */
     int width, height;
+    int samples;          /* rays per pixel, ≥ 1 */
+    int strata_x;         /* their grid: strata_x × (samples / strata_x) */
 } Camera;
 
 CloudStatus camera_init(Camera *camera, const CameraSpec *spec, Diagnostic *d);
@@ -45,6 +49,23 @@ static inline vec3s camera_ray(const Camera *c, int u, int v)
 {
     float x = ((float)u + 0.5f - 0.5f * (float)c->width) * c->pixel;
     float y = (0.5f * (float)c->height - (float)v - 0.5f) * c->pixel;
+    vec3s p = glms_vec3_add(glms_vec3_scale(c->forward, c->focal),
+                            glms_vec3_add(glms_vec3_scale(c->right, x), glms_vec3_scale(c->up, y)));
+    return glms_vec3_normalize(p);
+}
+
+/* The ray through stratum k (0 ≤ k < samples) of pixel (u, v): strata_x columns and
+ * samples / strata_x rows of equal cells, the ray through each cell's centre; with one
+ * sample exactly camera_ray. */
+static inline vec3s camera_ray_stratum(const Camera *c, int u, int v, int k)
+{
+    if (c->samples <= 1)
+        return camera_ray(c, u, v);
+    int rows = c->samples / c->strata_x;
+    float fx = ((float)(k % c->strata_x) + 0.5f) / (float)c->strata_x;
+    float fy = ((float)(k / c->strata_x) + 0.5f) / (float)rows;
+    float x = ((float)u + fx - 0.5f * (float)c->width) * c->pixel;
+    float y = (0.5f * (float)c->height - (float)v - fy) * c->pixel;
     vec3s p = glms_vec3_add(glms_vec3_scale(c->forward, c->focal),
                             glms_vec3_add(glms_vec3_scale(c->right, x), glms_vec3_scale(c->up, y)));
     return glms_vec3_normalize(p);

@@ -73,12 +73,18 @@ static void print_usage(FILE *stream)
           "                          (the octahedral map of game impostors), each framing\n"
           "                          the cloud tightly, each with a depth picture for the\n"
           "                          fly-through's parallax\n"
+          "      --pixel-samples=N   N rays per pixel at the centres of a grid of strata\n"
+          "                          over it, averaged (a box filter: antialiased edges),\n"
+          "                          every method, pictures and view sets alike; default 1,\n"
+          "                          the pixel's centre (SPEC 5); pathtrace spreads the\n"
+          "                          paths of --spp over the strata\n"
           "      --view-size=PX      octahedral: pixels a side of each view (default: the\n"
           "                          file's resolution)\n"
           "      --out-dir=DIR       the view set's folder (default: NAME-views, here)\n"
           "      --above             the view set also gets a picture from straight above\n"
           "      --ground=HEIGHT     the view set's ground plane height (default 0)\n"
-          "  -e, --exposure=EV       PNG exposure in stops (default 0: a white Lambertian\n"
+          , stream);
+    fputs("  -e, --exposure=EV       PNG exposure in stops (default 0: a white Lambertian\n"
           "                          surface under the sun maps to 1 − 1/e before sRGB)\n"
           "  -j, --threads=N         worker threads (default: all cores); the image does\n"
           "                          not depend on it (full: up to float rounding)\n"
@@ -405,6 +411,7 @@ int main(int argc, char **argv)
         {"out-dir", required_argument, NULL, 'D'},
         {"above", no_argument, NULL, 'A'},
         {"view-size", required_argument, NULL, 'Z'},
+        {"pixel-samples", required_argument, NULL, 'X'},
         {"ground", required_argument, NULL, 'G'},
         {"threads", required_argument, NULL, 'j'},
         {"stats", no_argument, NULL, 'S'},
@@ -416,7 +423,7 @@ int main(int argc, char **argv)
     cleanup_install_signal_handlers(); /* no temporary outlives Ctrl-C */
     const char *output = NULL, *error_image = NULL;
     int order = -1, pattern_size = -1, threads = 0, stats = 0, quiet = 0, spp = 0, order_images = 0;
-    int method = -1, views = 0, above = 0, have_ground = 0, grid = 0, view_size = 0;
+    int method = -1, views = 0, above = 0, have_ground = 0, grid = 0, view_size = 0, pixel_samples = 0;
     long long seed = -1, photons = 0;
     const char *out_dir = NULL;
     double ground = 0.0;
@@ -486,6 +493,12 @@ int main(int argc, char **argv)
                 return 2;
             } else {
                 grid = 0;
+            }
+            break;
+        case 'X':
+            if (!parse_int(optarg, 1, 1024, &pixel_samples)) {
+                fprintf(stderr, "cloudrender: --pixel-samples wants an integer from 1 to 1024, not '%s'\n", optarg);
+                return 2;
             }
             break;
         case 'Z':
@@ -591,6 +604,8 @@ int main(int argc, char **argv)
         params.exposure_ev = exposure;
     if (spp > 0)
         params.samples_per_pixel = spp;
+    if (pixel_samples > 0)
+        params.pixel_samples = pixel_samples;
     if (seed >= 0)
         params.seed = (uint32_t)seed;
     if (cloud_method_check_order(chosen, &params, &diag) != CLOUD_OK) {

@@ -187,8 +187,14 @@ static CloudStatus pathtrace_camera(const CloudPhysics *physics, const SunTracer
             double tau_view = medium_optical_depth(volume, camera.origin, dir, 0.0f, FLT_MAX);
             double order_sum[PATHTRACE_ORDER_IMAGES][3] = {{0.0}};
             double sum = 0.0, sum2 = 0.0; /* of the mean of R, G and B, for the noise */
+            double alpha_sum = 0.0;       /* with strata: their alphas' mean */
             for (int s = 0; s < spp; s++) {
                 double orders[PATHTRACE_ORDER_IMAGES][3] = {{0.0}};
+                if (camera.samples > 1) { /* path s through stratum s mod samples */
+                    dir = camera_ray_stratum(&camera, u, v, s % camera.samples);
+                    tau_view = medium_optical_depth(volume, camera.origin, dir, 0.0f, FLT_MAX);
+                    alpha_sum += -expm1(-tau_view);
+                }
                 trace_path(&cx, &rng, camera.origin, dir, tau_view, orders);
                 double total = 0.0;
                 for (int i = 0; i < PATHTRACE_ORDER_IMAGES; i++)
@@ -201,7 +207,7 @@ static CloudStatus pathtrace_camera(const CloudPhysics *physics, const SunTracer
             }
             double mean = sum / spp;
             double variance = spp > 1 ? fmax(0.0, (sum2 - spp * mean * mean) / (spp - 1)) : 0.0;
-            float alpha = (float)-expm1(-tau_view);
+            float alpha = camera.samples > 1 ? (float)(alpha_sum / spp) : (float)-expm1(-tau_view);
             float *px = image_pixel(&out->image, u, v);
             for (int c = 0; c < 3; c++) {
                 double all = 0.0;

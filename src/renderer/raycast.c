@@ -30,11 +30,10 @@ static float single_piece(float sigma, float len, float tau_a, float tau_b)
     return sigma * expf(-tau_a) * part;
 }
 
-static void cast_pixel(const CastContext *cx, int u, int v, float *pixel)
+static void cast_ray(const CastContext *cx, vec3s dir, float *pixel)
 {
     const RaycastInput *in = cx->in;
     const Medium *vol = in->volume;
-    vec3s dir = camera_ray(cx->camera, u, v);
     vec3s o = cx->camera->origin;
     /* Scattering angle at every point of this ray: light travels L, leaves towards the eye. */
     float p_sun = phase_lookup(in->phase, -glms_vec3_dot(in->sun->travel, dir));
@@ -103,6 +102,25 @@ static void cast_pixel(const CastContext *cx, int u, int v, float *pixel)
     for (int c = 0; c < 3; c++)
         pixel[c] = radiance * (float)in->sun->colour[c] + sky[c];
     pixel[3] = 1.0f - transmittance;
+}
+
+/* One ray through the centre, or the camera's strata averaged (a box filter). */
+static void cast_pixel(const CastContext *cx, int u, int v, float *pixel)
+{
+    const Camera *camera = cx->camera;
+    if (camera->samples <= 1) {
+        cast_ray(cx, camera_ray(camera, u, v), pixel);
+        return;
+    }
+    double sum[4] = {0.0, 0.0, 0.0, 0.0};
+    for (int k = 0; k < camera->samples; k++) {
+        float one[4];
+        cast_ray(cx, camera_ray_stratum(camera, u, v, k), one);
+        for (int c = 0; c < 4; c++)
+            sum[c] += one[c];
+    }
+    for (int c = 0; c < 4; c++)
+        pixel[c] = (float)(sum[c] / camera->samples);
 }
 
 void raycast_with_camera(const RaycastInput *in, const Camera *camera, const RenderOptions *options,

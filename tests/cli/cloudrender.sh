@@ -70,6 +70,7 @@ value_for() { # a valid value for an option's argument
         out-dir) echo "$work/optset" ;;
         ground) echo -5 ;;
         view-size) echo 8 ;;
+        pixel-samples) echo 4 ;;
         *) return 1 ;;
     esac
 }

@@ -329,8 +329,50 @@ static void test_band_agrees_with_exact(void)
     grid_free(&g);
 }
 
+/* --pixel-samples 4: the 2 x 2 strata's centres are the pixel centres of the picture at
+ * twice the resolution and half the pixel distance, so the picture is that one averaged
+ * over 2 x 2 blocks (a box filter), to float rounding; 1 is the centre ray, unchanged. */
+static void test_pixel_samples(void)
+{
+    VoxelGrid g = small_round_cloud();
+    RenderParams p = base_params();
+    p.order = 1;
+    Image one = full(&g, &p, 0);
+    p.pixel_samples = 1;
+    Image again = full(&g, &p, 0);
+    CHECK(memcmp(one.rgba, again.rgba, sizeof(float) * 4 * SIZE * SIZE) == 0);
+    p.pixel_samples = 4;
+    Image four = full(&g, &p, 0);
+    p.pixel_samples = 1;
+    p.width = p.height = 2 * SIZE;
+    p.pixel_distance *= 0.5;
+    Image fine = full(&g, &p, 0);
+    double worst = 0.0, peak = 0.0, changed = 0.0;
+    for (int v = 0; v < SIZE; v++)
+        for (int u = 0; u < SIZE; u++)
+            for (int c = 0; c < 4; c++) {
+                double box = 0.0;
+                for (int k = 0; k < 4; k++)
+                    box += 0.25 * image_pixel(&fine, 2 * u + (k & 1), 2 * v + (k >> 1))[c];
+                double got = image_pixel(&four, u, v)[c];
+                worst = fmax(worst, fabs(got - box));
+                peak = fmax(peak, fabs(box));
+                changed = fmax(changed, fabs(got - image_pixel(&one, u, v)[c]));
+            }
+    fprintf(stderr, "full, 4 pixel samples vs the 2x picture boxed: largest difference %.3g of a peak %.3g "
+                    "(%.3g from the centre rays)\n", worst, peak, changed);
+    CHECK(worst <= 1e-4 * peak);
+    CHECK(changed > 1e-3 * peak); /* the edges did change */
+    image_free(&one);
+    image_free(&again);
+    image_free(&four);
+    image_free(&fine);
+    grid_free(&g);
+}
+
 int main(void)
 {
+    test_pixel_samples();
     test_spherical_harmonics();
     test_band_agrees_with_exact();
     test_order_one_is_nishita();
