@@ -44,11 +44,12 @@ demo() {
     cp examples/*.cloud examples/*.render examples/valley.scene "$demo"/
     cd "$demo"
     for cloud in cumulus towering wispy noisy_cumulus; do
-        echo "==> cloudgen $cloud.cloud, cloudrender $cloud.render --method full --views 8"
+        echo "==> cloudgen $cloud.cloud, cloudrender $cloud.render --method full --views oct:16"
         "$bin/generator/cloudgen" "$cloud.cloud" -o "$cloud.txt" --summary
         # every order (method full), not the thesis' three
         "$bin/renderer/cloudrender" "$cloud.render" --method full --order 0 --quiet   # $cloud.png, .exr
-        "$bin/renderer/cloudrender" "$cloud.render" --method full --order 0 --views 8 # $cloud-views/
+        # 16 x 16 views over the sphere at 128 px (about 30 s a cloud; 45 MB of textures)
+        "$bin/renderer/cloudrender" "$cloud.render" --method full --order 0 --views oct:16 --view-size 128 # $cloud-views/
     done
     if [ -n "${DISPLAY:-}" ] && "$bin/scene/cloudscene" valley.scene; then
         echo "==> the fly-through ran in a window; its files are in $demo/"

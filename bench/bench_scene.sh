@@ -3,7 +3,8 @@
 #   1. examples/valley.scene with its 4 clouds;
 #   2. the same terrain under 20 clouds (the 4 view sets placed 5 times each).
 # The view sets are baked into a temporary copy of examples/ (cloudgen each NAME.cloud,
-# then `cloudrender NAME.render --views 8`), so the checkout is left as it is.
+# then `cloudrender NAME.render $VIEWS`, VIEWS by default `--views oct:16 --view-size 128`,
+# the example's layout; VIEWS='--views 8' for the ring), so the checkout is left as it is.
 # valley.scene is one world (SPEC §10: float framebuffer, sky cube map, one tone map).
 # Targets (issue 14): >= 100 frames per second with the 4 clouds, >= 60 with 20. Frames go through OSMesa (GALLIUM_DRIVER, default
 # llvmpipe: the CPU), --benchmark 120 turning 0.5° a frame.
@@ -24,7 +25,7 @@ trap 'rm -rf "$work"' EXIT
 cp "$src"/examples/* "$work/"
 names=(cumulus towering wispy noisy_cumulus)
 for name in "${names[@]}"; do
-    (cd "$work" && "$cloudgen" "$name.cloud" -o "$name.txt" && "$cloudrender" --quiet "$name.render" --views 8) ||
+    (cd "$work" && "$cloudgen" "$name.cloud" -o "$name.txt" && "$cloudrender" --quiet "$name.render" ${VIEWS:---views oct:16 --view-size 128}) ||
         { echo "bench_scene: cannot bake the view set of $name" >&2; exit 1; }
 done
 # 20 clouds: the terrain, sun, window and observer of valley.scene, then a 5 x 4 grid

@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# impostor_fidelity.sh — issue 16's measurement: the example cumulus's billboard in
+# cloudscene over a black world against cloudrender's exact picture from the same eye
+# (60° vertical field of view, 320x180), FLIP over the cloud's pixels, at viewpoints over
+# the sphere, on and between the ring's views, at the baking distance, half and twice it;
+# for the ring (--views 8) and the octahedral set (--views oct:16 --view-size 128).
+# Targets: octahedral mean <= 0.06, worst <= 0.10. A measuring instrument, not a test.
+# Usage: bench/impostor_fidelity.sh BUILD_DIR [CLOUD]   (CLOUD: an example's name, cumulus)
+set -eu
+build=$(cd "${1:-build/release}" && pwd)
+name=${2:-cumulus}
+src=$(cd "$(dirname "$0")/.." && pwd)
+PY=${PY:-$(/work/shared/tools/setup_reference.sh)}
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cp "$src/examples/$name.cloud" "$src/examples/$name.render" "$work/"
+cd "$work"
+"$build/src/generator/cloudgen" "$name.cloud" -o "$name.txt"
+"$build/src/renderer/cloudrender" --quiet "$name.render" --views 8 --out-dir ring
+"$build/src/renderer/cloudrender" --quiet "$name.render" --views oct:16 --view-size 128 --out-dir oct
+"$PY" "$src/bench/impostor_fidelity.py" "$build" "$work" "$work/$name.render" \
+    "ring/$name.views" "oct/$name.views" --labels ring oct
