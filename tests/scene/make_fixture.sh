@@ -90,6 +90,16 @@ SCENE
 # level.scene: the blob alone over flat ground (height 0), so a viewer walking round it
 # keeps one eye height and only the cloud's pictures change (the continuity test).
 sed -e 's/height 20 seed 1/height 0 seed 1/' -e '/flat-views/d' "$dir/world.scene" >"$dir/level.scene"
+# oct_level.scene: the same with the blob as an octahedral set (8 x 8 views, 48 px, with
+# depth pictures), for continuity round it in the thesis look.
+(cd "$dir" && "$cloudrender" --quiet blob.render --views oct:8 --view-size 48 --ground -200 --out-dir oblob-views) \
+    2>"$dir/oblob.views.err" || die "cloudrender --views oct:8 blob: $(head -c 300 "$dir/oblob.views.err")"
+(cd "$dir" && "$cloudrender" --quiet wblob.render --views oct:8 --view-size 48 --ground -200 --out-dir owblob-views) \
+    2>"$dir/owblob.views.err" || die "cloudrender --views oct:8 wblob: $(head -c 300 "$dir/owblob.views.err")"
+sed -e 's#blob-views/blob.views#oblob-views/blob.views#' "$dir/level.scene" >"$dir/oct_level.scene"
+# oct_black.scene: one world, black sky and ground, so that only the cloud changes
+sed -e 's/^window 320x180/window 320x180\nsky uniform <0, 0, 0> below <0, 0, 0>\nground albedo <0, 0, 0>/' \
+    -e 's#blob-views/blob.views#owblob-views/wblob.views#' "$dir/level.scene" >"$dir/oct_black.scene"
 # bare.scene: the world's terrain without clouds, the reference for finding clouds and
 # shadows in a frame.
 sed -e '/^cloud /d' "$dir/world.scene" >"$dir/bare.scene"
