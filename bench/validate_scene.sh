@@ -3,7 +3,7 @@
 # picture of the same world, and docs/validation_scene.md with the figures and images.
 #
 # examples/valley.scene's view sets are baked in a temporary copy of examples/ (cloudgen,
-# then `cloudrender NAME.render --views 8`: method full under the scene's sky and sun),
+# then `cloudrender NAME.render --views oct:16 --view-size 128`: method full under the scene's sky and sun),
 # then for each viewpoint below cloudscene draws a frame (headless, llvmpipe) and
 # ../shared/tools/world_ref.py path-traces the world (Mitsuba 3: the terrain mesh, the
 # Preetham sky, the sun, each cloud's grid as a medium) through cloudscene's camera;
@@ -28,7 +28,7 @@ cp "$src"/examples/* "$work/"
 for name in cumulus_mediocris cumulus_congestus cumulus_humilis stratocumulus; do
     data=$(awk '$1 == "cloud" { print $2; exit }' "$work/$name.render")
     (cd "$work" && "$build/src/generator/cloudgen" "$name.cloud" -o "$data" &&
-        "$build/src/renderer/cloudrender" --quiet "$name.render" --views 8) ||
+        "$build/src/renderer/cloudrender" --quiet "$name.render" ${VIEWS:---views oct:16 --view-size 128}) ||
         { echo "validate_scene: cannot bake $name" >&2; exit 1; }
 done
 # name | camera X,Z,EYE,HEADING,PITCH | what it shows
