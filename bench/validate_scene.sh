@@ -26,6 +26,15 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cp "$src"/examples/* "$work/"
 for name in cumulus_mediocris cumulus_congestus cumulus_humilis stratocumulus; do
+    # The reference reads text density files and an `extinction` item only: bake from the
+    # same grid as text (the round trip is exact) with beta = 1500 W / R per km written out.
+    awk '
+        tolower($1) == "cloud" && $2 ~ /\.vdb$/ { sub(/\.vdb$/, ".txt", $2) }
+        tolower($1 " " $2 " " $3) == "liquid water content" { w = $4; next }
+        tolower($1 " " $2) == "droplet radius" { r = $3; next }
+        { print }
+        END { if (w != "" && r != "") printf "extinction %.9g\n", 1500 * w / r }
+    ' "$work/$name.render" >"$work/$name.render.new" && mv "$work/$name.render.new" "$work/$name.render"
     data=$(awk '$1 == "cloud" { print $2; exit }' "$work/$name.render")
     (cd "$work" && "$build/src/generator/cloudgen" "$name.cloud" -o "$data" &&
         "$build/src/renderer/cloudrender" --quiet "$name.render" ${VIEWS:---views oct:16 --view-size 128}) ||
