@@ -1,7 +1,7 @@
 /* full.h — method `full`: every scattering order, sunlight and sky light, in about a second.
  *
  * Single scattering of sunlight is exact, in the ray caster shared with method nishita
- * (render.h): τ_sun traced at each voxel's piece of every pixel's ray. Everything else —
+ * (raycast.h): τ_sun traced at each voxel's piece of every pixel's ray. Everything else —
  * sunlight from its 2nd order on, sky light from its 1st — comes from light traced from
  * the sun and the sky through the grid (lighttrace.h): the track-length estimate of the
  * phase-weighted radiance ∫p(ω→eye)L(ω)dω per voxel, made with the eye's own direction in

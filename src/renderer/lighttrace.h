@@ -14,7 +14,7 @@
  *     ω_eye = (eye − x)/|eye − x| at the middle x of the flight's piece ℓ in the voxel,
  *
  * estimates per voxel (per cell, its mean over occupied voxels) the phase-weighted
- * radiance ∫p L dω that the ray caster integrates (render.h, RaycastInput). Each eye gets
+ * radiance ∫p L dω that the ray caster integrates (raycast.h, RaycastInput). Each eye gets
  * its own sums from the same photons (a view set traces its light once), and ω_eye is
  * taken in the voxel itself, so a perspective view's spread of directions is exact. Sun
  * photons score from their first event on (their way in is the ray caster's exact single
