@@ -545,6 +545,19 @@ CloudStatus lexer_check_world_triple(Lexer *lx, const Triple *t, const char *wha
     return CLOUD_OK;
 }
 
+CloudStatus lexer_expect_radiance(Lexer *lx, const char *context, const char *what, double out[3])
+{
+    Triple t;
+    CloudStatus status = lexer_expect_triple(lx, context, &t);
+    if (status != CLOUD_OK)
+        return status;
+    for (int a = 0; a < 3; a++)
+        if (!(t.v[a] >= 0.0 && t.v[a] <= CLOUD_WORLD_MAX))
+            return lexer_bad_value(lx, &t.part[a], what, "between 0 and 1e9");
+    memcpy(out, t.v, sizeof t.v);
+    return CLOUD_OK;
+}
+
 int triple_is_zero(const Triple *t)
 {
     return t->v[0] == 0.0 && t->v[1] == 0.0 && t->v[2] == 0.0;

@@ -147,6 +147,11 @@ CloudStatus lexer_bad_value(Lexer *lx, const Token *tok, const char *subject, co
  * (cloud_limits.h), else a value error at the first that is not. */
 CloudStatus lexer_check_world_triple(Lexer *lx, const Triple *t, const char *what);
 
+/* A radiance or an RGB factor, `context` as for lexer_expect_triple: a triple whose
+ * components are all 0 or more and within CLOUD_WORLD_MAX, else a value error at the first
+ * that is not ("<what> must be between 0 and 1e9"). */
+CloudStatus lexer_expect_radiance(Lexer *lx, const char *context, const char *what, double out[3]);
+
 /* The token's text as written, cut like token_describe but without quotes, for
  * value messages ("... must be positive, not -2"). */
 void token_text(const Lexer *lx, const Token *tok, char *buf, size_t size);

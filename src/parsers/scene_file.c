@@ -105,21 +105,6 @@ static CloudStatus colour(Parser *p, const char *context, const char *what, doub
     return CLOUD_OK;
 }
 
-/* A radiance or factor: a triple whose components are all 0 or more (finite: the lexer
- * refuses overflow). */
-static CloudStatus radiance(Parser *p, const char *context, const char *what, double out[3])
-{
-    Triple t;
-    CloudStatus status = lexer_expect_triple(&p->lx, context, &t);
-    if (status != CLOUD_OK)
-        return status;
-    for (int a = 0; a < 3; a++)
-        if (!(t.v[a] >= 0.0 && t.v[a] <= CLOUD_WORLD_MAX))
-            return lexer_bad_value(&p->lx, &t.part[a], what, "between 0 and 1e9");
-    memcpy(out, t.v, sizeof t.v);
-    return CLOUD_OK;
-}
-
 /* Terrain = "terrain" "size" integer "spacing" number ["height" number] ["seed" integer] . */
 static CloudStatus terrain(Parser *p)
 {
@@ -252,7 +237,7 @@ static CloudStatus sky(Parser *p)
     } else if (status == CLOUD_OK && (status = lexer_accept_word(&p->lx, "uniform", &matched)) == CLOUD_OK &&
                matched) {
         s->sky_kind = SCENE_SKY_UNIFORM;
-        status = radiance(p, "after 'sky uniform'", "the sky radiance", s->sky_radiance);
+        status = lexer_expect_radiance(&p->lx, "after 'sky uniform'", "the sky radiance", s->sky_radiance);
     } else if (status == CLOUD_OK) {
         Token tok;
         status = lexer_peek(&p->lx, &tok);
@@ -271,7 +256,7 @@ static CloudStatus sky(Parser *p)
     if (status == CLOUD_OK)
         status = lexer_accept_word(&p->lx, "below", &matched);
     if (status == CLOUD_OK && matched)
-        status = radiance(p, "after 'below'", "the radiance from below", s->sky_below);
+        status = lexer_expect_radiance(&p->lx, "after 'below'", "the radiance from below", s->sky_below);
     return status;
 }
 
@@ -280,7 +265,7 @@ static CloudStatus sun_colour(Parser *p)
 {
     CloudStatus status = lexer_expect_keyword(&p->lx, "colour", "after 'sun' (the light vector is given)", NULL);
     if (status == CLOUD_OK)
-        status = radiance(p, "after 'sun colour'", "the sun colour", p->scene.sun_colour);
+        status = lexer_expect_radiance(&p->lx, "after 'sun colour'", "the sun colour", p->scene.sun_colour);
     return status;
 }
 

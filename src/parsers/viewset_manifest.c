@@ -150,20 +150,6 @@ static CloudStatus light(Parser *p)
     return CLOUD_OK;
 }
 
-/* A radiance: components 0 or more, within 1e9. */
-static CloudStatus radiance(Parser *p, const char *context, const char *what, double out[3])
-{
-    Triple t;
-    CloudStatus status = lexer_expect_triple(&p->lx, context, &t);
-    if (status != CLOUD_OK)
-        return status;
-    for (int a = 0; a < 3; a++)
-        if (!(t.v[a] >= 0.0 && t.v[a] <= CLOUD_WORLD_MAX))
-            return lexer_bad_value(&p->lx, &t.part[a], what, "between 0 and 1e9");
-    memcpy(out, t.v, sizeof t.v);
-    return CLOUD_OK;
-}
-
 /* Baked = "sun colour" Triple "sky" ( "none" | "uniform" Triple
  *                                   | "preetham" "turbidity" number "scale" number )
  *         "below" Triple .   (optional as a whole: older manifests lack it) */
@@ -177,7 +163,7 @@ static CloudStatus baked(Parser *p)
     m->has_light = 1;
     status = lexer_expect_keyword(&p->lx, "sun colour", "after the light vector", NULL);
     if (status == CLOUD_OK)
-        status = radiance(p, "after 'sun colour'", "the sun colour", m->sun_colour);
+        status = lexer_expect_radiance(&p->lx, "after 'sun colour'", "the sun colour", m->sun_colour);
     if (status == CLOUD_OK)
         status = lexer_expect_keyword(&p->lx, "sky", "after the sun colour", NULL);
     int matched = 0;
@@ -193,7 +179,7 @@ static CloudStatus baked(Parser *p)
     } else if (status == CLOUD_OK && (status = lexer_accept_word(&p->lx, "uniform", &matched)) == CLOUD_OK &&
                matched) {
         m->sky = VIEWSET_SKY_UNIFORM;
-        status = radiance(p, "after 'sky uniform'", "the sky radiance", m->sky_radiance);
+        status = lexer_expect_radiance(&p->lx, "after 'sky uniform'", "the sky radiance", m->sky_radiance);
     } else if (status == CLOUD_OK) {
         status = lexer_expect_keyword(&p->lx, "none", "after 'sky' (or 'uniform', 'preetham')", NULL);
         m->sky = VIEWSET_SKY_NONE;
@@ -201,7 +187,7 @@ static CloudStatus baked(Parser *p)
     if (status == CLOUD_OK)
         status = lexer_expect_keyword(&p->lx, "below", "after the sky", NULL);
     if (status == CLOUD_OK)
-        status = radiance(p, "after 'below'", "the radiance from below", m->sky_below);
+        status = lexer_expect_radiance(&p->lx, "after 'below'", "the radiance from below", m->sky_below);
     return status;
 }
 
