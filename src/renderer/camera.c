@@ -75,3 +75,14 @@ CloudStatus camera_init(Camera *c, const CameraSpec *params, Diagnostic *d)
                         "picture plane distance and pixel distance must be positive");
     return CLOUD_OK;
 }
+
+CloudStatus camera_check_all(const CameraSpec *specs, int count, Diagnostic *d)
+{
+    for (int i = 0; i < count; i++) {
+        Camera camera;
+        CloudStatus status = camera_init(&camera, &specs[i], d);
+        if (status != CLOUD_OK)
+            return status;
+    }
+    return CLOUD_OK;
+}

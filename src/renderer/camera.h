@@ -40,6 +40,10 @@ typedef struct Camera {
 
 CloudStatus camera_init(Camera *camera, const CameraSpec *spec, Diagnostic *d);
 
+/* Whether every one of `count` cameras makes a camera (camera_init's error for the first
+ * that does not): methods check a set before any work. */
+CloudStatus camera_check_all(const CameraSpec *specs, int count, Diagnostic *d);
+
 /* A direction given in double as a unit float vector: normalised in double first, so
  * components of any finite size (1e20, 1e-30) give the right direction; (0,0,0) for zero. */
 vec3s direction_to_unit(const double v[3]);

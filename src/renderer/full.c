@@ -40,12 +40,9 @@ CloudStatus full_scene_create_band(const CloudPhysics *physics, const CameraSpec
     *out = NULL;
     if (view_count < 1)
         return diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "method full needs a view to trace its light for");
-    for (int i = 0; i < view_count; i++) {
-        Camera camera;
-        CloudStatus status = camera_init(&camera, &views[i], d);
-        if (status != CLOUD_OK)
-            return status;
-    }
+    CloudStatus checked = camera_check_all(views, view_count, d); /* before any work */
+    if (checked != CLOUD_OK)
+        return checked;
     FullScene *scene = calloc(1, sizeof *scene);
     CameraSpec *copy = calloc((size_t)view_count, sizeof *copy);
     vec3s *eyes = calloc((size_t)view_count, sizeof *eyes);

@@ -180,12 +180,9 @@ static CloudStatus nishita_prepare(const CloudPhysics *physics, const CameraSpec
                                    const RenderOptions *options, void **out, Diagnostic *d)
 {
     *out = NULL;
-    for (int i = 0; i < count; i++) { /* refuse a bad camera before any work */
-        Camera camera;
-        CloudStatus status = camera_init(&camera, &cameras[i], d);
-        if (status != CLOUD_OK)
-            return status;
-    }
+    CloudStatus checked = camera_check_all(cameras, count, d); /* before any work */
+    if (checked != CLOUD_OK)
+        return checked;
     NishitaMethod *m = calloc(1, sizeof *m);
     if (!m)
         return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
