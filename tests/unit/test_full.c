@@ -370,11 +370,17 @@ static void test_pixel_samples(void)
     grid_free(&g);
 }
 
-int main(void)
+/* `test_full harmonics` runs the tests of the many-eye scoring and of pixel samples, plain
+ * `test_full` the rest: two CTest entries, so that neither runs past its timeout under the
+ * sanitizers (each traces millions of photons). */
+int main(int argc, char **argv)
 {
-    test_pixel_samples();
-    test_spherical_harmonics();
-    test_band_agrees_with_exact();
+    if (argc > 1 && strcmp(argv[1], "harmonics") == 0) {
+        test_pixel_samples();
+        test_spherical_harmonics();
+        test_band_agrees_with_exact();
+        CHECK_DONE();
+    }
     test_order_one_is_nishita();
     test_uniform_sky_all_round();
     test_seed_and_threads();
