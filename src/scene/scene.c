@@ -1252,21 +1252,44 @@ static void draw_sky(Scene *s, const float eye[3], float size)
     gl->Disable(GL_TEXTURE_2D);
 }
 
+static void upload_shadow(Scene *s)
+{
+    const GLApi *gl = s->gl;
+    combine_shadows(s);
+    gl->BindTexture(GL_TEXTURE_2D, s->shadow_texture);
+    gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    gl->TexImage2D(GL_TEXTURE_2D, 0, s->world ? GL_LUMINANCE16 : GL_LUMINANCE, s->shadow_size, s->shadow_size, 0,
+                   GL_LUMINANCE, GL_FLOAT, s->shadow);
+    s->shadow_dirty = 0;
+}
+
+/* The shadow texture on unit 0, modulating, its coordinates x and z over the whole
+ * terrain (both looks draw the terrain this way). */
+static void bind_shadow_texture(Scene *s, float extent)
+{
+    const GLApi *gl = s->gl;
+    gl->ActiveTexture(GL_TEXTURE0);
+    gl->Enable(GL_TEXTURE_2D);
+    gl->BindTexture(GL_TEXTURE_2D, s->shadow_texture);
+    gl->TexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
+    float plane_s[4] = {1.0f / extent, 0.0f, 0.0f, 0.0f}, plane_t[4] = {0.0f, 0.0f, 1.0f / extent, 0.0f};
+    gl->TexGeni(GL_S, GL_TEXTURE_GEN_MODE, GL_OBJECT_LINEAR);
+    gl->TexGeni(GL_T, GL_TEXTURE_GEN_MODE, GL_OBJECT_LINEAR);
+    gl->TexGenfv(GL_S, GL_OBJECT_PLANE, plane_s);
+    gl->TexGenfv(GL_T, GL_OBJECT_PLANE, plane_t);
+    gl->Enable(GL_TEXTURE_GEN_S);
+    gl->Enable(GL_TEXTURE_GEN_T);
+}
+
 static void draw_terrain(Scene *s, const float sun[3])
 {
     const GLApi *gl = s->gl;
     float extent = terrain_extent(&s->terrain);
-    if (s->shadow_dirty) {
-        combine_shadows(s);
-        gl->BindTexture(GL_TEXTURE_2D, s->shadow_texture);
-        gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-        gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-        gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-        gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-        gl->TexImage2D(GL_TEXTURE_2D, 0, s->world ? GL_LUMINANCE16 : GL_LUMINANCE, s->shadow_size, s->shadow_size, 0,
-                       GL_LUMINANCE, GL_FLOAT, s->shadow);
-        s->shadow_dirty = 0;
-    }
+    if (s->shadow_dirty)
+        upload_shadow(s);
     float light_position[4] = {-sun[0], -sun[1], -sun[2], 0.0f};
     float diffuse[4] = {0.85f, 0.85f, 0.8f, 1.0f}, ambient[4] = {0.35f, 0.37f, 0.42f, 1.0f};
     float ground[4] = {0.42f, 0.55f, 0.3f, 1.0f}, none[4] = {0.0f, 0.0f, 0.0f, 1.0f};
@@ -1279,17 +1302,7 @@ static void draw_terrain(Scene *s, const float sun[3])
     gl->Materialfv(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE, ground);
     gl->ShadeModel(GL_SMOOTH);
     /* the shadow texture over x and z of the whole terrain */
-    gl->ActiveTexture(GL_TEXTURE0);
-    gl->Enable(GL_TEXTURE_2D);
-    gl->BindTexture(GL_TEXTURE_2D, s->shadow_texture);
-    gl->TexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
-    float plane_s[4] = {1.0f / extent, 0.0f, 0.0f, 0.0f}, plane_t[4] = {0.0f, 0.0f, 1.0f / extent, 0.0f};
-    gl->TexGeni(GL_S, GL_TEXTURE_GEN_MODE, GL_OBJECT_LINEAR);
-    gl->TexGeni(GL_T, GL_TEXTURE_GEN_MODE, GL_OBJECT_LINEAR);
-    gl->TexGenfv(GL_S, GL_OBJECT_PLANE, plane_s);
-    gl->TexGenfv(GL_T, GL_OBJECT_PLANE, plane_t);
-    gl->Enable(GL_TEXTURE_GEN_S);
-    gl->Enable(GL_TEXTURE_GEN_T);
+    bind_shadow_texture(s, extent);
     gl->EnableClientState(GL_VERTEX_ARRAY);
     gl->EnableClientState(GL_NORMAL_ARRAY);
     gl->VertexPointer(3, GL_FLOAT, 0, s->terrain.position);
@@ -1331,19 +1344,6 @@ static void draw_world_sky(Scene *s, const float eye[3], float size)
     gl->Disable(GL_TEXTURE_CUBE_MAP);
 }
 
-static void upload_shadow(Scene *s)
-{
-    const GLApi *gl = s->gl;
-    combine_shadows(s);
-    gl->BindTexture(GL_TEXTURE_2D, s->shadow_texture);
-    gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-    gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-    gl->TexImage2D(GL_TEXTURE_2D, 0, GL_LUMINANCE16, s->shadow_size, s->shadow_size, 0, GL_LUMINANCE, GL_FLOAT,
-                   s->shadow);
-    s->shadow_dirty = 0;
-}
 
 /* One world's terrain: (sun part)·T + (sky part), per vertex, T the shadow texture. */
 static void draw_world_terrain(Scene *s)
@@ -1354,17 +1354,7 @@ static void draw_world_terrain(Scene *s)
         upload_shadow(s);
     gl->Disable(GL_LIGHTING);
     gl->ShadeModel(GL_SMOOTH);
-    gl->ActiveTexture(GL_TEXTURE0);
-    gl->Enable(GL_TEXTURE_2D);
-    gl->BindTexture(GL_TEXTURE_2D, s->shadow_texture);
-    gl->TexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
-    float plane_s[4] = {1.0f / extent, 0.0f, 0.0f, 0.0f}, plane_t[4] = {0.0f, 0.0f, 1.0f / extent, 0.0f};
-    gl->TexGeni(GL_S, GL_TEXTURE_GEN_MODE, GL_OBJECT_LINEAR);
-    gl->TexGeni(GL_T, GL_TEXTURE_GEN_MODE, GL_OBJECT_LINEAR);
-    gl->TexGenfv(GL_S, GL_OBJECT_PLANE, plane_s);
-    gl->TexGenfv(GL_T, GL_OBJECT_PLANE, plane_t);
-    gl->Enable(GL_TEXTURE_GEN_S);
-    gl->Enable(GL_TEXTURE_GEN_T);
+    bind_shadow_texture(s, extent);
     gl->Enable(GL_COLOR_SUM);
     gl->EnableClientState(GL_VERTEX_ARRAY);
     gl->EnableClientState(GL_COLOR_ARRAY);
