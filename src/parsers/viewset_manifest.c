@@ -243,16 +243,41 @@ static CloudStatus shadow(Parser *p)
     return status;
 }
 
+/* Inside = "inside" name "cells" integer integer integer . */
+static CloudStatus inside(Parser *p)
+{
+    CloudStatus status = picture_name(p, "after 'inside'", &p->m.inside_file, &p->m.inside_path);
+    if (status == CLOUD_OK)
+        status = lexer_expect_keyword(&p->lx, "cells", "after the inside picture's name", NULL);
+    static const char *const axis[3] = {"the cells along x", "the cells along y", "the cells along z"};
+    for (int a = 0; a < 3 && status == CLOUD_OK; a++) {
+        Token tok;
+        status = lexer_expect_number(&p->lx, axis[a], &tok);
+        if (status != CLOUD_OK)
+            break;
+        if (!(tok.number >= 1 && tok.number <= VIEWSET_INSIDE_MAX_CELLS && tok.number == floor(tok.number)))
+            return lexer_bad_value(&p->lx, &tok, axis[a], "a whole number from 1 to 64");
+        p->m.inside_cells[a] = (int)tok.number;
+    }
+    return status;
+}
+
 static CloudStatus shadow_to_end(Parser *p, const char *context)
 {
     Token tok;
     CloudStatus status = lexer_expect_keyword(&p->lx, "shadow", context, NULL);
     if (status == CLOUD_OK)
         status = shadow(p);
+    int has_inside = 0;
+    if (status == CLOUD_OK)
+        status = lexer_accept_word(&p->lx, "inside", &has_inside);
+    if (status == CLOUD_OK && has_inside)
+        status = inside(p);
     if (status == CLOUD_OK)
         status = lexer_peek(&p->lx, &tok);
     if (status == CLOUD_OK && tok.kind != TOKEN_EOF)
-        status = lexer_error_found(&p->lx, &tok, "expected end of file after the shadow picture");
+        status = lexer_error_found(&p->lx, &tok, has_inside ? "expected end of file after the inside picture's cells"
+                                                            : "expected 'inside' or end of file after the shadow picture");
     return status;
 }
 
@@ -434,6 +459,8 @@ void viewset_manifest_free(ViewSetManifest *m)
     free(m->cloud_file);
     free(m->shadow_file);
     free(m->shadow_path);
+    free(m->inside_file);
+    free(m->inside_path);
     memset(m, 0, sizeof *m);
 }
 
@@ -528,6 +555,11 @@ CloudStatus viewset_manifest_write(const ViewSetManifest *m, FILE *f, const char
     write_name(f, m->shadow_file);
     fprintf(f, " ground %.17g x %.17g to %.17g z %.17g to %.17g\n", m->ground, m->shadow_x[0],
             m->shadow_x[1], m->shadow_z[0], m->shadow_z[1]);
+    if (m->inside_file) {
+        fputs("inside ", f);
+        write_name(f, m->inside_file);
+        fprintf(f, " cells %d %d %d\n", m->inside_cells[0], m->inside_cells[1], m->inside_cells[2]);
+    }
     if (ferror(f))
         return diag_set(d, CLOUD_ERR_IO, shown_path, 0, 0, "write error: %s", strerror(errno));
     return CLOUD_OK;

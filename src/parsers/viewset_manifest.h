@@ -70,7 +70,20 @@ typedef struct ViewSetManifest {
     double ground;                    /* height of the ground plane */
     double shadow_x[2], shadow_z[2];  /* the shadow picture covers [x0,x1]×[z0,z1] on the ground;
                                          its first row is at z1, its first column at x0 */
+    char *inside_file, *inside_path;  /* the light inside the cloud (an EXR; see below); NULL:
+                                         none; owned */
+    int inside_cells[3];              /* its cells along x, y, z, over the grid's box */
 } ViewSetManifest;
+
+/* The inside field (grammars/viewset.ebnf, Inside): what the eye sees from within the
+ * cloud, on cells[0] × cells[1] × cells[2] equal cells over the grid's box (the cloud's
+ * position ± size/2). Picture width cells[0], height cells[1]·cells[2]; cell (i, j, k) is
+ * pixel (i, k·cells[1] + j), j counted up from the box's bottom. Per cell, RGB: the mean
+ * source radiance of the cloud there, albedo · (1/4π)∫L dω (sunlight's first scattering
+ * from the sun's transmittance and the light of every further order, the sun's colour
+ * and the sky applied), weighted by extinction; A: the mean extinction σ, per world unit.
+ * Fog of that extinction and that radiance is what the eye sees around it. */
+enum { VIEWSET_INSIDE_MAX_CELLS = 64 };
 
 enum {
     VIEWSET_MAX_RING = 360,     /* views of a ring */

@@ -750,8 +750,14 @@ static void test_manifest_round_trip(void)
     m.shadow_x[1] = -1.0 / 3.0 + 1e-8;
     m.shadow_z[0] = 1e8;
     m.shadow_z[1] = 1e8 + 0.125;
+    char inside_name[] = "the \"inside\".exr";
     for (int above = 0; above <= 1; above++) {
         m.has_above = above;
+        /* the inside field with the picture from above, none without */
+        m.inside_file = above ? inside_name : NULL;
+        m.inside_cells[0] = above ? 1 : 0;
+        m.inside_cells[1] = above ? 64 : 0;
+        m.inside_cells[2] = above ? 17 : 0;
         char *text = write_manifest(&m);
         if (!text)
             return;
@@ -785,6 +791,13 @@ static void test_manifest_round_trip(void)
             CHECK(r.ground == 0.0);
             CHECK(r.shadow_x[0] == m.shadow_x[0] && r.shadow_x[1] == m.shadow_x[1]);
             CHECK(r.shadow_z[0] == m.shadow_z[0] && r.shadow_z[1] == m.shadow_z[1]);
+            if (above) {
+                CHECK_STR(r.inside_file, inside_name);
+                CHECK_STR(r.inside_path, "some dir/sets/the \"inside\".exr");
+                CHECK(r.inside_cells[0] == 1 && r.inside_cells[1] == 64 && r.inside_cells[2] == 17);
+            } else {
+                CHECK(r.inside_file == NULL && r.inside_path == NULL);
+            }
             /* Written again, the same text. */
             char *again = write_manifest(&r);
             CHECK(again && strcmp(again, text) == 0);
@@ -895,12 +908,22 @@ static const BadManifest bad_manifests[] = {
     {M5 "shadow s.png ground 0 x -10 to 10 z 12 to -12\n", VAL,
      "m.views:6:43: error: the end of the range must be greater than its start, and at most 1e9, not -12"},
     {M5 MS "view v1.png\n", SYN,
-     "m.views:7:1: error: expected end of file after the shadow picture, found 'view'"},
+     "m.views:7:1: error: expected 'inside' or end of file after the shadow picture, found 'view'"},
+    {M5 MS "inside i.exr cells 4 4\n", SYN,
+     "m.views:8:1: error: expected a number for the cells along z, found end of file"},
+    {M5 MS "inside i.exr cells 4 65 4\n", VAL,
+     "m.views:7:22: error: the cells along y must be a whole number from 1 to 64, not 65"},
+    {M5 MS "inside i.exr cells 4 4 0.5\n", VAL,
+     "m.views:7:24: error: the cells along z must be a whole number from 1 to 64, not 0.5"},
+    {M5 MS "inside sub/i.exr cells 4 4 4\n", VAL,
+     "m.views:7:8: error: a picture's name must be a plain file name in the manifest's folder (no '/')"},
+    {M5 MS "inside i.exr cells 4 4 4 view\n", SYN,
+     "m.views:7:26: error: expected end of file after the inside picture's cells, found 'view'"},
     {M5 MA MA MS, SYN,
      "m.views:7:1: error: expected 'shadow' after the picture from above, found 'above'"},
     {M4 MA MB MS, SYN, "m.views:5:1: error: expected 'below' after the last view, found 'above'"},
     {M5 "shadow s.png ground 0 x -10 to 10 z -12 to 12 junk\n", SYN,
-     "m.views:6:47: error: expected end of file after the shadow picture, found 'junk'"},
+     "m.views:6:47: error: expected 'inside' or end of file after the shadow picture, found 'junk'"},
     {M5 "shadow \"s.png ground 0\n", SYN,
      "m.views:6:8: error: unfinished quoted name (it must end on its line)"},
     /* the light a set was baked under (SPEC §10) */
