@@ -61,6 +61,11 @@ set_tests_properties(cli.scene_window PROPERTIES LABELS "scene;cli" FIXTURES_REQ
     ENVIRONMENT "${window_env}" SKIP_RETURN_CODE 77 TIMEOUT 60)
 
 # The command line's cameras, paths and keys (flight.h), checked without a scene.
+# A cloud's inside field (inside.h): the fog's arithmetic against closed forms.
+cloud_add_unit_test(test_inside unit/test_inside.c cloudscenelib)
+add_test(NAME unit.inside COMMAND test_inside)
+set_tests_properties(unit.inside PROPERTIES LABELS "scene;unit")
+
 cloud_add_unit_test(test_flight unit/test_flight.c cloudscenelib)
 add_test(NAME unit.flight COMMAND test_flight)
 set_tests_properties(unit.flight PROPERTIES LABELS "scene;unit")
@@ -68,7 +73,7 @@ set_tests_properties(unit.flight PROPERTIES LABELS "scene;unit")
 # One world (SPEC §10): closed forms of its frames (the sky is the renderer's, flat ground
 # under a uniform sky is A·S, a cloud over black is its picture's tone map).
 add_executable(world_check scene/world_check.c)
-target_link_libraries(world_check PRIVATE cloudrenderlib cloudcore)
+target_link_libraries(world_check PRIVATE cloudscenelib cloudrenderlib cloudcore)
 cloud_target_defaults(world_check)
 add_test(NAME scene.world
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scene/world_test.sh $<TARGET_FILE:cloudscene>

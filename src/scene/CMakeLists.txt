@@ -1,6 +1,6 @@
 # cloudscenelib: the fly-through's state, motion and drawing, on a GL function table (it
 # links no GL); cloudscene: a GLFW window or an OSMesa buffer opened at run time.
-add_library(cloudscenelib STATIC gl_api.c terrain.c world.c scene.c flight.c)
+add_library(cloudscenelib STATIC gl_api.c terrain.c world.c inside.c scene.c flight.c)
 target_include_directories(cloudscenelib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cloudscenelib PUBLIC cloudparse cloudcore)
 cloud_target_defaults(cloudscenelib)

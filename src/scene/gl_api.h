@@ -64,14 +64,19 @@
     X(const GLubyte *, GetString, (GLenum))                                              \
     X(void, TexCoord3f, (GLfloat, GLfloat, GLfloat))                                     \
     X(void, ColorPointer, (GLint, GLenum, GLsizei, const GLvoid *))                      \
-    X(void, DrawPixels, (GLsizei, GLsizei, GLenum, GLenum, const GLvoid *))
+    X(void, DrawPixels, (GLsizei, GLsizei, GLenum, GLenum, const GLvoid *))              \
+    X(void, Fogi, (GLenum, GLint))                                                       \
+    X(void, Fogf, (GLenum, GLfloat))                                                     \
+    X(void, Fogfv, (GLenum, const GLfloat *))
 
 /* What a scene of one physical world (SPEC §10) needs beyond OpenGL 1.3, loaded when
  * present (NULL when not; scene_gl_init refuses such a scene without them): a framebuffer
  * object to draw in linear light (EXT_framebuffer_object), the secondary colour that adds
  * the terrain's sky light after texturing (EXT_secondary_color, GL 1.4), a raster position
  * in window coordinates for the tone-mapped frame (ARB_window_pos, GL 1.4), and unclamped
- * vertex colours (ARB_color_buffer_float). */
+ * vertex colours (ARB_color_buffer_float). And for any scene, fog coordinates per vertex
+ * (EXT_fog_coord, GL 1.4), the optical depth of the cloud the eye is inside (inside.h);
+ * without them the billboard fades as the eye enters but no fog is drawn. */
 #define GL_API_OPTIONAL(X)                                                               \
     X(void, GenFramebuffersEXT, (GLsizei, GLuint *))                                     \
     X(void, DeleteFramebuffersEXT, (GLsizei, const GLuint *))                            \
@@ -84,7 +89,9 @@
     X(void, RenderbufferStorageEXT, (GLenum, GLenum, GLsizei, GLsizei))                  \
     X(void, SecondaryColorPointer, (GLint, GLenum, GLsizei, const GLvoid *))             \
     X(void, WindowPos2i, (GLint, GLint))                                                 \
-    X(void, ClampColorARB, (GLenum, GLenum))
+    X(void, ClampColorARB, (GLenum, GLenum))                                             \
+    X(void, FogCoordf, (GLfloat))                                                        \
+    X(void, FogCoordPointer, (GLenum, GLsizei, const GLvoid *))
 
 typedef struct GLApi {
 #define GL_API_MEMBER(ret, name, args) ret(APIENTRY *name) args;

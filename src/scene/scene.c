@@ -10,6 +10,7 @@
 
 #include "cloud_limits.h"
 #include "image.h"
+#include "inside.h"
 #include "world.h"
 
 #ifndef GL_CLAMP_TO_EDGE
@@ -41,6 +42,7 @@ struct SceneCloudState {
     Picture below, above;
     float *shadow;          /* transmittance, shadow_width × shadow_height, row 0 at z1 */
     int shadow_width, shadow_height;
+    InsideField inside;     /* the light inside (rgba NULL: the set has none) */
 };
 
 static CloudStatus world_alloc(Scene *s, Diagnostic *d);
@@ -218,6 +220,10 @@ static CloudStatus load_cloud(const SceneCloud *sc, SceneCloudState *c, int line
         status = load(c->m.above.path, w, h, &c->above, d);
     if (status == CLOUD_OK)
         status = load_shadow(c->m.shadow_path, c, linear, d);
+    if (status == CLOUD_OK && c->m.inside_path) {
+        double size[3] = {c->m.grid_size[0], c->m.grid_size[1], c->m.grid_size[2]};
+        status = inside_load(c->m.inside_path, c->m.inside_cells, size, &c->inside, d);
+    }
     if (status != CLOUD_OK)
         return status;
     /* texels of 4 bytes, or of 4 half floats for one world */
@@ -241,6 +247,7 @@ static void free_cloud(Scene *s, SceneCloudState *c)
     free_picture(s, &c->below);
     free_picture(s, &c->above);
     free(c->shadow);
+    inside_free(&c->inside);
     viewset_manifest_free(&c->m);
 }
 
@@ -389,6 +396,7 @@ void scene_free(Scene *s)
     free(s->warnings);
     free(s->shadow);
     free(s->terrain_index);
+    free(s->terrain_fog);
     terrain_free(&s->terrain);
     scene_desc_free(&s->desc);
     memset(s, 0, sizeof *s);
@@ -824,7 +832,8 @@ CloudStatus scene_gl_init(Scene *s, const GLApi *gl, int max_texture, Diagnostic
     int n = s->terrain.size;
     s->terrain_index_count = (size_t)(n - 1) * (size_t)(n - 1) * 6;
     s->terrain_index = malloc(s->terrain_index_count * sizeof *s->terrain_index);
-    if (!s->shadow || !s->terrain_index)
+    s->terrain_fog = malloc((size_t)n * (size_t)n * sizeof *s->terrain_fog);
+    if (!s->shadow || !s->terrain_index || !s->terrain_fog)
         return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
     size_t k = 0;
     for (int j = 0; j + 1 < n; j++)
@@ -874,6 +883,207 @@ void scene_update(Scene *s, const int held[KEY_COUNT], double dt)
 }
 
 /* ---- drawing ------------------------------------------------------------------------ */
+
+/* ---- the eye inside a cloud (inside.h) ---------------------------------------------- */
+
+#ifndef GL_FOG_COORDINATE_SOURCE
+#define GL_FOG_COORDINATE_SOURCE 0x8450
+#define GL_FOG_COORDINATE 0x8451
+#define GL_FRAGMENT_DEPTH 0x8452
+#define GL_FOG_COORDINATE_ARRAY 0x8457
+#endif
+
+/* The fog's optical depth by direction from the eye, on a grid of FOG_ROWS + 1 polar
+ * angles from +y down and FOG_COLUMNS + 1 azimuths from −π to π, interpolated per
+ * vertex: walking every cloud's cells to every vertex would cost a walk per vertex and
+ * frame, and the walk from the eye leaves the box long before it reaches the terrain. */
+enum { FOG_ROWS = 24, FOG_COLUMNS = 48, FOG_SKY_CELLS = 8, FOG_MAX_BOXES = 8 };
+
+typedef struct FogState {
+    int active;                  /* fog is drawn: the eye is in a box, and GL has fog coordinates */
+    double radiance[3];          /* the fog's colour, linear radiance */
+    float colour[4];             /* as drawn: radiance (one world) or tone-mapped (the thesis look) */
+    float tau[FOG_ROWS + 1][FOG_COLUMNS + 1];
+    float weight[SCENE_MAX_CLOUDS]; /* per cloud, its billboard's weight */
+} FogState;
+
+static float fog_tau(const FogState *fog, double dx, double dy, double dz)
+{
+    double len = sqrt(dx * dx + dy * dy + dz * dz);
+    if (!(len > 0.0))
+        return fog->tau[0][0];
+    double polar = acos(fmax(-1.0, fmin(1.0, dy / len))) / CLOUD_PI * FOG_ROWS;
+    double azimuth = (atan2(dx, dz) / CLOUD_PI + 1.0) * 0.5 * FOG_COLUMNS;
+    int r = (int)polar, c = (int)azimuth;
+    r = r < 0 ? 0 : (r >= FOG_ROWS ? FOG_ROWS - 1 : r);
+    c = c < 0 ? 0 : (c >= FOG_COLUMNS ? FOG_COLUMNS - 1 : c);
+    double fr = polar - r, fc = azimuth - c;
+    fr = fr < 0.0 ? 0.0 : (fr > 1.0 ? 1.0 : fr);
+    fc = fc < 0.0 ? 0.0 : (fc > 1.0 ? 1.0 : fc);
+    return (float)((1 - fr) * ((1 - fc) * fog->tau[r][c] + fc * fog->tau[r][c + 1]) +
+                   fr * ((1 - fc) * fog->tau[r + 1][c] + fc * fog->tau[r + 1][c + 1]));
+}
+
+static void viewer_forward(const Scene *s, double forward[3])
+{
+    double h = s->viewer.heading_deg * CLOUD_PI / 180.0, p = s->viewer.pitch_deg * CLOUD_PI / 180.0;
+    forward[0] = sin(h) * cos(p);
+    forward[1] = sin(p);
+    forward[2] = cos(h) * cos(p);
+}
+
+/* The fog of every cloud whose box holds the eye, each by (1 − its billboard's weight):
+ * optical depths add, colours mix by the light each scatters towards the eye. */
+static void fog_compute(const Scene *s, FogState *fog)
+{
+    float e[3];
+    scene_eye(s, e);
+    double eye[3] = {e[0], e[1], e[2]}, forward[3];
+    viewer_forward(s, forward);
+    size_t box[FOG_MAX_BOXES];
+    double share[FOG_MAX_BOXES], local[FOG_MAX_BOXES][3];
+    int boxes = 0;
+    memset(fog->radiance, 0, sizeof fog->radiance);
+    fog->active = 0;
+    for (size_t i = 0; i < s->cloud_count; i++) {
+        fog->weight[i] = 1.0f;
+        const InsideField *f = &s->clouds[i].inside;
+        double pos[3], p[3];
+        scene_cloud_position(s, i, pos);
+        for (int a = 0; a < 3; a++)
+            p[a] = eye[a] - pos[a];
+        if (!f->rgba || inside_depth(f, p) <= 0.0 || boxes == FOG_MAX_BOXES)
+            continue;
+        double b = inside_billboard_weight(f, p);
+        fog->weight[i] = (float)b;
+        box[boxes] = i;
+        share[boxes] = 1.0 - b;
+        memcpy(local[boxes], p, sizeof p);
+        boxes++;
+    }
+    if (boxes == 0)
+        return;
+    /* the colour: each box's source along the line of sight, by what it scatters there */
+    double light = 0.0, first[3] = {0.0, 0.0, 0.0};
+    for (int k = 0; k < boxes; k++) {
+        double rgb[3], tau;
+        const InsideField *f = &s->clouds[box[k]].inside;
+        inside_fog_colour(f, local[k], forward, rgb, &tau);
+        double w = share[k] * (1.0 - exp(-tau));
+        for (int a = 0; a < 3; a++) {
+            fog->radiance[a] += w * rgb[a];
+            if (k == 0)
+                first[a] = rgb[a];
+        }
+        light += w;
+    }
+    for (int a = 0; a < 3; a++)
+        fog->radiance[a] = light > 1e-12 ? fog->radiance[a] / light : first[a];
+    for (int r = 0; r <= FOG_ROWS; r++)
+        for (int c = 0; c <= FOG_COLUMNS; c++) {
+            double polar = CLOUD_PI * r / FOG_ROWS, azimuth = CLOUD_PI * (2.0 * c / FOG_COLUMNS - 1.0);
+            double dir[3] = {sin(polar) * sin(azimuth), cos(polar), sin(polar) * cos(azimuth)};
+            double tau = 0.0;
+            for (int k = 0; k < boxes; k++) {
+                const InsideField *f = &s->clouds[box[k]].inside;
+                double reach = sqrt(f->size[0] * f->size[0] + f->size[1] * f->size[1] + f->size[2] * f->size[2]);
+                double to[3] = {local[k][0] + reach * dir[0], local[k][1] + reach * dir[1], local[k][2] + reach * dir[2]};
+                tau += share[k] * inside_optical_depth(f, local[k], to);
+            }
+            fog->tau[r][c] = (float)tau;
+        }
+    /* the other clouds' billboards, dimmed by the fog between the eye and them */
+    for (size_t j = 0; j < s->cloud_count; j++) {
+        double pos[3], tau = 0.0;
+        scene_cloud_position(s, j, pos);
+        for (int k = 0; k < boxes; k++) {
+            if (box[k] == j)
+                continue;
+            double own[3];
+            scene_cloud_position(s, box[k], own);
+            double to[3] = {pos[0] - own[0], pos[1] - own[1], pos[2] - own[2]};
+            tau += share[k] * inside_optical_depth(&s->clouds[box[k]].inside, local[k], to);
+        }
+        fog->weight[j] *= (float)exp(-tau);
+    }
+    for (int a = 0; a < 3; a++)
+        fog->colour[a] = s->world ? (float)fog->radiance[a] : (float)image_tonemap(fog->radiance[a], s->desc.exposure_ev);
+    fog->colour[3] = 1.0f;
+    fog->active = s->gl && s->gl->FogCoordf && s->gl->FogCoordPointer;
+}
+
+int scene_fog(const Scene *s, double colour[3], double *weights)
+{
+    static FogState fog; /* large; scene_fog is for tests and tools, not the frame loop */
+    fog_compute(s, &fog);
+    memcpy(colour, fog.radiance, sizeof fog.radiance);
+    for (size_t i = 0; weights && i < s->cloud_count; i++)
+        weights[i] = fog.weight[i];
+    int in_box = 0;
+    for (size_t i = 0; i < s->cloud_count; i++)
+        in_box |= fog.weight[i] < 1.0f;
+    return fog.active || in_box;
+}
+
+/* Exponential fog of density 1 over the optical depth given per vertex. */
+static void fog_begin(const Scene *s, const FogState *fog)
+{
+    const GLApi *gl = s->gl;
+    gl->Enable(GL_FOG);
+    gl->Fogi(GL_FOG_MODE, GL_EXP);
+    gl->Fogf(GL_FOG_DENSITY, 1.0f);
+    gl->Fogi(GL_FOG_COORDINATE_SOURCE, GL_FOG_COORDINATE);
+    gl->Fogfv(GL_FOG_COLOR, fog->colour);
+}
+
+static void fog_end(const Scene *s)
+{
+    s->gl->Fogi(GL_FOG_COORDINATE_SOURCE, GL_FRAGMENT_DEPTH);
+    s->gl->Disable(GL_FOG);
+}
+
+/* The terrain's fog coordinates for this frame, and the fog on. */
+static void fog_terrain_begin(Scene *s, const FogState *fog)
+{
+    float eye[3];
+    scene_eye(s, eye);
+    size_t n = (size_t)s->terrain.size * (size_t)s->terrain.size;
+    for (size_t k = 0; k < n; k++) {
+        const float *x = s->terrain.position + 3 * k;
+        s->terrain_fog[k] = fog_tau(fog, x[0] - eye[0], x[1] - eye[1], x[2] - eye[2]);
+    }
+    fog_begin(s, fog);
+    s->gl->EnableClientState(GL_FOG_COORDINATE_ARRAY);
+    s->gl->FogCoordPointer(GL_FLOAT, 0, s->terrain_fog);
+}
+
+static void fog_terrain_end(Scene *s)
+{
+    s->gl->DisableClientState(GL_FOG_COORDINATE_ARRAY);
+    fog_end(s);
+}
+
+/* A last texture unit that scales the combiners' result, colour and alpha alike, by the
+ * primary colour (the billboard's weight): the picture premultiplied, so this is the
+ * cloud drawn with that much opacity. Any complete texture makes the unit work. */
+static void weight_unit(const GLApi *gl, int unit, unsigned texture, float weight)
+{
+    gl->ActiveTexture(GL_TEXTURE0 + (GLenum)unit);
+    gl->Enable(GL_TEXTURE_2D);
+    gl->BindTexture(GL_TEXTURE_2D, texture);
+    gl->TexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_COMBINE);
+    gl->TexEnvi(GL_TEXTURE_ENV, GL_COMBINE_RGB, GL_MODULATE);
+    gl->TexEnvi(GL_TEXTURE_ENV, GL_COMBINE_ALPHA, GL_MODULATE);
+    gl->TexEnvi(GL_TEXTURE_ENV, GL_SOURCE0_RGB, GL_PREVIOUS);
+    gl->TexEnvi(GL_TEXTURE_ENV, GL_SOURCE1_RGB, GL_PRIMARY_COLOR);
+    gl->TexEnvi(GL_TEXTURE_ENV, GL_OPERAND0_RGB, GL_SRC_COLOR);
+    gl->TexEnvi(GL_TEXTURE_ENV, GL_OPERAND1_RGB, GL_SRC_COLOR);
+    gl->TexEnvi(GL_TEXTURE_ENV, GL_SOURCE0_ALPHA, GL_PREVIOUS);
+    gl->TexEnvi(GL_TEXTURE_ENV, GL_SOURCE1_ALPHA, GL_PRIMARY_COLOR);
+    gl->TexEnvi(GL_TEXTURE_ENV, GL_OPERAND0_ALPHA, GL_SRC_ALPHA);
+    gl->TexEnvi(GL_TEXTURE_ENV, GL_OPERAND1_ALPHA, GL_SRC_ALPHA);
+    gl->Color4f(weight, weight, weight, weight);
+}
 
 static void setup_unit(const GLApi *gl, int unit, unsigned texture, float weight)
 {
@@ -1034,7 +1244,7 @@ void scene_cloud_octahedral_weights(const Scene *s, size_t cloud, int k[4], doub
  * reprojected per vertex of a subdivided quad: the viewer's ray through the vertex is
  * carried to the depth the view's depth picture gives there (two fixed-point steps), and
  * the vertex takes, in that view's texture unit, where that point falls in its picture. */
-static void draw_cloud_octahedral(Scene *s, size_t ci, const float eye[3])
+static void draw_cloud_octahedral(Scene *s, size_t ci, const float eye[3], float weight)
 {
     const GLApi *gl = s->gl;
     SceneCloudState *c = &s->clouds[ci];
@@ -1075,6 +1285,9 @@ static void draw_cloud_octahedral(Scene *s, size_t ci, const float eye[3])
         float f = q == 0 ? 1.0f : (float)(sum > 0.0 ? w[q] / sum : 0.0);
         setup_unit(gl, q, c->views[k[q]].textures[0], f);
     }
+    int weighted = weight < 1.0f;
+    if (weighted)
+        weight_unit(gl, 4, c->views[k[0]].textures[0], weight);
     enum { N = OCT_QUAD_CELLS + 1 };
     static const int units = 4;
     double tex[N * N][4][2];
@@ -1121,17 +1334,22 @@ static void draw_cloud_octahedral(Scene *s, size_t ci, const float eye[3])
             }
         }
     gl->End();
-    disable_units(gl, units);
+    disable_units(gl, units + weighted);
+    gl->Color4f(1.0f, 1.0f, 1.0f, 1.0f);
 }
 
-static void draw_cloud(Scene *s, size_t ci, const float eye[3])
+/* Cloud ci's billboard, drawn with opacity `weight` (1: as baked; inside.h). */
+static void draw_cloud(Scene *s, size_t ci, const float eye[3], float weight)
 {
     const GLApi *gl = s->gl;
     SceneCloudState *c = &s->clouds[ci];
+    if (weight < 1.0f / 1024.0f)
+        return; /* faded out: the eye is deep inside, or fog hides it */
     if (c->m.layout == VIEWSET_LAYOUT_OCTAHEDRAL) {
-        draw_cloud_octahedral(s, ci, eye);
+        draw_cloud_octahedral(s, ci, eye, weight);
         return;
     }
+    int weighted = weight < 1.0f;
     int k0, k1, below;
     double w0, w1, vertical;
     scene_cloud_weights(s, ci, &k0, &k1, &w0, &w1, &vertical, &below);
@@ -1172,6 +1390,8 @@ static void draw_cloud(Scene *s, size_t ci, const float eye[3])
             setup_unit(gl, 0, p0->textures[t], 1.0f);
             setup_unit(gl, 1, p1->textures[t], side_weight);
             setup_unit(gl, 2, pv->textures[t], (float)vertical);
+            if (weighted)
+                weight_unit(gl, 3, p0->textures[t], weight);
             /* the tile's corners, as fractions of the picture, and its texels without the
              * border (texture coordinates inset by the border's texel) */
             int tw = tile_extent(p0, tx, p0->width), th = tile_extent(p0, ty, p0->height);
@@ -1206,7 +1426,8 @@ static void draw_cloud(Scene *s, size_t ci, const float eye[3])
             }
             gl->End();
         }
-    disable_units(gl, 3);
+    disable_units(gl, 3 + weighted);
+    gl->Color4f(1.0f, 1.0f, 1.0f, 1.0f);
 }
 
 /* The sky box: its four walls and its lid, each cut into SKY_CELLS² quads whose corners take
@@ -1214,18 +1435,22 @@ static void draw_cloud(Scene *s, size_t ci, const float eye[3])
  * gradient runs smoothly over the box's edges. Below the horizon the terrain covers it. */
 enum { SKY_CELLS = 8 };
 
-static void sky_vertex(const GLApi *gl, const float eye[3], float x, float y, float z)
+static void sky_vertex(const GLApi *gl, const FogState *fog, const float eye[3], float x, float y, float z)
 {
     float dx = x - eye[0], dy = y - eye[1], dz = z - eye[2];
     float elevation = atan2f(dy, sqrtf(dx * dx + dz * dz));
     float t = elevation <= 0.0f ? 0.0f : elevation / (float)(0.5 * CLOUD_PI);
     gl->TexCoord2f(0.5f, t > 1.0f ? 1.0f : t);
+    if (fog->active)
+        gl->FogCoordf(fog_tau(fog, dx, dy, dz));
     gl->Vertex3f(x, y, z);
 }
 
-static void draw_sky(Scene *s, const float eye[3], float size)
+static void draw_sky(Scene *s, const FogState *fog, const float eye[3], float size)
 {
     const GLApi *gl = s->gl;
+    if (fog->active)
+        fog_begin(s, fog);
     gl->ActiveTexture(GL_TEXTURE0);
     gl->Enable(GL_TEXTURE_2D);
     gl->BindTexture(GL_TEXTURE_2D, s->sky_texture);
@@ -1242,7 +1467,7 @@ static void draw_sky(Scene *s, const float eye[3], float size)
                 static const int corner[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
                 for (int k = 0; k < 4; k++) {
                     float u = (float)(a + corner[k][0]) / SKY_CELLS, v = (float)(b + corner[k][1]) / SKY_CELLS;
-                    sky_vertex(gl, eye, eye[0] + size * (c[0] + u * c[3] + v * c[6]),
+                    sky_vertex(gl, fog, eye, eye[0] + size * (c[0] + u * c[3] + v * c[6]),
                                eye[1] + size * (c[1] + u * c[4] + v * c[7]),
                                eye[2] + size * (c[2] + u * c[5] + v * c[8]));
                 }
@@ -1250,6 +1475,8 @@ static void draw_sky(Scene *s, const float eye[3], float size)
     }
     gl->End();
     gl->Disable(GL_TEXTURE_2D);
+    if (fog->active)
+        fog_end(s);
 }
 
 static void upload_shadow(Scene *s)
@@ -1284,7 +1511,7 @@ static void bind_shadow_texture(Scene *s, float extent)
     gl->Enable(GL_TEXTURE_GEN_T);
 }
 
-static void draw_terrain(Scene *s, const float sun[3])
+static void draw_terrain(Scene *s, const FogState *fog, const float sun[3])
 {
     const GLApi *gl = s->gl;
     float extent = terrain_extent(&s->terrain);
@@ -1307,7 +1534,11 @@ static void draw_terrain(Scene *s, const float sun[3])
     gl->EnableClientState(GL_NORMAL_ARRAY);
     gl->VertexPointer(3, GL_FLOAT, 0, s->terrain.position);
     gl->NormalPointer(GL_FLOAT, 0, s->terrain.normal);
+    if (fog->active)
+        fog_terrain_begin(s, fog);
     gl->DrawElements(GL_TRIANGLES, (GLsizei)s->terrain_index_count, GL_UNSIGNED_INT, s->terrain_index);
+    if (fog->active)
+        fog_terrain_end(s);
     gl->DisableClientState(GL_NORMAL_ARRAY);
     gl->DisableClientState(GL_VERTEX_ARRAY);
     gl->Disable(GL_TEXTURE_GEN_S);
@@ -1319,7 +1550,7 @@ static void draw_terrain(Scene *s, const float sun[3])
 /* One world's sky: a box around the eye whose corners carry their direction from the eye
  * as texture coordinates, so each pixel looks the sky's cube map up in its own direction
  * (the coordinates are linear on each face, and interpolated with perspective). */
-static void draw_world_sky(Scene *s, const float eye[3], float size)
+static void draw_world_sky(Scene *s, const FogState *fog, const float eye[3], float size)
 {
     const GLApi *gl = s->gl;
     gl->ActiveTexture(GL_TEXTURE0);
@@ -1330,23 +1561,34 @@ static void draw_world_sky(Scene *s, const float eye[3], float size)
         {-1, -1, -1, 2, 0, 0, 0, 2, 0}, {1, -1, -1, 0, 0, 2, 0, 2, 0}, {1, -1, 1, -2, 0, 0, 0, 2, 0},
         {-1, -1, 1, 0, 0, -2, 0, 2, 0}, {-1, 1, -1, 2, 0, 0, 0, 0, 2}, {-1, -1, -1, 0, 0, 2, 2, 0, 0}};
     static const int corner[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    /* in fog, each face in cells whose corners carry the fog's optical depth */
+    int cells = fog->active ? FOG_SKY_CELLS : 1;
+    if (fog->active)
+        fog_begin(s, fog);
     gl->Begin(GL_QUADS);
     for (int f = 0; f < 6; f++) {
         const float *c = faces[f];
-        for (int k = 0; k < 4; k++) {
-            float u = (float)corner[k][0], v = (float)corner[k][1];
-            float dx = c[0] + u * c[3] + v * c[6], dy = c[1] + u * c[4] + v * c[7], dz = c[2] + u * c[5] + v * c[8];
-            gl->TexCoord3f(dx, dy, dz);
-            gl->Vertex3f(eye[0] + size * dx, eye[1] + size * dy, eye[2] + size * dz);
-        }
+        for (int b = 0; b < cells; b++)
+            for (int a = 0; a < cells; a++)
+                for (int k = 0; k < 4; k++) {
+                    float u = (float)(a + corner[k][0]) / (float)cells, v = (float)(b + corner[k][1]) / (float)cells;
+                    float dx = c[0] + u * c[3] + v * c[6], dy = c[1] + u * c[4] + v * c[7],
+                          dz = c[2] + u * c[5] + v * c[8];
+                    gl->TexCoord3f(dx, dy, dz);
+                    if (fog->active)
+                        gl->FogCoordf(fog_tau(fog, dx, dy, dz));
+                    gl->Vertex3f(eye[0] + size * dx, eye[1] + size * dy, eye[2] + size * dz);
+                }
     }
     gl->End();
+    if (fog->active)
+        fog_end(s);
     gl->Disable(GL_TEXTURE_CUBE_MAP);
 }
 
 
 /* One world's terrain: (sun part)·T + (sky part), per vertex, T the shadow texture. */
-static void draw_world_terrain(Scene *s)
+static void draw_world_terrain(Scene *s, const FogState *fog)
 {
     const GLApi *gl = s->gl;
     float extent = terrain_extent(&s->terrain);
@@ -1362,7 +1604,11 @@ static void draw_world_terrain(Scene *s)
     gl->VertexPointer(3, GL_FLOAT, 0, s->terrain.position);
     gl->ColorPointer(3, GL_FLOAT, 0, s->world->terrain_sun);
     gl->SecondaryColorPointer(3, GL_FLOAT, 0, s->world->terrain_sky);
+    if (fog->active)
+        fog_terrain_begin(s, fog);
     gl->DrawElements(GL_TRIANGLES, (GLsizei)s->terrain_index_count, GL_UNSIGNED_INT, s->terrain_index);
+    if (fog->active)
+        fog_terrain_end(s);
     gl->DisableClientState(GL_SECONDARY_COLOR_ARRAY);
     gl->DisableClientState(GL_COLOR_ARRAY);
     gl->DisableClientState(GL_VERTEX_ARRAY);
@@ -1380,6 +1626,8 @@ void scene_draw(Scene *s, int width, int height)
     const GLApi *gl = s->gl;
     float eye[3];
     scene_eye(s, eye);
+    FogState fog;
+    fog_compute(s, &fog);
     float extent = terrain_extent(&s->terrain);
     float far = 4.0f * extent + 4000.0f;
     mat4 projection, view;
@@ -1412,19 +1660,19 @@ void scene_draw(Scene *s, int width, int height)
          * rasteriser's early depth test then skips the sky's texture lookups behind the
          * hills (one world's sky is a float cube map, the costliest pixels of a frame). */
         gl->Enable(GL_DEPTH_TEST);
-        draw_world_terrain(s);
+        draw_world_terrain(s, &fog);
         gl->DepthFunc(GL_LEQUAL);
         gl->DepthRange(1.0, 1.0);
         gl->DepthMask(GL_FALSE);
-        draw_world_sky(s, eye, 0.4f * far);
+        draw_world_sky(s, &fog, eye, 0.4f * far);
         gl->DepthMask(GL_TRUE);
         gl->DepthRange(0.0, 1.0);
         gl->DepthFunc(GL_LESS);
     } else {
         gl->Disable(GL_DEPTH_TEST);
-        draw_sky(s, eye, 0.4f * far);
+        draw_sky(s, &fog, eye, 0.4f * far);
         gl->Enable(GL_DEPTH_TEST);
-        draw_terrain(s, sun);
+        draw_terrain(s, &fog, sun);
     }
 
     /* clouds back to front, over what is drawn, without writing depth */
@@ -1441,7 +1689,7 @@ void scene_draw(Scene *s, int width, int height)
     gl->BlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA); /* premultiplied pictures */
     gl->DepthMask(GL_FALSE);
     for (size_t i = 0; i < s->cloud_count; i++)
-        draw_cloud(s, order[i].index, eye);
+        draw_cloud(s, order[i].index, eye, fog.weight[order[i].index]);
     gl->DepthMask(GL_TRUE);
     gl->Disable(GL_BLEND);
     if (s->world)

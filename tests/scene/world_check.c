@@ -7,7 +7,11 @@
  *   world_check flat FRAME R G B             every pixel is the tone map of radiance R,G,B;
  *   world_check picture FRAME PICTURE.exr    the frame shows the picture (premultiplied, over
  *       black) tone-mapped: 99 % of the channels within one code, none off by more than 8
- *       (the billboard's texels are filtered at the frame's pixel centres).
+ *       (the billboard's texels are filtered at the frame's pixel centres);
+ *   world_check inside FRAME MANIFEST X Y Z  the eye deep inside the set's cloud at X,Y,Z
+ *       relative to its centre: the frame's mean is the tone map of the baked source
+ *       radiance there (the inside field, inside.h) within 2 codes a channel, and no pixel
+ *       strays from the mean by more than 2 (fog of that light is all the eye sees).
  * Exit 0 when it holds, 1 when not (with the worst pixel), 2 on a usage error.
  */
 #include <math.h>
@@ -16,7 +20,9 @@
 #include <string.h>
 
 #include "image.h"
+#include "inside.h"
 #include "sky.h"
+#include "viewset_manifest.h"
 
 #define PI 3.14159265358979323846
 
@@ -141,8 +147,58 @@ static int check_picture(const char *frame, const char *picture)
     return share >= 0.99 && worst <= 8 && covered > 0.02 * w * h ? 0 : 1;
 }
 
+static int check_inside(const char *frame, const char *manifest, const double at[3])
+{
+    ViewSetManifest m;
+    Diagnostic d;
+    if (viewset_manifest_load(manifest, &m, &d) != CLOUD_OK) {
+        diag_write(stderr, &d);
+        return 2;
+    }
+    InsideField field;
+    double size[3] = {m.grid_size[0], m.grid_size[1], m.grid_size[2]};
+    if (!m.inside_path || inside_load(m.inside_path, m.inside_cells, size, &field, &d) != CLOUD_OK) {
+        if (m.inside_path)
+            diag_write(stderr, &d);
+        else
+            fprintf(stderr, "world_check: %s has no inside field\n", manifest);
+        viewset_manifest_free(&m);
+        return 2;
+    }
+    double rgb[3], sigma;
+    inside_sample(&field, at, rgb, &sigma);
+    inside_free(&field);
+    viewset_manifest_free(&m);
+    int w, h;
+    unsigned char *px;
+    if (!load(frame, &w, &h, &px))
+        return 2;
+    double mean[3] = {0.0, 0.0, 0.0};
+    size_t n = (size_t)w * (size_t)h;
+    for (size_t i = 0; i < n; i++)
+        for (int c = 0; c < 3; c++)
+            mean[c] += px[4 * i + (size_t)c] / (double)n;
+    double worst_mean = 0.0, worst_pixel = 0.0;
+    for (int c = 0; c < 3; c++) {
+        double want = image_tonemap_byte(rgb[c], 0.0);
+        worst_mean = fmax(worst_mean, fabs(mean[c] - want));
+        for (size_t i = 0; i < n; i++)
+            worst_pixel = fmax(worst_pixel, fabs(px[4 * i + (size_t)c] - mean[c]));
+    }
+    free(px);
+    printf("inside: sigma %.4g, source <%.4g, %.4g, %.4g> tone-maps to <%d, %d, %d>; the frame's mean "
+           "<%.2f, %.2f, %.2f> is off by %.2f codes, its pixels stray from it by %.2f\n",
+           sigma, rgb[0], rgb[1], rgb[2], image_tonemap_byte(rgb[0], 0.0), image_tonemap_byte(rgb[1], 0.0),
+           image_tonemap_byte(rgb[2], 0.0), mean[0], mean[1], mean[2], worst_mean, worst_pixel);
+    return worst_mean <= 2.0 && worst_pixel <= 2.0 && sigma > 0.0 ? 0 : 1;
+}
+
 int main(int argc, char **argv)
 {
+    if (argc == 7 && strcmp(argv[1], "inside") == 0) {
+        double at[3] = {atof(argv[4]), atof(argv[5]), atof(argv[6])};
+        return check_inside(argv[2], argv[3], at);
+    }
     if (argc == 5 && strcmp(argv[1], "sky") == 0)
         return check_sky(argv[2], atof(argv[3]), atof(argv[4]));
     if (argc == 6 && strcmp(argv[1], "flat") == 0) {
@@ -151,6 +207,7 @@ int main(int argc, char **argv)
     }
     if (argc == 4 && strcmp(argv[1], "picture") == 0)
         return check_picture(argv[2], argv[3]);
-    fputs("Usage: world_check sky FRAME HEADING PITCH | flat FRAME R G B | picture FRAME PICTURE.exr\n", stderr);
+    fputs("Usage: world_check sky FRAME HEADING PITCH | flat FRAME R G B | picture FRAME PICTURE.exr\n"
+          "       | inside FRAME MANIFEST X Y Z\n", stderr);
     return 2;
 }
