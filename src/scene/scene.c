@@ -39,6 +39,8 @@ struct SceneCloudState {
     ViewSetManifest m;
     Picture *views;
     float *depth;           /* octahedral: view_count · DEPTH_CELLS², or NULL */
+    unsigned *covered;      /* octahedral: per view, the summed-area table ((DEPTH_CELLS + 1)²)
+                               of its depth cells where the picture is not empty; or NULL */
     Picture below, above;
     float *shadow;          /* transmittance, shadow_width × shadow_height, row 0 at z1 */
     int shadow_width, shadow_height;
@@ -191,6 +193,7 @@ static CloudStatus load_depths(SceneCloudState *c, Diagnostic *d)
             }
         for (size_t cell = 0; cell < cells; cell++)
             c->depth[k * cells + cell] = sum[2 * cell + 1] > 1e-6 ? (float)(sum[2 * cell] / sum[2 * cell + 1]) : 0.0f;
+
         image_free(&image);
     }
     free(sum);
@@ -244,6 +247,7 @@ static void free_cloud(Scene *s, SceneCloudState *c)
         free_picture(s, &c->views[i]);
     free(c->views);
     free(c->depth);
+    free(c->covered);
     free_picture(s, &c->below);
     free_picture(s, &c->above);
     free(c->shadow);
@@ -538,6 +542,30 @@ static int tile_extent(const Picture *p, int tile, int total)
 
 static CloudStatus upload_picture_mip(const GLApi *gl, Picture *p, int limit, int mipmap, Diagnostic *d);
 
+/* The summed-area table, (DEPTH_CELLS + 1)² counts, of the DEPTH_CELLS² cells of picture
+ * p where some texel is not exactly 0 (premultiplied: colour and alpha both count, a
+ * faint edge's radiance is visible through the tone map's steep foot). */
+static void picture_coverage(const Picture *p, unsigned *sat)
+{
+    unsigned char cell[DEPTH_CELLS * DEPTH_CELLS];
+    memset(cell, 0, sizeof cell);
+    for (int y = 0; y < p->height; y++)
+        for (int x = 0; x < p->width; x++) {
+            size_t at = 4 * ((size_t)y * (size_t)p->width + (size_t)x);
+            int shows = 0;
+            for (int ch = 0; ch < 4; ch++)
+                shows |= p->linear ? p->linear[at + (size_t)ch] != 0.0f : p->pixels[at + (size_t)ch] != 0;
+            if (shows)
+                cell[(size_t)(y * DEPTH_CELLS / p->height) * DEPTH_CELLS + (size_t)(x * DEPTH_CELLS / p->width)] = 1;
+        }
+    const int row = DEPTH_CELLS + 1;
+    memset(sat, 0, (size_t)row * (size_t)row * sizeof *sat);
+    for (int y = 0; y < DEPTH_CELLS; y++)
+        for (int x = 0; x < DEPTH_CELLS; x++)
+            sat[(y + 1) * row + x + 1] = cell[(size_t)(y * DEPTH_CELLS + x)] + sat[y * row + x + 1] +
+                                         sat[(y + 1) * row + x] - sat[y * row + x];
+}
+
 static CloudStatus upload_picture(const GLApi *gl, Picture *p, int limit, Diagnostic *d)
 {
     return upload_picture_mip(gl, p, limit, 0, d);
@@ -795,6 +823,14 @@ CloudStatus scene_gl_init(Scene *s, const GLApi *gl, int max_texture, Diagnostic
             return diag_set(d, CLOUD_ERR_LIMIT, s->desc.clouds[i].manifest_path, 0, 0,
                             "an octahedral set's pictures must fit one texture (%d pixels a side here), not %d x %d",
                             limit, c->views[0].width, c->views[0].height);
+        if (octahedral) {
+            size_t table = (DEPTH_CELLS + 1) * (DEPTH_CELLS + 1);
+            c->covered = malloc(c->m.view_count * table * sizeof *c->covered);
+            if (!c->covered)
+                return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
+            for (size_t k = 0; k < c->m.view_count; k++)
+                picture_coverage(&c->views[k], c->covered + k * table);
+        }
         for (size_t k = 0; k < c->m.view_count && status == CLOUD_OK; k++)
             status = upload_picture_mip(gl, &c->views[k], limit, octahedral, d);
         if (status == CLOUD_OK && !octahedral)
@@ -1239,12 +1275,46 @@ void scene_cloud_octahedral_weights(const Scene *s, size_t cloud, int k[4], doub
     }
 }
 
+/* Whether any of the four blended views shows cloud within the quad cell whose corners
+ * take texture coordinates tex[corner[m]][q]: GL interpolates them linearly, so the
+ * cell's texels lie within the corners' bounding rectangle, widened by `reach` depth
+ * cells for the filters' footprint (bilinear, and the mipmap level in use). */
+static int quad_cell_covered(const SceneCloudState *c, const int k[4], const double w[4],
+                             double (*tex)[4][2], const int corner[4], int reach)
+{
+    if (!c->covered)
+        return 1;
+    for (int q = 0; q < 4; q++) {
+        if (!(w[q] > 0.0))
+            continue;
+        double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+        for (int m = 0; m < 4; m++)
+            for (int a = 0; a < 2; a++) {
+                lo[a] = fmin(lo[a], tex[corner[m]][q][a]);
+                hi[a] = fmax(hi[a], tex[corner[m]][q][a]);
+            }
+        int x0 = (int)floor(lo[0] * DEPTH_CELLS) - reach, x1 = (int)floor(hi[0] * DEPTH_CELLS) + 1 + reach;
+        int y0 = (int)floor(lo[1] * DEPTH_CELLS) - reach, y1 = (int)floor(hi[1] * DEPTH_CELLS) + 1 + reach;
+        /* beyond the picture the texture's edge repeats (GL_CLAMP_TO_EDGE): the edge cells */
+        x0 = x0 < 0 ? 0 : (x0 > DEPTH_CELLS - 1 ? DEPTH_CELLS - 1 : x0);
+        x1 = x1 < 1 ? 1 : (x1 > DEPTH_CELLS ? DEPTH_CELLS : x1);
+        y0 = y0 < 0 ? 0 : (y0 > DEPTH_CELLS - 1 ? DEPTH_CELLS - 1 : y0);
+        y1 = y1 < 1 ? 1 : (y1 > DEPTH_CELLS ? DEPTH_CELLS : y1);
+        const unsigned *sat = c->covered + (size_t)k[q] * (DEPTH_CELLS + 1) * (DEPTH_CELLS + 1);
+        const int row = DEPTH_CELLS + 1;
+        unsigned count = sat[y1 * row + x1] - sat[y0 * row + x1] - sat[y1 * row + x0] + sat[y0 * row + x0];
+        if (count > 0)
+            return 1;
+    }
+    return 0;
+}
+
 /* An octahedral set: the four views around the viewer's direction, bilinear in the
  * octahedral map (continuous over the whole sphere, the folded edges included), each
  * reprojected per vertex of a subdivided quad: the viewer's ray through the vertex is
  * carried to the depth the view's depth picture gives there (two fixed-point steps), and
  * the vertex takes, in that view's texture unit, where that point falls in its picture. */
-static void draw_cloud_octahedral(Scene *s, size_t ci, const float eye[3], float weight)
+static void draw_cloud_octahedral(Scene *s, size_t ci, const float eye[3], float weight, double pixel_scale)
 {
     const GLApi *gl = s->gl;
     SceneCloudState *c = &s->clouds[ci];
@@ -1290,6 +1360,13 @@ static void draw_cloud_octahedral(Scene *s, size_t ci, const float eye[3], float
         weight_unit(gl, 4, c->views[k[0]].textures[0], weight);
     enum { N = OCT_QUAD_CELLS + 1 };
     static const int units = 4;
+    /* The filters' footprint: texels per pixel ρ across the quad (the pictures frame it),
+     * the mipmap levels up to ⌈log2 ρ⌉ blended and one more for safety (the rasteriser's
+     * level of detail is its own), each texel of level l 2^l wide; in depth cells, plus
+     * one for the bilinear filter's neighbour. */
+    double texels_per_pixel = c->views[k[0]].width / fmax(1e-9, 2.0 * half / dist * pixel_scale);
+    double footprint = texels_per_pixel > 1.0 ? exp2(ceil(log2(texels_per_pixel)) + 1.0) : 2.0;
+    int reach = 1 + (int)ceil(footprint * DEPTH_CELLS / c->views[k[0]].width);
     double tex[N * N][4][2];
     double vert[N * N][3];
     const size_t cells = DEPTH_CELLS * DEPTH_CELLS;
@@ -1326,6 +1403,8 @@ static void draw_cloud_octahedral(Scene *s, size_t ci, const float eye[3], float
     for (int j = 0; j + 1 < N; j++)
         for (int i = 0; i + 1 < N; i++) {
             int corner[4] = {j * N + i, j * N + i + 1, (j + 1) * N + i + 1, (j + 1) * N + i};
+            if (!quad_cell_covered(c, k, w, tex, corner, reach))
+                continue; /* empty in every view blended: no fragment to shade */
             for (int m = 0; m < 4; m++) {
                 int at = corner[m];
                 for (int q = 0; q < units; q++)
@@ -1339,14 +1418,14 @@ static void draw_cloud_octahedral(Scene *s, size_t ci, const float eye[3], float
 }
 
 /* Cloud ci's billboard, drawn with opacity `weight` (1: as baked; inside.h). */
-static void draw_cloud(Scene *s, size_t ci, const float eye[3], float weight)
+static void draw_cloud(Scene *s, size_t ci, const float eye[3], float weight, double pixel_scale)
 {
     const GLApi *gl = s->gl;
     SceneCloudState *c = &s->clouds[ci];
     if (weight < 1.0f / 1024.0f)
         return; /* faded out: the eye is deep inside, or fog hides it */
     if (c->m.layout == VIEWSET_LAYOUT_OCTAHEDRAL) {
-        draw_cloud_octahedral(s, ci, eye, weight);
+        draw_cloud_octahedral(s, ci, eye, weight, pixel_scale);
         return;
     }
     int weighted = weight < 1.0f;
@@ -1632,6 +1711,7 @@ void scene_draw(Scene *s, int width, int height)
     float far = 4.0f * extent + 4000.0f;
     mat4 projection, view;
     glm_perspective(glm_rad(60.0f), (float)width / (float)height, 1.0f, far, projection);
+    double pixel_scale = 0.5 * height / tan(30.0 * CLOUD_PI / 180.0); /* pixels per unit of tangent */
     double h = s->viewer.heading_deg * CLOUD_PI / 180.0, p = s->viewer.pitch_deg * CLOUD_PI / 180.0;
     vec3 e = {eye[0], eye[1], eye[2]};
     vec3 target = {eye[0] + (float)(sin(h) * cos(p)), eye[1] + (float)sin(p), eye[2] + (float)(cos(h) * cos(p))};
@@ -1689,7 +1769,7 @@ void scene_draw(Scene *s, int width, int height)
     gl->BlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA); /* premultiplied pictures */
     gl->DepthMask(GL_FALSE);
     for (size_t i = 0; i < s->cloud_count; i++)
-        draw_cloud(s, order[i].index, eye, fog.weight[order[i].index]);
+        draw_cloud(s, order[i].index, eye, fog.weight[order[i].index], pixel_scale);
     gl->DepthMask(GL_TRUE);
     gl->Disable(GL_BLEND);
     if (s->world)
