@@ -197,6 +197,42 @@ static void full_destroy(void *scene)
     full_scene_destroy(scene);
 }
 
+CloudStatus full_scene_mean_light(const FullScene *scene, const RenderOptions *options, VoxelField *out,
+                                  Diagnostic *d)
+{
+    const CloudPhysics *physics = scene->physics;
+    const Medium *volume = &physics->medium;
+    *out = (VoxelField){NULL, 3};
+    if (!voxel_field_create(out, volume, 3))
+        return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory for the light inside the cloud");
+    if (!scene->traced)
+        return CLOUD_OK; /* order 1 of sunlight only, no sky: nothing beyond it */
+    VoxelField sun = {NULL, 1}, sky = {NULL, 3};
+    int saved_threads = render_threads_begin(options);
+    CloudStatus status = scattered_light_mean_voxels(&scene->scattered, volume, &sun, &sky, d);
+    if (status == CLOUD_OK) {
+        /* channel 0 is traced colour-free (lighttrace.h); the sky's channels are RGB */
+        const double *colour = physics_sun(physics)->colour;
+        const float tint[3] = {(float)colour[0], (float)colour[1], (float)colour[2]};
+        const long long voxels = (long long)grid_voxel_count(volume->grid);
+#pragma omp parallel for schedule(static)
+        for (long long v = 0; v < voxels; v++)
+            for (int c = 0; c < 3; c++)
+                out->value[3 * v + c] = sun.value[v] * tint[c] + (sky.value ? sky.value[3 * v + c] : 0.0f);
+    }
+    render_threads_end(saved_threads);
+    voxel_field_free(&sun);
+    voxel_field_free(&sky);
+    if (status != CLOUD_OK)
+        voxel_field_free(out);
+    return status;
+}
+
+static CloudStatus full_mean_light(void *scene, const RenderOptions *options, VoxelField *out, Diagnostic *d)
+{
+    return full_scene_mean_light(scene, options, out, d);
+}
+
 const CloudMethod method_full = {
     .name = "full",
     .id = RENDER_METHOD_FULL,
@@ -207,4 +243,5 @@ const CloudMethod method_full = {
     .prepare = full_prepare,
     .render = full_render,
     .destroy = full_destroy,
+    .mean_light = full_mean_light,
 };

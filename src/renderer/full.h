@@ -54,6 +54,12 @@ CloudStatus full_scene_render(FullScene *scene, int view, const RenderOptions *o
 
 void full_scene_destroy(FullScene *scene);
 
+/* The method table's mean_light (method.h): per voxel, RGB, the direction mean of the
+ * traced light (lighttrace.h, scattered_light_mean_voxels), the sun's colour applied to
+ * its channel and the sky's added; zero when the scene traced nothing (order 1, no sky). */
+CloudStatus full_scene_mean_light(const FullScene *scene, const RenderOptions *options, VoxelField *out,
+                                  Diagnostic *d);
+
 /* One image of params' own view. */
 CloudStatus render_full(const VoxelGrid *grid, const RenderParams *params, const RenderOptions *options,
                         Image *out, RenderStats *stats, Diagnostic *d);

@@ -759,39 +759,15 @@ CloudStatus light_trace(const LightTraceInput *in, ScatteredLight *out, Diagnost
     return CLOUD_OK;
 }
 
-CloudStatus scattered_light_voxels(const ScatteredLight *light, const Medium *volume, int eye,
-                                   VoxelField *sun_out, VoxelField *sky_out, Diagnostic *d)
+/* Per-cell values to voxels: every occupied voxel gets the trilinear interpolation between
+ * the centres of the occupied cells around it. `values` holds a cell's channels at
+ * values[cell·stride + channel]; channel 0 goes into sun, channels 1..3 (with a sky) into
+ * sky. The one interpolation of the traced light, for one eye's field and for the mean. */
+static void cells_to_voxels(const ScatteredLight *light, const Medium *volume, const float *values, size_t stride,
+                            float *sun, float *sky)
 {
-    sun_out->value = sky_out->value = NULL;
-    sky_out->channels = 0;
     const VoxelGrid *grid = volume->grid;
-    int has_sky = light->channels == 4;
-    VoxelField sun_field = {NULL, 1}, sky_field = {NULL, 0};
-    bool made = voxel_field_create(&sun_field, volume, 1) && (!has_sky || voxel_field_create(&sky_field, volume, 3));
-    if (!made) {
-        voxel_field_free(&sun_field);
-        voxel_field_free(&sky_field);
-        return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory for the scattered light");
-    }
-    float *sun = sun_field.value, *sky = sky_field.value;
-    const int s = light->cell;
-    size_t stride = (size_t)light->eye_count * (size_t)light->channels;
-    const float *values = light->value;
-    float *evaluated = NULL;
-    if (light->band > 0) {
-        /* this eye's field per cell, then interpolated as a one-eye light */
-        size_t cell_count = (size_t)light->cells[0] * (size_t)light->cells[1] * (size_t)light->cells[2];
-        evaluated = malloc(cell_count * (size_t)light->channels * sizeof *evaluated);
-        if (!evaluated) {
-            voxel_field_free(&sun_field);
-            voxel_field_free(&sky_field);
-            return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory for the scattered light");
-        }
-        sh_field_of_eye(light, volume, light->value, light->eyes[eye], evaluated, 1);
-        values = evaluated;
-        stride = (size_t)light->channels;
-        eye = 0;
-    }
+    const int s = light->cell, has_sky = light->channels == 4;
 #pragma omp parallel for schedule(static)
     for (int k = volume->lo[2]; k < volume->hi[2]; k++)
         for (int j = volume->lo[1]; j < volume->hi[1]; j++)
@@ -826,7 +802,7 @@ CloudStatus scattered_light_voxels(const ScatteredLight *light, const Medium *vo
                     size_t cell = (size_t)c[0] + (size_t)light->cells[0] * ((size_t)c[1] + (size_t)light->cells[1] * (size_t)c[2]);
                     if (!light->occupied[cell])
                         continue;
-                    const float *v = values + cell * stride + (size_t)eye * (size_t)light->channels;
+                    const float *v = values + cell * stride;
                     for (int ch = 0; ch < light->channels; ch++)
                         sum[ch] += w * v[ch];
                     total += w;
@@ -838,7 +814,86 @@ CloudStatus scattered_light_voxels(const ScatteredLight *light, const Medium *vo
                     for (int ch = 0; ch < 3; ch++)
                         sky[3 * index + (size_t)ch] = sum[1 + ch] / total;
             }
+}
+
+/* The fields *sun (one channel) and, with a sky, *sky (three), all zero; false when out of
+ * memory (both freed). */
+static bool voxel_fields_create(const ScatteredLight *light, const Medium *volume, VoxelField *sun, VoxelField *sky)
+{
+    *sun = (VoxelField){NULL, 1};
+    *sky = (VoxelField){NULL, 0};
+    if (voxel_field_create(sun, volume, 1) && (light->channels != 4 || voxel_field_create(sky, volume, 3)))
+        return true;
+    voxel_field_free(sun);
+    voxel_field_free(sky);
+    return false;
+}
+
+CloudStatus scattered_light_voxels(const ScatteredLight *light, const Medium *volume, int eye,
+                                   VoxelField *sun_out, VoxelField *sky_out, Diagnostic *d)
+{
+    sun_out->value = sky_out->value = NULL;
+    sky_out->channels = 0;
+    VoxelField sun_field, sky_field;
+    if (!voxel_fields_create(light, volume, &sun_field, &sky_field))
+        return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory for the scattered light");
+    size_t stride = (size_t)light->eye_count * (size_t)light->channels;
+    const float *values = light->value + (size_t)eye * (size_t)light->channels;
+    float *evaluated = NULL;
+    if (light->band > 0) {
+        /* this eye's field per cell, then interpolated as a one-eye light */
+        size_t cell_count = (size_t)light->cells[0] * (size_t)light->cells[1] * (size_t)light->cells[2];
+        evaluated = malloc(cell_count * (size_t)light->channels * sizeof *evaluated);
+        if (!evaluated) {
+            voxel_field_free(&sun_field);
+            voxel_field_free(&sky_field);
+            return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory for the scattered light");
+        }
+        sh_field_of_eye(light, volume, light->value, light->eyes[eye], evaluated, 1);
+        values = evaluated;
+        stride = (size_t)light->channels;
+    }
+    cells_to_voxels(light, volume, values, stride, sun_field.value, sky_field.value);
     free(evaluated);
+    *sun_out = sun_field;
+    *sky_out = sky_field;
+    return CLOUD_OK;
+}
+
+CloudStatus scattered_light_mean_voxels(const ScatteredLight *light, const Medium *volume, VoxelField *sun_out,
+                                        VoxelField *sky_out, Diagnostic *d)
+{
+    sun_out->value = sky_out->value = NULL;
+    sky_out->channels = 0;
+    VoxelField sun_field, sky_field;
+    size_t cell_count = (size_t)light->cells[0] * (size_t)light->cells[1] * (size_t)light->cells[2];
+    const size_t channels = (size_t)light->channels;
+    float *mean = malloc(cell_count * channels * sizeof *mean);
+    if (!mean || !voxel_fields_create(light, volume, &sun_field, &sky_field)) {
+        free(mean);
+        return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory for the scattered light's mean");
+    }
+    for (size_t cell = 0; cell < cell_count; cell++)
+        for (size_t ch = 0; ch < channels; ch++) {
+            double m = 0.0;
+            if (light->band > 0) {
+                /* Every Y_lm but Y_00 averages to 0 over the sphere, and Y_00 = 1/(2√π)
+                 * (sh.h: orthonormal), so the mean of Σ S_lm·Y_lm(ω) is S_00/(2√π),
+                 * unclamped, since the clamp is of a single direction's ringing. */
+                m = (double)light->value[cell * (size_t)light->coefficients * channels + ch] /
+                    (2.0 * sqrt(CLOUD_PI));
+            } else {
+                /* Only the eyes' directions were scored: their mean stands for the mean over
+                 * every direction, which is exact only as far as the eyes cover the sphere
+                 * evenly (a ring with below and above roughly does). */
+                for (int e = 0; e < light->eye_count; e++)
+                    m += (double)light->value[(cell * (size_t)light->eye_count + (size_t)e) * channels + ch];
+                m /= light->eye_count;
+            }
+            mean[cell * channels + ch] = (float)m;
+        }
+    cells_to_voxels(light, volume, mean, channels, sun_field.value, sky_field.value);
+    free(mean);
     *sun_out = sun_field;
     *sky_out = sky_field;
     return CLOUD_OK;

@@ -95,6 +95,13 @@ CloudStatus light_trace(const LightTraceInput *in, ScatteredLight *out, Diagnost
 CloudStatus scattered_light_voxels(const ScatteredLight *light, const Medium *volume, int eye,
                                    VoxelField *sun, VoxelField *sky, Diagnostic *d);
 
+/* The same for no eye: per voxel the direction mean of the light, (1/4π)∫L dω, which
+ * is the mean of the phase-weighted radiance ∫p(ω→eye)L dω over every eye direction (the
+ * phase function integrates to 1). With a band, exact (the coefficient of Y_00); per eye,
+ * the mean over the eyes, an approximation as good as they cover the sphere. */
+CloudStatus scattered_light_mean_voxels(const ScatteredLight *light, const Medium *volume, VoxelField *sun,
+                                        VoxelField *sky, Diagnostic *d);
+
 void scattered_light_free(ScatteredLight *light);
 
 #endif

@@ -72,6 +72,14 @@ typedef struct CloudMethod {
     CloudStatus (*render)(void *scene, int camera, const RenderOptions *options, MethodOutput *out,
                           RenderStats *stats, Diagnostic *d);
     void (*destroy)(void *scene);
+    /* Optional (NULL: the method knows no light inside the cloud, pathtrace): per voxel, RGB,
+     * the direction mean (1/4π)∫L dω of the light of orders ≥ 2 of sunlight, the sun's
+     * colour applied, plus every order of sky light: in the ray caster's units, so that
+     * albedo · (sun colour · T_sun/4π + this) is the cloud's mean source radiance there
+     * (raycast.h: `multiple` times the colour, plus `multiple_rgb`). Into *out_rgb, a new
+     * three-channel field (voxel_field_free); zero where nothing beyond order 1 is traced.
+     * A view set's inside field (viewset.h). */
+    CloudStatus (*mean_light)(void *scene, const RenderOptions *options, VoxelField *out_rgb, Diagnostic *d);
 } CloudMethod;
 
 /* The methods, by name ("nishita", "pathtrace", "full"; any letter case) or by id; NULL

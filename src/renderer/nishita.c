@@ -169,6 +169,44 @@ CloudStatus render_nishita(const VoxelGrid *grid, const RenderParams *params,
     return status;
 }
 
+CloudStatus nishita_scene_mean_light(const NishitaScene *scene, const RenderOptions *options, VoxelField *out,
+                                     Diagnostic *d)
+{
+    const CloudPhysics *physics = scene->physics;
+    const Medium *volume = &physics->medium;
+    *out = (VoxelField){NULL, 3};
+    if (!voxel_field_create(out, volume, 3))
+        return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory for the light inside the cloud");
+    if (physics->order < 2)
+        return CLOUD_OK; /* single scattering only: no light of further orders */
+    /* J_ms as the ray caster gets it is the phase-weighted radiance towards one eye (the
+     * pattern holds p(ω·e)); with the pattern of the eyes' mean the same convolution gives
+     * the direction mean (pattern.h, pattern_compute_mean). The scene keeps τ_sun and the
+     * pattern's basis, so this needs no camera. */
+    int saved_threads = render_threads_begin(options);
+    ReferencePattern pattern;
+    VoxelField jms = {NULL, 1};
+    CloudStatus status = pattern_compute_mean(&pattern, &scene->pattern, physics->albedo, d);
+    if (status == CLOUD_OK)
+        status = scatter_compute(volume, &scene->sun, &pattern, physics->albedo, physics->order, &jms, d);
+    if (status == CLOUD_OK) {
+        /* the ray caster scales J_ms by the sun's colour (raycast.c) */
+        const double *colour = physics_sun(physics)->colour;
+        const float tint[3] = {(float)colour[0], (float)colour[1], (float)colour[2]};
+        const long long voxels = (long long)grid_voxel_count(volume->grid);
+#pragma omp parallel for schedule(static)
+        for (long long v = 0; v < voxels; v++)
+            for (int c = 0; c < 3; c++)
+                out->value[3 * v + c] = jms.value[v] * tint[c];
+    }
+    pattern_free(&pattern);
+    voxel_field_free(&jms);
+    render_threads_end(saved_threads);
+    if (status != CLOUD_OK)
+        voxel_field_free(out);
+    return status;
+}
+
 /* ---- the method table's entry (method.h) ------------------------------------------ */
 
 typedef struct NishitaMethod {
@@ -206,6 +244,12 @@ static CloudStatus nishita_render(void *scene, int camera, const RenderOptions *
     return nishita_scene_render(m->scene, &m->cameras[camera], options, &out->image, stats, d);
 }
 
+static CloudStatus nishita_mean_light(void *scene, const RenderOptions *options, VoxelField *out, Diagnostic *d)
+{
+    NishitaMethod *m = scene;
+    return nishita_scene_mean_light(m->scene, options, out, d);
+}
+
 static void nishita_destroy(void *scene)
 {
     NishitaMethod *m = scene;
@@ -225,4 +269,5 @@ const CloudMethod method_nishita = {
     .prepare = nishita_prepare,
     .render = nishita_render,
     .destroy = nishita_destroy,
+    .mean_light = nishita_mean_light,
 };

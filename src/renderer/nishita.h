@@ -24,6 +24,12 @@ typedef struct NishitaScene NishitaScene;
 CloudStatus nishita_scene_create(const CloudPhysics *physics, NishitaScene **out, Diagnostic *d);
 void nishita_scene_destroy(NishitaScene *scene);
 
+/* The method table's mean_light (method.h): per voxel, RGB, the direction mean of the
+ * light of orders 2 to the scene's order, J_ms with the pattern of the eyes' mean
+ * (pattern_compute_mean) times the sun's colour; zero at order 1. */
+CloudStatus nishita_scene_mean_light(const NishitaScene *scene, const RenderOptions *options, VoxelField *out,
+                                     Diagnostic *d);
+
 /* One view of the scene. stats include the scene's view-independent stages. */
 CloudStatus nishita_scene_render(NishitaScene *scene, const CameraSpec *view,
                                  const RenderOptions *options, Image *out, RenderStats *stats,

@@ -245,8 +245,11 @@ CloudStatus pattern_basis_init(PatternBasis *b, const PhaseTable *phase, vec3s l
     return CLOUD_OK;
 }
 
-CloudStatus pattern_compute_for_eye(ReferencePattern *p, const PatternBasis *b, vec3s eye,
-                                    double albedo, Diagnostic *d)
+/* The pattern for an eye towards `eye`, or with eye NULL for the mean over every direction
+ * an eye could be in: p(ω·e) is then its mean over e, 1/4π (a normalised phase function),
+ * and the pattern is exactly the mean of the eyes' patterns, since it is linear in p(ω·e). */
+static CloudStatus compute_pattern(ReferencePattern *p, const PatternBasis *b, const vec3s *eye, double albedo,
+                                   Diagnostic *d)
 {
     memset(p, 0, sizeof *p);
     const PhaseTable *phase = b->phase;
@@ -285,7 +288,7 @@ CloudStatus pattern_compute_for_eye(ReferencePattern *p, const PatternBasis *b, 
         double *w2 = partial + (size_t)chunk * 2 * cells, *a1_part = w2 + cells;
         for (int i = chunk; i < directions; i += CHUNKS) {
             vec3s omega = pattern_sphere_direction(i, directions);
-            double p_eye = phase_lookup(phase, glms_vec3_dot(omega, eye));
+            double p_eye = eye ? phase_lookup(phase, glms_vec3_dot(omega, *eye)) : 1.0 / (4.0 * CLOUD_PI);
             double p_sun = phase_lookup(phase, glms_vec3_dot(light, omega));
             VoxelWalk walk;
             if (!voxel_walk_begin(&walk, &box, centre, glms_vec3_negate(omega), 0.0f, FLT_MAX))
@@ -317,7 +320,8 @@ CloudStatus pattern_compute_for_eye(ReferencePattern *p, const PatternBasis *b, 
 
     double self_average = 0.0;
     for (int i = 0; i < DIRECTIONS_SELF; i++) {
-        self_weight[i] = b->self_transmitted[i] * phase_lookup(phase, glms_vec3_dot(b->self_dir[i], eye));
+        float p_eye = eye ? phase_lookup(phase, glms_vec3_dot(b->self_dir[i], *eye)) : (float)(1.0 / (4.0 * CLOUD_PI));
+        self_weight[i] = b->self_transmitted[i] * p_eye;
         self_average += (double)self_weight[i] * b->self_light_average[i];
     }
     const int h = b->half, m = size - 1, side = 2 * m + 1;
@@ -357,6 +361,17 @@ CloudStatus pattern_compute_for_eye(ReferencePattern *p, const PatternBasis *b, 
     free(self_weight);
     free(a1);
     return CLOUD_OK;
+}
+
+CloudStatus pattern_compute_for_eye(ReferencePattern *p, const PatternBasis *b, vec3s eye, double albedo,
+                                    Diagnostic *d)
+{
+    return compute_pattern(p, b, &eye, albedo, d);
+}
+
+CloudStatus pattern_compute_mean(ReferencePattern *p, const PatternBasis *b, double albedo, Diagnostic *d)
+{
+    return compute_pattern(p, b, NULL, albedo, d);
 }
 
 CloudStatus pattern_compute(ReferencePattern *p, const PhaseTable *phase, vec3s light, vec3s eye,

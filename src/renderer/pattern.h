@@ -72,6 +72,11 @@ void pattern_basis_free(PatternBasis *basis);
 size_t pattern_basis_bytes(const PatternBasis *basis);
 CloudStatus pattern_compute_for_eye(ReferencePattern *pattern, const PatternBasis *basis,
                                     vec3s eye_dir, double albedo, Diagnostic *d);
+/* The pattern of the eye's mean over every direction: J_ms convolved with it is the
+ * direction mean (1/4π)∫L dω of the light of orders ≥ 2 rather than the phase-weighted
+ * radiance towards one eye (what a view set's inside field needs, viewset.h). */
+CloudStatus pattern_compute_mean(ReferencePattern *pattern, const PatternBasis *basis, double albedo,
+                                 Diagnostic *d);
 void pattern_free(ReferencePattern *pattern);
 
 static inline size_t pattern_index(const ReferencePattern *p, int dx, int dy, int dz)

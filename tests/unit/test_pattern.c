@@ -1,7 +1,8 @@
 /* test_pattern — the reference pattern equals its definition (pattern.h): the self voxel
  * and a far voxel against independent quadratures, W₃ growing with the scattering of the
  * intermediate voxel, the mirror symmetry of the quadrature, thread independence, and the
- * scattering pass applying W the right way round (a lit voxel's light at its neighbour). */
+ * scattering pass applying W the right way round (a lit voxel's light at its neighbour),
+ * and the pattern of the eyes' mean against its definition. */
 #include <stdlib.h>
 #include <string.h>
 
@@ -215,9 +216,65 @@ static void test_basis_shared_by_eyes(void)
     pattern_basis_free(&basis);
 }
 
+/* The pattern of the eyes' mean (pattern_compute_mean) holds 1/4π for p(ω·e): W₂ of a far
+ * voxel is then ∫ p(L·ω)/4π e^{−σr}/r² dV; and with an isotropic phase function every
+ * eye's pattern is that mean, W₃ too. */
+static void test_mean_over_eyes(void)
+{
+    PhaseTable ph;
+    phase_table_init(&ph, 0.75, 0.95);
+    vec3s l = unit(0.3f, -1.0f, 0.2f);
+    const double sigma = 0.12;
+    PatternBasis basis;
+    CHECK(pattern_basis_init(&basis, &ph, l, sigma, 11, 3, NULL) == CLOUD_OK);
+    ReferencePattern mean;
+    CHECK(pattern_compute_mean(&mean, &basis, 1.0, NULL) == CLOUD_OK);
+    int far[][3] = {{4, 1, -2}, {-5, 0, 0}, {2, 3, 3}};
+    for (size_t i = 0; i < sizeof far / sizeof far[0]; i++) {
+        /* far_voxel with an isotropic eye phase: the anisotropic one's p(L·ω) against 1/4π */
+        const int m = 12;
+        double want = 0.0;
+        for (int c = 0; c < m; c++)
+            for (int b = 0; b < m; b++)
+                for (int a = 0; a < m; a++) {
+                    double x = far[i][0] - 0.5 + (a + 0.5) / m, y = far[i][1] - 0.5 + (b + 0.5) / m,
+                           z = far[i][2] - 0.5 + (c + 0.5) / m, r = sqrt(x * x + y * y + z * z);
+                    vec3s w = {{(float)(-x / r), (float)(-y / r), (float)(-z / r)}};
+                    want += phase_exact(glms_vec3_dot(l, w), ph.g, ph.mie_weight) / (4.0 * PI) * exp(-sigma * r) / (r * r);
+                }
+        want /= m * m * m;
+        CHECK_NEAR(mean.w2[pattern_index(&mean, far[i][0], far[i][1], far[i][2])] / want, 1.0, 0.03);
+    }
+    pattern_free(&mean);
+    pattern_basis_free(&basis);
+
+    /* No parameters make the phase function isotropic (Rayleigh's part keeps 1 + cos²θ):
+     * a table of 1/4π made by hand, which the pattern only looks up. */
+    PhaseTable flat;
+    phase_table_init(&flat, 0.0, 0.0);
+    for (int i = 0; i < PHASE_TABLE_SIZE; i++)
+        flat.value[i] = (float)(1.0 / (4.0 * PI));
+    for (int i = 0; i < PHASE_COS_TABLE_SIZE; i++)
+        flat.by_cos[i] = (float)(1.0 / (4.0 * PI));
+    CHECK(pattern_basis_init(&basis, &flat, l, sigma, 7, 3, NULL) == CLOUD_OK);
+    CHECK(pattern_compute_mean(&mean, &basis, 0.9, NULL) == CLOUD_OK);
+    ReferencePattern eye;
+    CHECK(pattern_compute_for_eye(&eye, &basis, unit(0.1f, 0.2f, -1.0f), 0.9, NULL) == CLOUD_OK);
+    double worst = 0.0;
+    for (size_t c = 0; c < pattern_cell_count(&eye); c++) {
+        worst = fmax(worst, fabs((double)mean.w2[c] - eye.w2[c]) / fmax(1e-30, fabs((double)eye.w2[c])));
+        worst = fmax(worst, fabs((double)mean.w3[c] - eye.w3[c]) / fmax(1e-30, fabs((double)eye.w3[c])));
+    }
+    CHECK(worst < 1e-3);
+    pattern_free(&mean);
+    pattern_free(&eye);
+    pattern_basis_free(&basis);
+}
+
 int main(void)
 {
     test_definition();
+    test_mean_over_eyes();
     test_basis_shared_by_eyes();
     test_symmetry_and_threads();
     test_scattering_pass_orientation();
