@@ -299,10 +299,11 @@ static int make_view_set(const char *params_path, const RenderParams *params, Vi
             if (!quiet)
                 fprintf(stderr, "view set: %d pictures and %s.views in %s/\n", set_stats.pictures, name, folder);
             if (stats)
-                fprintf(stderr, "%-24s %8.3f s\n%-24s %8.3f s\n%-24s %8.3f s\n%-24s %8.3f s\n",
+                fprintf(stderr, "%-24s %8.3f s\n%-24s %8.3f s\n%-24s %8.3f s\n%-24s %8.3f s\n%-24s %8.3f s\n",
                         params->method == RENDER_METHOD_FULL ? "light tracing (once)" : "sunlight (once)",
                         set_stats.seconds_sunlight, "views", set_stats.seconds_views,
-                        "shadow", set_stats.seconds_shadow, "view set total", set_stats.seconds_total);
+                        "shadow", set_stats.seconds_shadow, "inside field", set_stats.seconds_inside,
+                        "view set total", set_stats.seconds_total);
         }
     }
     grid_free(&grid);

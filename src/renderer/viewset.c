@@ -234,6 +234,66 @@ CloudStatus shadow_render(const Medium *volume, vec3s light, double ground, doub
     return CLOUD_OK;
 }
 
+CloudStatus viewset_inside_field(const Medium *volume, vec3s light, const double sun_colour[3], float albedo,
+                                 const VoxelField *mean_light, Image *out, int cells[3], Diagnostic *d)
+{
+    out->rgba = NULL;
+    const int *n = volume->n;
+    int longest = n[0] > n[1] ? n[0] : n[1];
+    longest = longest > n[2] ? longest : n[2];
+    /* whole voxels per cell, so each voxel lies in one cell and the means are exact */
+    const int edge = (longest + VIEWSET_INSIDE_CELLS - 1) / VIEWSET_INSIDE_CELLS;
+    for (int a = 0; a < 3; a++)
+        cells[a] = (n[a] + edge - 1) / edge;
+    CloudStatus status = image_create(out, cells[0], cells[1] * cells[2], d);
+    if (status != CLOUD_OK)
+        return status;
+    SunTracer sun;
+    status = sun_tracer_init(&sun, volume, glms_vec3_normalize(light), d);
+    if (status != CLOUD_OK) {
+        image_free(out);
+        return status;
+    }
+    const VoxelGrid *grid = volume->grid;
+    const double four_pi = 4.0 * CLOUD_PI;
+#pragma omp parallel for collapse(2) schedule(dynamic, 1)
+    for (int ck = 0; ck < cells[2]; ck++)
+        for (int cj = 0; cj < cells[1]; cj++)
+            for (int ci = 0; ci < cells[0]; ci++) {
+                int c[3] = {ci, cj, ck}, lo[3], hi[3];
+                for (int a = 0; a < 3; a++) {
+                    lo[a] = c[a] * edge;
+                    hi[a] = lo[a] + edge < n[a] ? lo[a] + edge : n[a]; /* a partial last cell */
+                }
+                double sigma_sum = 0.0, weighted[3] = {0.0, 0.0, 0.0};
+                for (int k = lo[2]; k < hi[2]; k++)
+                    for (int j = lo[1]; j < hi[1]; j++)
+                        for (int i = lo[0]; i < hi[0]; i++) {
+                            size_t index = grid_index(grid, i, j, k);
+                            double sigma = (double)volume->density[index] * (double)volume->sigma_per_density;
+                            if (!(sigma > 0.0))
+                                continue;
+                            vec3s centre = {{volume->origin.raw[0] + (float)i + 0.5f, volume->origin.raw[1] + (float)j + 0.5f,
+                                             volume->origin.raw[2] + (float)k + 0.5f}};
+                            /* single scattering of the sun averaged over directions: the phase
+                             * function integrates to 1 */
+                            double direct = exp(-(double)sun_tracer_depth(&sun, centre)) / four_pi;
+                            for (int ch = 0; ch < 3; ch++) {
+                                double further = mean_light ? (double)mean_light->value[3 * index + (size_t)ch] : 0.0;
+                                weighted[ch] += sigma * (double)albedo * (sun_colour[ch] * direct + further);
+                            }
+                            sigma_sum += sigma;
+                        }
+                double voxels = (double)(hi[0] - lo[0]) * (double)(hi[1] - lo[1]) * (double)(hi[2] - lo[2]);
+                float *px = image_pixel(out, ci, ck * cells[1] + cj); /* j up from the box's bottom */
+                for (int ch = 0; ch < 3; ch++)
+                    px[ch] = sigma_sum > 0.0 ? (float)(weighted[ch] / sigma_sum) : 0.0f;
+                px[3] = (float)(sigma_sum / voxels);
+            }
+    sun_tracer_free(&sun);
+    return CLOUD_OK;
+}
+
 /* ---- writing the set --------------------------------------------------------------- */
 
 typedef struct SetWriter {
@@ -456,6 +516,24 @@ CloudStatus viewset_render(const VoxelGrid *grid, const RenderParams *params,
             stats->pictures++;
     }
     stats->seconds_shadow = clock_seconds() - t;
+    t = clock_seconds();
+    if (status == CLOUD_OK && method->mean_light) {
+        /* the light inside, for the fly-through's eye within the cloud; a method that
+         * knows none (pathtrace) leaves the manifest without it */
+        VoxelField mean = {NULL, 3};
+        status = method->mean_light(scene, render_options, &mean, d);
+        if (status == CLOUD_OK) {
+            int saved_threads = render_threads_begin(render_options);
+            status = viewset_inside_field(vol, light, physics_sun(&physics)->colour, physics.albedo, &mean, &image,
+                                          m.inside_cells, d);
+            render_threads_end(saved_threads);
+        }
+        voxel_field_free(&mean);
+        if (status == CLOUD_OK)
+            status = write_exr_only(&w, &image, "inside", &m.inside_file, d);
+        image_free(&image);
+    }
+    stats->seconds_inside = clock_seconds() - t;
     if (status == CLOUD_OK) {
         char *manifest_path = path_join(temp_dir, manifest_name);
         AtomicFile file;

@@ -11,6 +11,8 @@
  * is done once for the set (method full: its light is traced once for all the set's
  * cameras). Files (PNG, which the viewer loads, and EXR):
  *     NAME_view00.png …, NAME_below.png, NAME_above.png, NAME_shadow.png, NAME.views
+ * and, for a method that knows the light inside the cloud (method.h, mean_light: full,
+ * nishita), NAME_inside.exr, the inside field (viewset_inside_field).
  * The set is written into a temporary folder beside `out_dir` and renamed into place only
  * when complete; an existing `out_dir` is replaced only if it holds a view set.
  * Shadow picture: R = G = B = transmittance T (linear, not tone mapped), A = 1 − T.
@@ -30,6 +32,11 @@
 #include "viewset_manifest.h"
 #include "medium.h"
 
+/* The inside field's cells along the grid's longest side, at most: fog seen from within
+ * changes slowly, and 32³ cells (the picture 32 × 1024) is what the fly-through samples
+ * cheaply; the manifest allows up to VIEWSET_INSIDE_MAX_CELLS. */
+enum { VIEWSET_INSIDE_CELLS = 32 };
+
 typedef struct ViewSetOptions {
     int views;              /* the ring: its views, ≥ 1; octahedral: grid² */
     int above;              /* also a picture from straight above */
@@ -44,6 +51,7 @@ typedef struct ViewSetOptions {
 typedef struct ViewSetStats {
     double seconds_sunlight;   /* the view-independent pass: sunlight (nishita), light tracing (full) */
     double seconds_views, seconds_shadow, seconds_total;
+    double seconds_inside;     /* the inside field: the method's mean light and the cells */
     int pictures;
 } ViewSetStats;
 
@@ -76,6 +84,16 @@ void viewset_describe(const CameraSpec *view, const double cloud_position[3], Vi
  * does not point down. */
 CloudStatus shadow_render(const Medium *volume, vec3s light, double ground, double spacing,
                           Image *out, double x_range[2], double z_range[2], Diagnostic *d);
+
+/* The inside field (viewset_manifest.h, grammars/viewset.ebnf Inside) of the whole grid's
+ * box: cells of e = ⌈max(nx, ny, nz)/VIEWSET_INSIDE_CELLS⌉ voxels a side, ⌈n/e⌉ of them
+ * on each axis (the last one partial where e does not divide n). Per voxel the source
+ * S = albedo·(sun colour·e^{−τ_sun}/4π + mean_light) (method.h, mean_light; NULL: none),
+ * per cell RGB = Σσ·S/Σσ (0 where the cell is empty) and A = Σσ over the cell's voxels
+ * that exist, divided by their number. Picture cells[0] wide and cells[1]·cells[2] high,
+ * cell (i, j, k) at pixel (i, k·cells[1] + j). light: the direction sunlight travels. */
+CloudStatus viewset_inside_field(const Medium *volume, vec3s light, const double sun_colour[3], float albedo,
+                                 const VoxelField *mean_light, Image *out, int cells[3], Diagnostic *d);
 
 CloudStatus viewset_render(const VoxelGrid *grid, const RenderParams *params,
                            const ViewSetOptions *options, const RenderOptions *render_options,

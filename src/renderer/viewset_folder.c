@@ -38,7 +38,7 @@ static int named_by_set(const ViewSetManifest *m, const char *manifest_name, con
 {
     if (strcmp(name, manifest_name) == 0)
         return 1;
-    const char *pictures[2 * VIEWSET_MAX_VIEWS + 3];
+    const char *pictures[2 * VIEWSET_MAX_VIEWS + 4];
     size_t n = 0;
     for (size_t i = 0; i < m->view_count && i < VIEWSET_MAX_VIEWS; i++) {
         pictures[n++] = m->views[i].file;
@@ -48,6 +48,7 @@ static int named_by_set(const ViewSetManifest *m, const char *manifest_name, con
     if (m->has_above)
         pictures[n++] = m->above.file;
     pictures[n++] = m->shadow_file;
+    pictures[n++] = m->inside_file;
     size_t length = strlen(name);
     for (size_t i = 0; i < n; i++) {
         const char *p = pictures[i];

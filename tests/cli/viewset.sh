@@ -47,7 +47,7 @@ check_set() {
     for ((i = 0; i < views; i++)); do
         want="$want $(printf '%s_view%02d' "$name" "$i").exr $(printf '%s_view%02d' "$name" "$i").png"
     done
-    want="$want ${name}_below.exr ${name}_below.png ${name}_shadow.exr ${name}_shadow.png"
+    want="$want ${name}_below.exr ${name}_below.png ${name}_shadow.exr ${name}_shadow.png ${name}_inside.exr"
     [ "$above" = 1 ] && want="$want ${name}_above.exr ${name}_above.png"
     want=$(printf '%s\n' $want | sort | tr '\n' ' ')
     local got
@@ -70,13 +70,15 @@ check_set() {
         grep -q '^above' "$m" && fail "$m: an above line without --above"
     fi
     grep -qE "^shadow \"${name}_shadow.png\" ground " "$m" || fail "$m: wrong shadow line"
+    # nishita and full know the light inside: one cell per voxel of the 16³ grid
+    grep -qE "^inside \"${name}_inside.exr\" cells 16 16 16$" "$m" || fail "$m: wrong inside line: $(grep '^inside' "$m")"
     # Every picture the manifest names is in the folder.
     local named=0 file
     while IFS= read -r file; do
         named=$((named + 1))
         [ -f "$dir/$file" ] || fail "$m names '$file', which is not in $dir"
-    done < <(sed -nE 's/^(view|below|above|shadow) "([^"]*)".*/\2/p' "$m")
-    [ "$named" -eq $((views + 2 + above)) ] || fail "$m names $named pictures, wanted $((views + 2 + above))"
+    done < <(sed -nE 's/^(view|below|above|shadow|inside) "([^"]*)".*/\2/p' "$m")
+    [ "$named" -eq $((views + 3 + above)) ] || fail "$m names $named pictures, wanted $((views + 3 + above))"
 }
 
 # --- A set where it belongs. ------------------------------------------------------------
@@ -116,7 +118,7 @@ check_set "$work/stdin-set" cloud 1 0
 # --stats: the view set's rows on stderr, nothing on stdout.
 expect 0 "$cloudrender" "$work/base.render" --views 1 --stats --out-dir "$work/stats-set"
 [ -s "$work/out" ] && fail "--stats wrote to stdout"
-for row in 'sunlight (once)' 'views' 'shadow' 'view set total'; do
+for row in 'sunlight (once)' 'views' 'shadow' 'inside field' 'view set total'; do
     grep -qE "^$(printf '%s' "$row" | sed 's/[][().*]/\\&/g') +[0-9.]+ s$" "$work/err" || fail "--stats lacks the row '$row'"
 done
 
@@ -164,6 +166,9 @@ leftovers=$(find "$work" -name '*.tmp-*' -o -name '*.old-*')
     # every method of the table bakes a set (pathtrace too, since the method table)
     expect 0 "$cloudrender" base.render --views 2 --method pathtrace --spp 2 --out-dir pt --quiet
     [ -e pt/base.views ] && [ -e pt/base_view01.exr ] || fail "a pathtrace view set is missing files"
+    # the path tracer keeps no light field: no inside field, no line for it
+    grep -q '^inside' pt/base.views && fail "a pathtrace view set names an inside field"
+    [ -e pt/base_inside.exr ] && fail "a pathtrace view set holds an inside field"
     rm -rf pt
     # the octahedral layout: oct:S, S from 2 to 32; --view-size only with it; no --above
     for bad in oct:1 oct:33 oct:x oct: oct:2.5; do
@@ -176,14 +181,20 @@ leftovers=$(find "$work" -name '*.tmp-*' -o -name '*.old-*')
     err_has "no --above"
     [ "$(listing .)" = "base.render tiny.txt " ] || fail "usage errors left files: $(listing .)"
     expect 0 "$cloudrender" base.render --views oct:3 --view-size 12 --out-dir oct --quiet
-    [ "$(ls oct | wc -l)" = 30 ] || fail "an oct:3 set should hold 9 views (PNG, EXR, depth EXR), the shadow and the manifest: $(listing oct)"
+    [ "$(ls oct | wc -l)" = 31 ] || fail "an oct:3 set should hold 9 views (PNG, EXR, depth EXR), the shadow, the inside field and the manifest: $(listing oct)"
     grep -q '^layout octahedral 3$' oct/base.views || fail "the octahedral manifest does not say its layout"
     [ "$(grep -c '^view .* depth "base_view0[0-8]_depth.exr"$' oct/base.views)" = 9 ] || fail "the octahedral manifest names no depth pictures"
     grep -q '^below' oct/base.views && fail "an octahedral set has no picture from below"
     # a second run replaces it (the manifest names every file, the depths too)
     expect 0 "$cloudrender" base.render --views oct:2 --out-dir oct --quiet
-    [ "$(ls oct | wc -l)" = 15 ] || fail "an oct:2 set replacing oct:3 left: $(listing oct)"
+    [ "$(ls oct | wc -l)" = 16 ] || fail "an oct:2 set replacing oct:3 left: $(listing oct)"
     rm -rf oct
+    # method full's octahedral set (its light as spherical harmonics) names its inside field
+    expect 0 "$cloudrender" base.render --views oct:5 --view-size 8 --method full --photons 20000 --out-dir octfull --quiet
+    inside=$(sed -nE 's/^inside "([^"]*)" cells 16 16 16$/\1/p' octfull/base.views)
+    [ "$inside" = base_inside.exr ] || fail "the full octahedral manifest's inside line: $(grep '^inside' octfull/base.views)"
+    is_exr "octfull/$inside" || fail "the inside field octfull/$inside is not an EXR file"
+    rm -rf octfull
     exit "$failures"
 )
 failures=$((failures + $?))

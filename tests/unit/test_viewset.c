@@ -7,7 +7,9 @@
  *   5. the manifest survives write → parse unchanged;
  *   6. damaged manifests are refused with the exact message and place;
  *   7. viewset_render refuses bad input and leaves nothing behind;
- *   8. a second set replaces the first atomically; an unrelated folder is not touched. */
+ *   8. a second set replaces the first atomically; an unrelated folder is not touched;
+ *   and the inside field: a lit homogeneous box in closed form, further orders adding
+ *   light, none from the path tracer. */
 #include <dirent.h>
 #include <stdlib.h>
 #include <string.h>
@@ -240,15 +242,19 @@ static void test_view0_is_single_render(void)
         CHECK_STR(m.below.file, "blob_below.png");
         CHECK_STR(m.above.file, "blob_above.png");
         CHECK_STR(m.shadow_file, "blob_shadow.png");
+        /* nishita knows the light inside: one cell per voxel of a grid of 24 a side */
+        CHECK(m.inside_file && m.inside_path && exists(m.inside_path));
+        CHECK_STR(m.inside_file, "blob_inside.exr");
+        CHECK(m.inside_cells[0] == 24 && m.inside_cells[1] == 24 && m.inside_cells[2] == 24);
         CHECK_NEAR(m.below.elevation_deg, -90.0, 1e-9);
         CHECK_NEAR(m.above.elevation_deg, 90.0, 1e-9);
         CHECK_NEAR(m.below.distance, 70.0, 1e-9);
         CHECK(m.ground == 0.0);
         viewset_manifest_free(&m);
     }
-    /* 3 views, below, above, shadow: PNG and EXR each, and the manifest. */
-    CHECK(count_entries(out, NULL) == 13);
-    CHECK(count_entries(out, ".png") == 6 && count_entries(out, ".exr") == 6);
+    /* 3 views, below, above, shadow: PNG and EXR each, the inside field, the manifest. */
+    CHECK(count_entries(out, NULL) == 14);
+    CHECK(count_entries(out, ".png") == 6 && count_entries(out, ".exr") == 7);
     CHECK(count_entries(tmp, NULL) == 2); /* blob-views and single.exr: nothing temporary */
     image_free(&single);
     image_free(&view0);
@@ -332,10 +338,143 @@ static void test_pathtrace_view_set(void)
     CHECK(view1.rgba && !same_pixels(&view0, &view1));
     CHECK(above.rgba && !same_pixels(&view0, &above));
     CHECK(count_entries(out, ".png") == 5 && count_entries(out, ".exr") == 5);
+    /* no light field, so no inside field: no file, no line in the manifest */
+    CHECK(count_entries(out, "_inside") == 0);
+    ViewSetManifest m;
+    char *manifest = join(out, "blob.views");
+    CHECK(manifest && viewset_manifest_load(manifest, &m, &d) == CLOUD_OK);
+    if (manifest && m.views) {
+        CHECK(m.inside_file == NULL && m.inside_path == NULL);
+        viewset_manifest_free(&m);
+    }
+    free(manifest);
     pathtrace_result_free(&single);
     image_free(&view0);
     image_free(&view1);
     image_free(&above);
+    grid_free(&g);
+    remove_tree(tmp);
+    free(out);
+    free(tmp);
+}
+
+/* ---- 1b. the inside field ---------------------------------------------------------- */
+
+/* A set's inside field (the manifest's cells and the EXR it names), read back; the
+ * picture's rgba NULL when the set failed or names none. */
+static Image inside_of(const VoxelGrid *g, const RenderParams *p, const ViewSetOptions *o, int cells[3])
+{
+    Image img = {0, 0, NULL};
+    RenderOptions ro = {0, NULL, NULL};
+    Diagnostic d;
+    CloudStatus s = viewset_render(g, p, o, &ro, NULL, &d);
+    if (s != CLOUD_OK)
+        fprintf(stderr, "viewset_render: %s\n", d.message);
+    CHECK(s == CLOUD_OK);
+    char *manifest = join(o->out_dir, "c.views");
+    ViewSetManifest m;
+    if (s == CLOUD_OK && manifest && viewset_manifest_load(manifest, &m, &d) == CLOUD_OK) {
+        CHECK(m.inside_file != NULL);
+        if (m.inside_path && image_read(m.inside_path, &img, &d) != CLOUD_OK)
+            fprintf(stderr, "cannot read %s: %s\n", m.inside_path, d.message);
+        memcpy(cells, m.inside_cells, sizeof m.inside_cells);
+        viewset_manifest_free(&m);
+    }
+    CHECK(img.rgba != NULL);
+    if (img.rgba)
+        CHECK(img.width == cells[0] && img.height == cells[1] * cells[2]);
+    free(manifest);
+    return img;
+}
+
+/* A homogeneous box lit straight down, method full at order 1 without a sky: no light
+ * beyond the first scattering, so each cell's RGB is albedo · sun colour · the mean of
+ * e^{−τ} over its voxels' centres / 4π, τ = σ·(depth below the top), and A is σ. The box
+ * is 40 × 11 × 7: cells of 2 voxels, the last ones along y and z partial. */
+static void test_inside_closed_form(void)
+{
+    char *tmp = make_temp_folder();
+    char *out = join(tmp, "box");
+    const int nx = 40, ny = 11, nz = 7;
+    VoxelGrid g = filled_grid(nx, ny, nz, 1.0f);
+    RenderParams p = camera_params(30.0, 10.0, 90.0, 8, 50.0);
+    set3(p.light_vector, 0, -1, 0);
+    set3(p.sun_colour, 1.0, 0.8, 0.5);
+    p.method = RENDER_METHOD_FULL;
+    p.order = 1;
+    p.albedo = 0.9;
+    p.voxel_size_m = 10.0;
+    p.extinction_per_km = 25.0; /* σ = 0.25 per voxel */
+    const double sigma = 0.25;
+    ViewSetOptions o = {.views = 1, .out_dir = out, .name = "c"};
+    int cells[3] = {0, 0, 0};
+    Image img = inside_of(&g, &p, &o, cells);
+    CHECK(cells[0] == 20 && cells[1] == 6 && cells[2] == 4);
+    double worst = 0.0;
+    for (int k = 0; img.rgba && k < cells[2]; k++)
+        for (int j = 0; j < cells[1]; j++)
+            for (int i = 0; i < cells[0]; i++) {
+                double sum = 0.0;
+                int count = 0;
+                for (int v = 2 * j; v < 2 * j + 2 && v < ny; v++, count++)
+                    sum += exp(-sigma * (ny - v - 0.5));
+                const float *px = image_pixel(&img, i, k * cells[1] + j);
+                for (int c = 0; c < 3; c++) {
+                    double want = p.albedo * p.sun_colour[c] * sum / count / (4.0 * PI);
+                    worst = fmax(worst, fabs(px[c] / want - 1.0));
+                }
+                worst = fmax(worst, fabs(px[3] / sigma - 1.0));
+            }
+    fprintf(stderr, "inside field of the box: worst relative error %g\n", worst);
+    CHECK(worst <= 1e-4);
+    image_free(&img);
+    grid_free(&g);
+    remove_tree(tmp);
+    free(out);
+    free(tmp);
+}
+
+/* Light of further orders adds to the first: method full with every order (an octahedral
+ * set, so its light is in spherical harmonics) and nishita with three give more light in
+ * every occupied cell than the same method at order 1, finite and not negative, and the
+ * same extinction; empty cells have none. */
+static void test_inside_multiple(void)
+{
+    char *tmp = make_temp_folder();
+    char *out = join(tmp, "round");
+    VoxelGrid g = small_round_cloud();
+    RenderParams p = camera_params(30.0, 10.0, 60.0, 8, 30.0);
+    ViewSetOptions oct = {.out_dir = out, .name = "c", .layout = VIEWSET_LAYOUT_OCTAHEDRAL, .grid = 5,
+                          .picture_size = 8};
+    ViewSetOptions ring = {.views = 1, .out_dir = out, .name = "c"};
+    for (int method = 0; method < 2; method++) {
+        p.method = method == 0 ? RENDER_METHOD_FULL : RENDER_METHOD_NISHITA;
+        p.photons = 200000;
+        p.order = method == 0 ? 0 : 3;
+        int cells[3], cells_1[3];
+        Image all = inside_of(&g, &p, method == 0 ? &oct : &ring, cells);
+        p.order = 1;
+        Image first = inside_of(&g, &p, method == 0 ? &oct : &ring, cells_1);
+        CHECK(cells[0] == 24 && cells[1] == 12 && cells[2] == 24 && memcmp(cells, cells_1, sizeof cells) == 0);
+        int occupied = 0, brighter = 0, bad = 0;
+        for (int i = 0; all.rgba && first.rgba && i < all.width * all.height; i++) {
+            const float *a = all.rgba + 4 * i, *b = first.rgba + 4 * i;
+            for (int c = 0; c < 4; c++)
+                bad += !isfinite(a[c]) || a[c] < 0.0f;
+            bad += a[3] != b[3];
+            if (a[3] > 0.0f) {
+                occupied++;
+                brighter += a[0] > b[0] && a[1] > b[1] && a[2] > b[2];
+            } else {
+                bad += a[0] != 0.0f || a[1] != 0.0f || a[2] != 0.0f;
+            }
+        }
+        fprintf(stderr, "inside field, %s: %d of %d occupied cells brighter, %d bad values\n",
+                method == 0 ? "full" : "nishita", brighter, occupied, bad);
+        CHECK(occupied > 1000 && brighter == occupied && bad == 0);
+        image_free(&all);
+        image_free(&first);
+    }
     grid_free(&g);
     remove_tree(tmp);
     free(out);
@@ -1196,7 +1335,7 @@ static void test_replace(void)
         fprintf(stderr, "second set: %s\n", d.message);
     CHECK(s == CLOUD_OK);
     CHECK(count_entries(tmp, NULL) == 1); /* just set/: no set.old-*, no set.tmp-* */
-    CHECK(count_entries(out, NULL) == 9);  /* 2 views, below, shadow (PNG + EXR), manifest */
+    CHECK(count_entries(out, NULL) == 10); /* 2 views, below, shadow (PNG + EXR), inside, manifest */
     CHECK(!exists_in(out, "c_view03.exr") && !exists_in(out, "c_above.png"));
     CHECK(!exists_in(out, "c_above.exr"));
     Image after = read_image(out, "c_view00.exr");
@@ -1244,7 +1383,7 @@ static void test_replace(void)
     /* A set of another name is not ours to replace either; nor is a plain file. */
     s = make_set(&g, &p, 2, 0, out, "d", &d);
     CHECK(s == CLOUD_ERR_IO);
-    CHECK(count_entries(out, NULL) == 9 && exists_in(out, "c.views"));
+    CHECK(count_entries(out, NULL) == 10 && exists_in(out, "c.views"));
     char *plain = join(tmp, "plain");
     f = fopen(plain, "w");
     if (f)
@@ -1255,7 +1394,7 @@ static void test_replace(void)
     char *empty = join(tmp, "empty");
     CHECK(mkdir(empty, 0755) == 0);
     CHECK(make_set(&g, &p, 1, 0, empty, "c", &d) == CLOUD_OK);
-    CHECK(count_entries(empty, NULL) == 7);
+    CHECK(count_entries(empty, NULL) == 8);
     CHECK(count_entries(tmp, NULL) == 4);
     free(empty);
     free(plain);
@@ -1276,6 +1415,8 @@ int main(void)
     test_view0_is_single_render();
     test_full_view_set();
     test_pathtrace_view_set();
+    test_inside_closed_form();
+    test_inside_multiple();
     test_symmetric_cloud();
     test_sphere_shadow();
     test_cameras();
