@@ -81,6 +81,12 @@ add_test(NAME scene.world
 set_tests_properties(scene.world PROPERTIES LABELS "scene;analytic" FIXTURES_REQUIRED scene_world
     ENVIRONMENT "${scene_env}" TIMEOUT 60)
 
+add_test(NAME cli.scene_fly_into
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scene/fly_into.sh $<TARGET_FILE:cloudscene>
+            $<TARGET_FILE:png_diff> $<TARGET_FILE:world_check> ${scene_world})
+set_tests_properties(cli.scene_fly_into PROPERTIES LABELS "scene;cli" FIXTURES_REQUIRED scene_world
+    ENVIRONMENT "${scene_env}" TIMEOUT 180)
+
 add_test(NAME cli.scene_octahedral
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scene/oct_continuity.sh $<TARGET_FILE:cloudscene>
             $<TARGET_FILE:png_diff> ${scene_world})

@@ -102,8 +102,9 @@ static double smoothstep(double x)
 
 double inside_billboard_weight(const InsideField *f, const double p[3])
 {
-    double half = 0.5 * fmin(f->size[0], fmin(f->size[1], f->size[2]));
-    return 1.0 - smoothstep(inside_depth(f, p) / (SCENE_INSIDE_FADE * half));
+    double radius = 0.5 * sqrt(f->size[0] * f->size[0] + f->size[1] * f->size[1] + f->size[2] * f->size[2]);
+    double distance = sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+    return smoothstep((distance - SCENE_FADE_INNER * radius) / ((SCENE_FADE_OUTER - SCENE_FADE_INNER) * radius));
 }
 
 /* The part [t0, t1] of the ray p + t·dir, t ≥ 0, inside the box; 0 when none. */
@@ -131,13 +132,14 @@ static int clip_to_box(const InsideField *f, const double p[3], const double dir
     return hi > lo;
 }
 
-/* The step of the walks: half the smallest cell, so the trilinear field is sampled finely
- * enough that the fog is smooth from vertex to vertex and from frame to frame. */
+/* The step of the walks: the smallest cell (the midpoint rule is exact where the
+ * trilinear field is linear, within each cell along the ray), so the fog is smooth from
+ * vertex to vertex and from frame to frame. */
 static double walk_step(const InsideField *f)
 {
     double step = INFINITY;
     for (int a = 0; a < 3; a++)
-        step = fmin(step, 0.5 * f->size[a] / f->cells[a]);
+        step = fmin(step, f->size[a] / f->cells[a]);
     return step;
 }
 
@@ -155,7 +157,7 @@ double inside_optical_depth(const InsideField *f, const double a[3], const doubl
     double step = walk_step(f);
     int steps = (int)ceil((t1 - t0) / step);
     double h = (t1 - t0) / steps, tau = 0.0;
-    for (int s = 0; s < steps; s++) { /* midpoints */
+    for (int s = 0; s < steps && tau < INSIDE_TAU_MAX; s++) { /* midpoints */
         double t = t0 + (s + 0.5) * h, x[3], rgb[3], sigma;
         for (int k = 0; k < 3; k++)
             x[k] = a[k] + t * dir[k];

@@ -39,13 +39,19 @@ void inside_sample(const InsideField *field, const double p[3], double rgb[3], d
  * nearest face, ≤ 0 outside. */
 double inside_depth(const InsideField *field, const double p[3]);
 
-/* The billboard's weight for an eye at p: 1 outside the box, falling smoothly to 0 at a
- * depth of SCENE_INSIDE_FADE of the box's smallest half edge. */
+/* The billboard's weight for an eye at p: 1 from SCENE_FADE_OUTER times the box's half
+ * diagonal R away from its centre, falling smoothly to 0 at SCENE_FADE_INNER·R. The fade
+ * begins outside the box because the billboard fails there first: within the bounding
+ * sphere its quad can no longer frame the cloud (it is clamped), and the fog of the
+ * cells, walked from wherever the eye is, shows the cloud in its place. */
 double inside_billboard_weight(const InsideField *field, const double p[3]);
-#define SCENE_INSIDE_FADE 0.5
+#define SCENE_FADE_OUTER 1.25
+#define SCENE_FADE_INNER 0.4
 
-/* Optical depth of the field along the segment a → b (relative to the box's centre),
- * at most `length` of it (the rest of the segment beyond is not walked). */
+/* Optical depth of the field along the segment a → b (relative to the box's centre);
+ * the walk stops once it passes INSIDE_TAU_MAX, beyond which nothing shows through
+ * (e^{−16} of the light behind: under half a code of the brightest sky). */
+#define INSIDE_TAU_MAX 16.0
 double inside_optical_depth(const InsideField *field, const double a[3], const double b[3]);
 
 /* The fog colour for an eye at p looking along unit direction dir: the source along that

@@ -933,7 +933,7 @@ void scene_update(Scene *s, const int held[KEY_COUNT], double dt)
  * angles from +y down and FOG_COLUMNS + 1 azimuths from −π to π, interpolated per
  * vertex: walking every cloud's cells to every vertex would cost a walk per vertex and
  * frame, and the walk from the eye leaves the box long before it reaches the terrain. */
-enum { FOG_ROWS = 24, FOG_COLUMNS = 48, FOG_SKY_CELLS = 8, FOG_MAX_BOXES = 8 };
+enum { FOG_ROWS = 32, FOG_COLUMNS = 64, FOG_SKY_CELLS = 16, FOG_MAX_BOXES = 8 };
 
 typedef struct FogState {
     int active;                  /* fog is drawn: the eye is in a box, and GL has fog coordinates */
@@ -968,8 +968,9 @@ static void viewer_forward(const Scene *s, double forward[3])
     forward[2] = cos(h) * cos(p);
 }
 
-/* The fog of every cloud whose box holds the eye, each by (1 − its billboard's weight):
- * optical depths add, colours mix by the light each scatters towards the eye. */
+/* The fog of every cloud the eye is near enough for its billboard to fade, each by
+ * (1 − the billboard's weight): optical depths add, colours mix by the light each
+ * scatters towards the eye. */
 static void fog_compute(const Scene *s, FogState *fog)
 {
     float e[3];
@@ -988,9 +989,9 @@ static void fog_compute(const Scene *s, FogState *fog)
         scene_cloud_position(s, i, pos);
         for (int a = 0; a < 3; a++)
             p[a] = eye[a] - pos[a];
-        if (!f->rgba || inside_depth(f, p) <= 0.0 || boxes == FOG_MAX_BOXES)
+        double b = f->rgba ? inside_billboard_weight(f, p) : 1.0;
+        if (b >= 1.0 || boxes == FOG_MAX_BOXES)
             continue;
-        double b = inside_billboard_weight(f, p);
         fog->weight[i] = (float)b;
         box[boxes] = i;
         share[boxes] = 1.0 - b;

@@ -8,10 +8,14 @@
  *   world_check picture FRAME PICTURE.exr    the frame shows the picture (premultiplied, over
  *       black) tone-mapped: 99 % of the channels within one code, none off by more than 8
  *       (the billboard's texels are filtered at the frame's pixel centres);
- *   world_check inside FRAME MANIFEST X Y Z  the eye deep inside the set's cloud at X,Y,Z
- *       relative to its centre: the frame's mean is the tone map of the baked source
- *       radiance there (the inside field, inside.h) within 2 codes a channel, and no pixel
- *       strays from the mean by more than 2 (fog of that light is all the eye sees).
+ *   world_check inside FRAME MANIFEST X Y Z DX DY DZ   the eye deep inside the set's cloud,
+ *       at X,Y,Z from its centre, looking along DX,DY,DZ: the frame's mean is the tone map
+ *       of the baked source radiance the eye sees there (the inside field's, inside.h:
+ *       along the line of sight, weighted by what each point scatters to the eye, times
+ *       1 − e^{−τ} to the box's edge, the world behind being black) within 2 codes a
+ *       channel, and no pixel strays from the mean by more than 4 (fog of that light is
+ *       all the eye sees; off the axis the optical depth to the edge differs a little).
+ *       The source at the point itself is printed beside it.
  * Exit 0 when it holds, 1 when not (with the worst pixel), 2 on a usage error.
  */
 #include <math.h>
@@ -147,7 +151,7 @@ static int check_picture(const char *frame, const char *picture)
     return share >= 0.99 && worst <= 8 && covered > 0.02 * w * h ? 0 : 1;
 }
 
-static int check_inside(const char *frame, const char *manifest, const double at[3])
+static int check_inside(const char *frame, const char *manifest, const double at[3], const double dir[3])
 {
     ViewSetManifest m;
     Diagnostic d;
@@ -165,8 +169,9 @@ static int check_inside(const char *frame, const char *manifest, const double at
         viewset_manifest_free(&m);
         return 2;
     }
-    double rgb[3], sigma;
-    inside_sample(&field, at, rgb, &sigma);
+    double here[3], rgb[3], sigma, tau;
+    inside_sample(&field, at, here, &sigma);
+    inside_fog_colour(&field, at, dir, rgb, &tau);
     inside_free(&field);
     viewset_manifest_free(&m);
     int w, h;
@@ -179,6 +184,9 @@ static int check_inside(const char *frame, const char *manifest, const double at
         for (int c = 0; c < 3; c++)
             mean[c] += px[4 * i + (size_t)c] / (double)n;
     double worst_mean = 0.0, worst_pixel = 0.0;
+    /* over a black world: what the fog lets through of the frame behind is black */
+    for (int c = 0; c < 3; c++)
+        rgb[c] *= 1.0 - exp(-tau);
     for (int c = 0; c < 3; c++) {
         double want = image_tonemap_byte(rgb[c], 0.0);
         worst_mean = fmax(worst_mean, fabs(mean[c] - want));
@@ -186,18 +194,25 @@ static int check_inside(const char *frame, const char *manifest, const double at
             worst_pixel = fmax(worst_pixel, fabs(px[4 * i + (size_t)c] - mean[c]));
     }
     free(px);
-    printf("inside: sigma %.4g, source <%.4g, %.4g, %.4g> tone-maps to <%d, %d, %d>; the frame's mean "
-           "<%.2f, %.2f, %.2f> is off by %.2f codes, its pixels stray from it by %.2f\n",
-           sigma, rgb[0], rgb[1], rgb[2], image_tonemap_byte(rgb[0], 0.0), image_tonemap_byte(rgb[1], 0.0),
-           image_tonemap_byte(rgb[2], 0.0), mean[0], mean[1], mean[2], worst_mean, worst_pixel);
-    return worst_mean <= 2.0 && worst_pixel <= 2.0 && sigma > 0.0 ? 0 : 1;
+    printf("inside: sigma %.4g, source here <%.4g, %.4g, %.4g>, along the line of sight (tau %.3g to the "
+           "box's edge) <%.4g, %.4g, %.4g>, tone-mapped <%d, %d, %d>; the frame's mean <%.2f, %.2f, %.2f> is off "
+           "by %.2f codes, its pixels stray from it by %.2f\n",
+           sigma, here[0], here[1], here[2], tau, rgb[0], rgb[1], rgb[2], image_tonemap_byte(rgb[0], 0.0),
+           image_tonemap_byte(rgb[1], 0.0), image_tonemap_byte(rgb[2], 0.0), mean[0], mean[1], mean[2], worst_mean,
+           worst_pixel);
+    return worst_mean <= 2.0 && worst_pixel <= 4.0 && sigma > 0.0 && tau > 1.0 ? 0 : 1;
 }
 
 int main(int argc, char **argv)
 {
-    if (argc == 7 && strcmp(argv[1], "inside") == 0) {
-        double at[3] = {atof(argv[4]), atof(argv[5]), atof(argv[6])};
-        return check_inside(argv[2], argv[3], at);
+    if (argc == 10 && strcmp(argv[1], "inside") == 0) {
+        double at[3] = {atof(argv[4]), atof(argv[5]), atof(argv[6])}, dir[3] = {atof(argv[7]), atof(argv[8]), atof(argv[9])};
+        double len = sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
+        if (!(len > 0.0))
+            return 2;
+        for (int a = 0; a < 3; a++)
+            dir[a] /= len;
+        return check_inside(argv[2], argv[3], at, dir);
     }
     if (argc == 5 && strcmp(argv[1], "sky") == 0)
         return check_sky(argv[2], atof(argv[3]), atof(argv[4]));
@@ -208,6 +223,6 @@ int main(int argc, char **argv)
     if (argc == 4 && strcmp(argv[1], "picture") == 0)
         return check_picture(argv[2], argv[3]);
     fputs("Usage: world_check sky FRAME HEADING PITCH | flat FRAME R G B | picture FRAME PICTURE.exr\n"
-          "       | inside FRAME MANIFEST X Y Z\n", stderr);
+          "       | inside FRAME MANIFEST X Y Z DX DY DZ\n", stderr);
     return 2;
 }

@@ -1,7 +1,7 @@
 /* test_inside — the arithmetic of a cloud's inside field (src/scene/inside.h) against
  * closed forms: a uniform field's optical depth is σ times the chord inside the box, its
  * fog colour is its source, a field linear in x samples exactly (trilinear), the
- * billboard's weight is 1 outside and 0 past the fade depth; and a field whose picture
+ * billboard's weight is 1 beyond the fade's outer radius and 0 within its inner; and a field whose picture
  * does not match its cells, or holds a negative value, is refused. */
 #include <math.h>
 #include <stdio.h>
@@ -54,10 +54,11 @@ static void test_uniform(void)
     inside_fog_colour(&f, o, dir, rgb, &exit_tau);
     CHECK(fabs(rgb[0] - 0.25) < 1e-6 && fabs(rgb[1] - 0.5) < 1e-6 && fabs(rgb[2] - 0.75) < 1e-6);
     CHECK(fabs(exit_tau - 0.02 * 25.0) < 1e-6);
-    /* the billboard: 1 outside and at the face, 0 from half the smallest half edge (7.5) in */
-    double out[3] = {0.0, 15.5, 0.0}, face[3] = {0.0, 15.0, 0.0}, deep[3] = {0.0, 7.0, 0.0}, mid[3] = {0.0, 11.25, 0.0};
+    /* the billboard: 1 from 1.25 half diagonals (R = 35.36) out, 0 within 0.4 R, ½ midway */
+    double radius = 0.5 * sqrt(40.0 * 40 + 30.0 * 30 + 50.0 * 50);
+    double out[3] = {0.0, 1.25 * radius + 0.01, 0.0}, deep[3] = {0.0, 0.0, 0.4 * radius - 0.01};
+    double mid[3] = {0.825 * radius * 0.6, 0.0, 0.825 * radius * 0.8};
     CHECK(inside_billboard_weight(&f, out) == 1.0);
-    CHECK(fabs(inside_billboard_weight(&f, face) - 1.0) < 1e-12);
     CHECK(inside_billboard_weight(&f, deep) == 0.0);
     CHECK(fabs(inside_billboard_weight(&f, mid) - 0.5) < 1e-12); /* smoothstep's middle */
     inside_free(&f);
@@ -65,29 +66,29 @@ static void test_uniform(void)
 
 static void test_linear(void)
 {
-    /* σ = x-index of the cell: trilinear sampling is exact between the outer cell centres */
+    /* σ = x-index of the cell / 100: trilinear sampling is exact between the outer cell centres */
     InsideField f = make(8, 2, 2, 80.0, 20.0, 20.0);
     for (int k = 0; k < 2; k++)
         for (int j = 0; j < 2; j++)
             for (int i = 0; i < 8; i++)
-                f.rgba[4 * (i + 8 * (j + 2 * k)) + 3] = (float)i;
+                f.rgba[4 * (i + 8 * (j + 2 * k)) + 3] = 0.01f * (float)i;
     double worst = 0.0;
     for (double x = -35.0; x <= 35.0; x += 0.37) {
         double p[3] = {x, 3.0, -4.0}, rgb[3], sigma;
         inside_sample(&f, p, rgb, &sigma);
-        double want = (x + 40.0) / 10.0 - 0.5; /* cell centres at −35 + 10 i */
+        double want = 0.01 * ((x + 40.0) / 10.0 - 0.5); /* cell centres at −35 + 10 i */
         worst = fmax(worst, fabs(sigma - want));
     }
-    CHECK(worst < 1e-5);
+    CHECK(worst < 1e-7);
     /* beyond the outer centres it holds the edge value; outside the box it is 0 */
     double edge[3] = {39.0, 0.0, 0.0}, outside[3] = {41.0, 0.0, 0.0}, rgb[3], sigma;
     inside_sample(&f, edge, rgb, &sigma);
-    CHECK(fabs(sigma - 7.0) < 1e-6);
+    CHECK(fabs(sigma - 0.07) < 1e-8);
     inside_sample(&f, outside, rgb, &sigma);
     CHECK(sigma == 0.0);
     /* the optical depth along x through the whole box: ∫ σ dx, σ clamped at the ends */
     double a[3] = {-50.0, 0.0, 0.0}, b[3] = {50.0, 0.0, 0.0};
-    double want = 5.0 * 0.0 + 5.0 * 7.0 + 70.0 * 3.5; /* 5 units at each clamped end, 70 linear */
+    double want = 0.01 * (5.0 * 0.0 + 5.0 * 7.0 + 70.0 * 3.5); /* 5 units at each clamped end, 70 linear */
     double tau = inside_optical_depth(&f, a, b);
     CHECK(fabs(tau - want) < 1e-3 * want);
     if (fabs(tau - want) >= 1e-3 * want)
