@@ -45,6 +45,8 @@ struct SceneCloudState {
     float *shadow;          /* transmittance, shadow_width × shadow_height, row 0 at z1 */
     int shadow_width, shadow_height;
     InsideField inside;     /* the light inside (rgba NULL: the set has none) */
+    int borrowed;           /* all of the above is cloud `owner`'s, whose set this is too */
+    size_t owner;
 };
 
 static CloudStatus world_alloc(Scene *s, Diagnostic *d);
@@ -243,6 +245,10 @@ static CloudStatus load_cloud(const SceneCloud *sc, SceneCloudState *c, int line
 
 static void free_cloud(Scene *s, SceneCloudState *c)
 {
+    if (c->borrowed) { /* its owner frees what they share */
+        memset(c, 0, sizeof *c);
+        return;
+    }
     for (size_t i = 0; c->views && i < c->m.view_count; i++)
         free_picture(s, &c->views[i]);
     free(c->views);
@@ -360,6 +366,17 @@ CloudStatus scene_load(Scene *s, const char *path, Diagnostic *d)
     double texel_bytes = 0.0;
     for (size_t i = 0; i < s->desc.cloud_count; i++) {
         s->cloud_count = i + 1;
+        /* A set placed again is loaded once: its clouds share pictures and textures. */
+        size_t owner = i;
+        for (size_t j = 0; j < i && owner == i; j++)
+            if (!s->clouds[j].borrowed && strcmp(s->desc.clouds[j].manifest_path, s->desc.clouds[i].manifest_path) == 0)
+                owner = j;
+        if (owner != i) {
+            s->clouds[i] = s->clouds[owner];
+            s->clouds[i].borrowed = 1;
+            s->clouds[i].owner = owner;
+            continue;
+        }
         status = load_cloud(&s->desc.clouds[i], &s->clouds[i], s->desc.sky_kind != SCENE_SKY_GRADIENT,
                             &texel_bytes, d);
         if (status != CLOUD_OK) {
@@ -369,7 +386,8 @@ CloudStatus scene_load(Scene *s, const char *path, Diagnostic *d)
     }
     if (s->desc.sky_kind != SCENE_SKY_GRADIENT) {
         for (size_t i = 0; i < s->cloud_count; i++)
-            compare_light(s, i);
+            if (!s->clouds[i].borrowed) /* once a set */
+                compare_light(s, i);
         status = world_alloc(s, d);
         if (status != CLOUD_OK) {
             scene_free(s);
@@ -817,6 +835,13 @@ CloudStatus scene_gl_init(Scene *s, const GLApi *gl, int max_texture, Diagnostic
     s->max_texture = limit;
     for (size_t i = 0; i < s->cloud_count; i++) {
         SceneCloudState *c = &s->clouds[i];
+        if (c->borrowed) { /* its owner, earlier in the list, has its textures now */
+            size_t owner = c->owner;
+            *c = s->clouds[owner];
+            c->borrowed = 1;
+            c->owner = owner;
+            continue;
+        }
         CloudStatus status = CLOUD_OK;
         int octahedral = c->m.layout == VIEWSET_LAYOUT_OCTAHEDRAL;
         if (octahedral && (c->views[0].width > limit || c->views[0].height > limit))

@@ -143,4 +143,25 @@ for limit in 16 34; do
         fail "tiles of at most $limit texels differ from the whole picture: $(cat "$work/out")"
 done
 
+# A set placed twice is loaded once and shared: the frame is the one where the second
+# cloud's set is a copy in its own folder (ring and octahedral sets, thesis look and one
+# world), and the fly-through's fog and culling work on the shared state alike.
+for set in blob-views/blob.views owblob-views/wblob.views; do
+    folder=${set%%/*}
+    rm -rf "$work/twice" && mkdir "$work/twice"
+    cp -r "$world/$folder" "$work/twice/$folder" && cp -r "$world/$folder" "$work/twice/copy-$folder"
+    base='scene
+terrain size 33 spacing 16 height 0 seed 1
+sun <1, -2, 1>
+window 320x180'
+    [ "$folder" = owblob-views ] && base="$base
+sky preetham turbidity 3"   # one world; the ring set in the thesis look
+    { echo "$base"; echo "cloud $set position <256, 220, 256>"; echo "cloud $set position <330, 260, 300>"; } >"$work/twice/shared.scene"
+    { echo "$base"; echo "cloud $set position <256, 220, 256>"; echo "cloud copy-$set position <330, 260, 300>"; } >"$work/twice/copied.scene"
+    expect 0 "$cloudscene" "$work/twice/shared.scene" --headless "${size[@]}" --camera 256,150,220,20,5 -o "$work/twice/shared.png"
+    expect 0 "$cloudscene" "$work/twice/copied.scene" --headless "${size[@]}" --camera 256,150,220,20,5 -o "$work/twice/copied.png"
+    "$png_diff" --max 0 "$work/twice/shared.png" "$work/twice/copied.png" >"$work/out" 2>&1 ||
+        fail "$set placed twice differs from a copy placed beside it: $(cat "$work/out")"
+done
+
 finish cli.scene
