@@ -1,6 +1,8 @@
 /* camera.c — camera basis from the render parameters (see camera.h). */
 #include "camera.h"
 
+#include "image.h"
+
 #include <math.h>
 #include <string.h>
 
@@ -85,4 +87,13 @@ CloudStatus camera_check_all(const CameraSpec *specs, int count, Diagnostic *d)
             return status;
     }
     return CLOUD_OK;
+}
+
+CloudStatus camera_begin_picture(Camera *camera, const CameraSpec *spec, Image *image, Diagnostic *d)
+{
+    image->rgba = NULL;
+    CloudStatus status = camera_init(camera, spec, d);
+    if (status == CLOUD_OK)
+        status = image_create(image, spec->width, spec->height, d);
+    return status;
 }

@@ -40,6 +40,11 @@ typedef struct Camera {
 
 CloudStatus camera_init(Camera *camera, const CameraSpec *spec, Diagnostic *d);
 
+/* camera_init, then *image made at the spec's size: what every picture of a method
+ * begins with. On failure nothing is left to free (image->rgba NULL). */
+struct Image;
+CloudStatus camera_begin_picture(Camera *camera, const CameraSpec *spec, struct Image *image, Diagnostic *d);
+
 /* Whether every one of `count` cameras makes a camera (camera_init's error for the first
  * that does not): methods check a set before any work. */
 CloudStatus camera_check_all(const CameraSpec *specs, int count, Diagnostic *d);

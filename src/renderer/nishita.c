@@ -95,10 +95,7 @@ CloudStatus nishita_scene_render(NishitaScene *scene, const CameraSpec *view,
     double start = clock_seconds(), t = start;
     const CloudPhysics *physics = scene->physics;
     Camera camera;
-    CloudStatus status = camera_init(&camera, view, d);
-    if (status != CLOUD_OK)
-        return status;
-    status = image_create(out, view->width, view->height, d);
+    CloudStatus status = camera_begin_picture(&camera, view, out, d);
     if (status != CLOUD_OK)
         return status;
     int saved_threads = render_threads_begin(options);

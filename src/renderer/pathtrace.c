@@ -155,11 +155,10 @@ static CloudStatus pathtrace_camera(const CloudPhysics *physics, const SunTracer
     memset(out, 0, sizeof *out);
     double start = clock_seconds();
     Camera camera;
-    CloudStatus status = camera_init(&camera, view, d);
+    CloudStatus status = camera_begin_picture(&camera, view, &out->image, d);
     if (status != CLOUD_OK)
         return status;
     const int width = view->width, height = view->height;
-    status = image_create(&out->image, width, height, d);
     for (int i = 0; i < PATHTRACE_ORDER_IMAGES && status == CLOUD_OK; i++)
         status = image_create(&out->orders[i], width, height, d);
     if (status == CLOUD_OK)

@@ -153,11 +153,8 @@ void raycast_with_camera(const RaycastInput *in, const Camera *camera, const Ren
 CloudStatus raycast_image(const RaycastInput *in, const CameraSpec *view, const RenderOptions *options,
                           Image *out, Diagnostic *d)
 {
-    out->rgba = NULL;
     Camera camera;
-    CloudStatus status = camera_init(&camera, view, d);
-    if (status == CLOUD_OK)
-        status = image_create(out, view->width, view->height, d);
+    CloudStatus status = camera_begin_picture(&camera, view, out, d);
     if (status != CLOUD_OK)
         return status;
     int saved_threads = render_threads_begin(options);

@@ -97,11 +97,8 @@ CameraSpec viewset_octahedral_view(const RenderParams *base, int n, int i, int j
 CloudStatus viewset_depth_picture(const Medium *volume, const CameraSpec *view, const double centre[3],
                                   Image *out, Diagnostic *d)
 {
-    out->rgba = NULL;
     Camera camera;
-    CloudStatus status = camera_init(&camera, view, d);
-    if (status == CLOUD_OK)
-        status = image_create(out, view->width, view->height, d);
+    CloudStatus status = camera_begin_picture(&camera, view, out, d);
     if (status != CLOUD_OK)
         return status;
     double centre_depth = 0.0;
