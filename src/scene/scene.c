@@ -958,7 +958,7 @@ void scene_update(Scene *s, const int held[KEY_COUNT], double dt)
  * angles from +y down and FOG_COLUMNS + 1 azimuths from −π to π, interpolated per
  * vertex: walking every cloud's cells to every vertex would cost a walk per vertex and
  * frame, and the walk from the eye leaves the box long before it reaches the terrain. */
-enum { FOG_ROWS = 32, FOG_COLUMNS = 64, FOG_SKY_CELLS = 16, FOG_MAX_BOXES = 8 };
+enum { FOG_ROWS = 48, FOG_COLUMNS = 96, FOG_SKY_CELLS = 24, FOG_MAX_BOXES = 8 };
 
 typedef struct FogState {
     int active;                  /* fog is drawn: the eye is in a box, and GL has fog coordinates */
