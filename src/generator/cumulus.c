@@ -4,26 +4,17 @@
 #include <math.h>
 #include <stdlib.h>
 
+#include "noise.h" /* noise_mix32 */
+
 enum { STREAM_BILLOWS = 2 }; /* noise.c's fields are streams 0 and 1 */
 
 static const double EDGE_VOXELS = 1.5; /* w: the width of the surface's ramp */
 
-/* Wellons' "lowbias32", as in noise.c: full avalanche. */
-static uint32_t mix32(uint32_t x)
-{
-    x ^= x >> 16;
-    x *= 0x7feb352dU;
-    x ^= x >> 15;
-    x *= 0x846ca68bU;
-    x ^= x >> 16;
-    return x;
-}
-
 static uint32_t octave_key(uint32_t seed, int octave)
 {
-    uint32_t h = mix32(seed ^ 0x9e3779b9U);
-    h = mix32(h ^ ((uint32_t)STREAM_BILLOWS * 0x85ebca6bU) ^ (uint32_t)octave);
-    return mix32(h ^ 0x27d4eb2fU);
+    uint32_t h = noise_mix32(seed ^ 0x9e3779b9U);
+    h = noise_mix32(h ^ ((uint32_t)STREAM_BILLOWS * 0x85ebca6bU) ^ (uint32_t)octave);
+    return noise_mix32(h ^ 0x27d4eb2fU);
 }
 
 /* B(q) = 1 − min(F1² / R², 1): one feature point per unit cell, placed by the cell's hash
@@ -51,7 +42,7 @@ static double billow_key(uint32_t key, double x, double y, double z)
         if (mx[a] + my[b] + mz[c] >= best)
             continue;
         int ox = a ? sx : 0, oy = b ? sy : 0, oz = c ? sz : 0;
-        uint32_t h = mix32(key ^ ((ix + (uint32_t)ox) * 0x8da6b343U +
+        uint32_t h = noise_mix32(key ^ ((ix + (uint32_t)ox) * 0x8da6b343U +
                                   (iy + (uint32_t)oy) * 0xd8163841U +
                                   (iz + (uint32_t)oz) * 0xcb1ab31fU));
         double px = (double)ox + BILLOW_JITTER_MIN + ((double)(h & 0x3ffU) + 0.5) * scale - dx;
@@ -73,7 +64,7 @@ double cumulus_billow(uint32_t seed, int octave, double x, double y, double z)
  * their cell corners. */
 static double octave_offset(uint32_t key, int axis)
 {
-    uint32_t h = mix32(key ^ (0x68e31da4U * (uint32_t)(axis + 1)));
+    uint32_t h = noise_mix32(key ^ (0x68e31da4U * (uint32_t)(axis + 1)));
     return (double)(h >> 8) * (64.0 / 16777216.0);
 }
 

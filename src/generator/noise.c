@@ -26,25 +26,14 @@ struct NoiseField {
     Lattice octaves[MAX_OCTAVES];
 };
 
-/* A 32-bit integer hash with full avalanche (Wellons' "lowbias32"), chained over the
- * inputs: the lattice value depends only on (seed, stream, octave, point). */
-static uint32_t mix32(uint32_t x)
-{
-    x ^= x >> 16;
-    x *= 0x7feb352dU;
-    x ^= x >> 15;
-    x *= 0x846ca68bU;
-    x ^= x >> 16;
-    return x;
-}
 
 static uint32_t lattice_hash(const NoiseField *f, int octave, int ix, int iy, int iz)
 {
-    uint32_t h = mix32(f->settings.seed ^ 0x9e3779b9U);
-    h = mix32(h ^ (f->stream * 0x85ebca6bU) ^ (uint32_t)octave);
-    h = mix32(h ^ (uint32_t)ix);
-    h = mix32(h ^ (uint32_t)iy);
-    h = mix32(h ^ (uint32_t)iz);
+    uint32_t h = noise_mix32(f->settings.seed ^ 0x9e3779b9U);
+    h = noise_mix32(h ^ (f->stream * 0x85ebca6bU) ^ (uint32_t)octave);
+    h = noise_mix32(h ^ (uint32_t)ix);
+    h = noise_mix32(h ^ (uint32_t)iy);
+    h = noise_mix32(h ^ (uint32_t)iz);
     return h;
 }
 

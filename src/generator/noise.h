@@ -18,6 +18,19 @@
 #include "cloud_desc.h"
 #include "diag.h"
 
+/* A 32-bit integer hash with full avalanche (Wellons' "lowbias32"): the lattice values of
+ * the noise (noise.c) and of the cumulus shape's billows (cumulus.c) chain it over their
+ * inputs, so a value depends only on (seed, stream, octave, point). */
+static inline uint32_t noise_mix32(uint32_t x)
+{
+    x ^= x >> 16;
+    x *= 0x7feb352dU;
+    x ^= x >> 15;
+    x *= 0x846ca68bU;
+    x ^= x >> 16;
+    return x;
+}
+
 typedef struct NoiseField NoiseField;
 
 /* A field for queries inside the object-space box [box_min, box_max] (inclusive): value

@@ -50,6 +50,18 @@ static const float *cell_at(const InsideField *f, int i, int j, int k)
     return f->rgba + 4 * ((size_t)i + (size_t)f->cells[0] * ((size_t)j + (size_t)f->cells[1] * (size_t)k));
 }
 
+/* How far p (relative to the box's centre) lies inside the box: the distance to its
+ * nearest face, ≤ 0 outside. */
+static double inside_depth(const InsideField *f, const double p[3])
+{
+    double depth = INFINITY;
+    for (int a = 0; a < 3; a++) {
+        double to_face = 0.5 * f->size[a] - fabs(p[a]);
+        depth = to_face < depth ? to_face : depth;
+    }
+    return depth;
+}
+
 void inside_sample(const InsideField *f, const double p[3], double rgb[3], double *sigma)
 {
     rgb[0] = rgb[1] = rgb[2] = 0.0;
@@ -82,16 +94,6 @@ void inside_sample(const InsideField *f, const double p[3], double rgb[3], doubl
             rgb[ch] += weight * v[ch];
         *sigma += weight * v[3];
     }
-}
-
-double inside_depth(const InsideField *f, const double p[3])
-{
-    double depth = INFINITY;
-    for (int a = 0; a < 3; a++) {
-        double to_face = 0.5 * f->size[a] - fabs(p[a]);
-        depth = to_face < depth ? to_face : depth;
-    }
-    return depth;
 }
 
 static double smoothstep(double x)

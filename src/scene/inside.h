@@ -8,7 +8,7 @@
  *     L = e^{−τ}·L_behind + (1 − e^{−τ})·S,
  *
  * which OpenGL's exponential fog computes per fragment (f = e^{−fog coordinate}, the fog
- * colour S). So as the eye enters a cloud's box its billboard fades out (SCENE_INSIDE_FADE)
+ * colour S). So as the eye nears a cloud its billboard fades out (inside_billboard_weight)
  * and the frame behind is fogged by the optical depth of the cloud's own cells between
  * the eye and each vertex, the fog colour the source along the eye's line of sight
  * weighted by its transmittance — continuous in and out, and deep inside the cloud's own
@@ -34,10 +34,6 @@ void inside_free(InsideField *field);
 /* σ and S at point p (relative to the box's centre), trilinear between cell centres;
  * 0 outside the box. */
 void inside_sample(const InsideField *field, const double p[3], double rgb[3], double *sigma);
-
-/* How far p (relative to the box's centre) lies inside the box: the distance to its
- * nearest face, ≤ 0 outside. */
-double inside_depth(const InsideField *field, const double p[3]);
 
 /* The billboard's weight for an eye at p: 1 from SCENE_FADE_OUTER times the box's half
  * diagonal R away from its centre, falling smoothly to 0 at SCENE_FADE_INNER·R. The fade

@@ -1074,19 +1074,6 @@ static void fog_compute(const Scene *s, FogState *fog)
     fog->active = s->gl && s->gl->FogCoordf && s->gl->FogCoordPointer;
 }
 
-int scene_fog(const Scene *s, double colour[3], double *weights)
-{
-    static FogState fog; /* large; scene_fog is for tests and tools, not the frame loop */
-    fog_compute(s, &fog);
-    memcpy(colour, fog.radiance, sizeof fog.radiance);
-    for (size_t i = 0; weights && i < s->cloud_count; i++)
-        weights[i] = fog.weight[i];
-    int in_box = 0;
-    for (size_t i = 0; i < s->cloud_count; i++)
-        in_box |= fog.weight[i] < 1.0f;
-    return fog.active || in_box;
-}
-
 /* Exponential fog of density 1 over the optical depth given per vertex. */
 static void fog_begin(const Scene *s, const FogState *fog)
 {

@@ -125,12 +125,6 @@ void scene_eye(const Scene *scene, float eye[3]);
 /* A cloud's current world position (its scene position + the F1–F4 offset). */
 void scene_cloud_position(const Scene *scene, size_t cloud, double out[3]);
 
-/* What the eye sees from within the clouds whose box it is in (inside.h), for a viewer
- * looking along its heading and pitch: the fog's colour (radiance; 0 when the eye is in
- * no cloud's box) and, per cloud, the weight its billboard is drawn with (1 outside its
- * box, towards 0 inside, times the fog's transmittance to it). Returns whether there is
- * fog. */
-int scene_fog(const Scene *scene, double colour[3], double *billboard_weights);
 
 /* The weights a cloud's pictures get for the current viewer (exposed for tests):
  * views k0, k1 with weights w0, w1 (w0 + w1 = 1 − vertical), and the vertical picture

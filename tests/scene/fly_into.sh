@@ -6,8 +6,8 @@
 # most 32/255 in any pixel and 14/255 on average — there is no jump where the billboard
 # starts to fade, where the eye crosses the box or where the quad would be, and the
 # largest mean step is the eye leaving the dense core (σ ≈ 0.46 per unit there: a quarter
-# unit of it is a ninth of a mean free path); 10 units apart the frames do differ (so the
-# bound says something). Deep inside, the frame is the fog of the cloud's own baked light:
+# unit of it is a ninth of a mean free path); from outside the fade to the box's face (44
+# units) the frames do differ (so the bound says something). Deep inside, the frame is the fog of the cloud's own baked light:
 # world_check inside pins its mean to the inside field's source along the line of sight
 # within 2 codes, at the centre and 6 units before it. The same walk in the thesis look
 # (a nishita set, tone-mapped fog) keeps the same bounds.
