@@ -108,12 +108,23 @@ static int valid_pattern(const char *pattern)
     return pc[1 + digits] == 'd' && !strchr(pc + 2 + digits, '%') && digits <= 2;
 }
 
-static CloudStatus write_frame(const GLApi *gl, int width, int height, const char *path, Diagnostic *d)
+/* The frame just drawn as a PNG: the one world's frame as scene_draw kept it (headless),
+ * else read from the default framebuffer. */
+static CloudStatus write_frame(const Scene *scene, const GLApi *gl, int width, int height, const char *path,
+                               Diagnostic *d)
 {
     unsigned char *rgba = malloc((size_t)width * (size_t)height * 4);
     if (!rgba)
         return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
-    context_read_frame(gl, width, height, rgba);
+    int kept_width = 0, kept_height = 0;
+    const unsigned char *kept = scene_frame_pixels(scene, &kept_width, &kept_height);
+    if (kept && kept_width == width && kept_height == height) {
+        size_t row = (size_t)width * 4; /* GL's rows run bottom-up; files top-down */
+        for (int y = 0; y < height; y++)
+            memcpy(rgba + (size_t)y * row, kept + (size_t)(height - 1 - y) * row, row);
+    } else {
+        context_read_frame(gl, width, height, rgba);
+    }
     CloudStatus status = image_write_png_bytes(rgba, width, height, path, d);
     free(rgba);
     return status;
@@ -146,7 +157,7 @@ static int run_path(Scene *scene, const GLApi *gl, int width, int height, const 
         scene_draw(scene, width, height);
         char name[4096];
         frame_name(output, (int)f, name, sizeof name);
-        if (write_frame(gl, width, height, name, &diag) != CLOUD_OK) {
+        if (write_frame(scene, gl, width, height, name, &diag) != CLOUD_OK) {
             diag_write(stderr, &diag);
             return 1;
         }
@@ -171,7 +182,7 @@ static int run_keys(Scene *scene, const GLApi *gl, int width, int height, const 
                 char name[4096];
                 scene_draw(scene, width, height);
                 frame_name(output, frame++, name, sizeof name);
-                if (write_frame(gl, width, height, name, &diag) != CLOUD_OK) {
+                if (write_frame(scene, gl, width, height, name, &diag) != CLOUD_OK) {
                     diag_write(stderr, &diag);
                     return 1;
                 }
@@ -181,7 +192,7 @@ static int run_keys(Scene *scene, const GLApi *gl, int width, int height, const 
         char name[4096];
         scene_draw(scene, width, height);
         frame_name(output, 0, name, sizeof name);
-        if (write_frame(gl, width, height, name, &diag) != CLOUD_OK) {
+        if (write_frame(scene, gl, width, height, name, &diag) != CLOUD_OK) {
             diag_write(stderr, &diag);
             return 1;
         }
@@ -206,7 +217,7 @@ static int run_window(Scene *scene, const GLApi *gl, SceneContext *ctx, const ch
         context_size(ctx, &w, &h);
         scene_draw(scene, w, h);
         if (shot && screenshot) {
-            if (write_frame(gl, w, h, screenshot, &diag) != CLOUD_OK)
+            if (write_frame(scene, gl, w, h, screenshot, &diag) != CLOUD_OK)
                 diag_write(stderr, &diag);
             else
                 fprintf(stderr, "cloudscene: wrote %s\n", screenshot);
@@ -386,6 +397,7 @@ int main(int argc, char **argv)
                                   : context_open_window(width, height, "cloudscene", &ctx, &gl, &diag);
     if (status == CLOUD_OK)
         status = scene_gl_init(&scene, &gl, max_texture, &diag);
+    scene.frame_in_memory = headless;
     if (status != CLOUD_OK) {
         diag_write(stderr, &diag);
         goto done;

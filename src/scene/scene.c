@@ -651,6 +651,7 @@ struct SceneWorld {
     float *frame_float;               /* or RGBA floats, where the driver reads no halves */
     int read_half;                    /* GL_ARB_half_float_pixel */
     unsigned char *bytes;             /* tone-mapped */
+    int bytes_hold_frame;             /* bytes are the last frame, not drawn (frame_in_memory) */
 };
 
 static int has_extension(const GLApi *gl, const char *name)
@@ -689,6 +690,7 @@ static void world_release_frame(const GLApi *gl, SceneWorld *w)
     }
     w->fbo = w->colour = w->depth = 0;
     w->width = w->height = 0;
+    w->bytes_hold_frame = 0;
     free(w->frame);
     free(w->frame_float);
     free(w->bytes);
@@ -759,6 +761,7 @@ static int world_begin(Scene *s, int width, int height)
 {
     const GLApi *gl = s->gl;
     SceneWorld *w = s->world;
+    w->bytes_hold_frame = 0;
     if (w->width != width || w->height != height || !w->fbo) {
         world_release_frame(gl, w);
         size_t pixels = (size_t)width * (size_t)height;
@@ -816,11 +819,26 @@ static void world_end(Scene *s)
         world_tonemap(&w->tone, w->frame_float, pixels, w->bytes);
     }
     gl->BindFramebufferEXT(GL_FRAMEBUFFER_EXT, 0);
+    /* Headless, the bytes are the frame: drawing them into OSMesa's buffer only to read
+     * them back took a fifth of a frame's time (measured at 1280 × 720). */
+    w->bytes_hold_frame = s->frame_in_memory;
+    if (s->frame_in_memory)
+        return;
     gl->Disable(GL_DEPTH_TEST);
     gl->Disable(GL_BLEND);
     gl->PixelStorei(GL_UNPACK_ALIGNMENT, 4);
     gl->WindowPos2i(0, 0);
     gl->DrawPixels(w->width, w->height, GL_RGBA, GL_UNSIGNED_BYTE, w->bytes);
+}
+
+const unsigned char *scene_frame_pixels(const Scene *s, int *width, int *height)
+{
+    const SceneWorld *w = s->world;
+    if (!w || !w->bytes_hold_frame)
+        return NULL;
+    *width = w->width;
+    *height = w->height;
+    return w->bytes;
 }
 
 CloudStatus scene_gl_init(Scene *s, const GLApi *gl, int max_texture, Diagnostic *d)

@@ -33,8 +33,9 @@
  *    transmittances multiplied), the sky's as the secondary colour added after it;
  *  - the clouds: the view sets' linear pictures (EXR, premultiplied) as float textures,
  *    blended L_cloud + T·L_behind;
- *  - the tone map: the frame read back as floats, mapped by image_tonemap_byte's table,
- *    drawn into the window's (or OSMesa's) framebuffer.
+ *  - the tone map: the frame read back as half floats, mapped by image_tonemap_byte's
+ *    table, drawn into the window's framebuffer; headless (frame_in_memory), kept in
+ *    memory for scene_frame_pixels instead, the same bytes without the draw.
  *
  * Keys: ↑/↓ move along/against the view direction (the eye keeps its height above the
  * ground), ←/→ turn, Page Up/Down look up/down, Home/End rotate the viewer about the
@@ -103,6 +104,9 @@ typedef struct Scene {
     float *terrain_fog;       /* per terrain point, the optical depth of the fog this frame */
     size_t terrain_index_count;
     SceneWorld *world;        /* one world (a physical sky, SPEC §10); NULL: the thesis look */
+    int frame_in_memory;      /* one world: keep the tone-mapped frame for scene_frame_pixels
+                                 rather than draw it into the default framebuffer, where
+                                 nobody would see it (headless); the bytes are the same */
     char *warnings;           /* what scene_load found doubtful, one message a line; owned or NULL */
 } Scene;
 
@@ -118,6 +122,11 @@ void scene_update(Scene *scene, const int held[KEY_COUNT], double dt);
 
 /* Draws one frame of width × height pixels. */
 void scene_draw(Scene *scene, int width, int height);
+
+/* The last frame scene_draw tone-mapped and kept (one world with frame_in_memory):
+ * width × height RGBA bytes, rows bottom-up as GL reads them, alpha 255; NULL when the
+ * frame is in the default framebuffer instead (read it with glReadPixels). */
+const unsigned char *scene_frame_pixels(const Scene *scene, int *width, int *height);
 
 /* The eye's world position (on the ground + eye height). */
 void scene_eye(const Scene *scene, float eye[3]);

@@ -2,7 +2,9 @@
 # cli.scene_window — cloudscene in a real window: under Xvfb (xvfb-run), xdotool focuses
 # the window, presses F12 (--screenshot) and then Escape; cloudscene must exit 0 and the
 # screenshot must equal the headless frame of the same camera within the golden
-# tolerance (max 3/255, mean 0.05/255: Xvfb's GLX is Mesa's llvmpipe as well).
+# tolerance (max 3/255, mean 0.05/255: Xvfb's GLX is Mesa's llvmpipe as well). Twice: the
+# thesis look (world.scene), and one world (one_cloud.scene), whose window draws the
+# tone-mapped frame into its framebuffer while headless keeps the same bytes in memory.
 # Exit 77 (skipped) without xvfb-run, Xvfb or xdotool, or when the X server cannot start.
 # Usage: window_test.sh CLOUDSCENE PNG_DIFF WORLD_DIR
 set -u
@@ -17,15 +19,13 @@ done
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 camera=256,156,220,0,0
-"$cloudscene" "$world/world.scene" --headless --size 320x180 --camera "$camera" -o "$work/headless.png" ||
-    { echo "FAIL: the headless frame" >&2; exit 1; }
 
 # Inside the X server: start cloudscene, drive it, report its exit status in a file.
 cat >"$work/drive.sh" <<'DRIVE'
 set -u
-work=$1; cloudscene=$2; world=$3; camera=$4
+work=$1; cloudscene=$2; world=$3; camera=$4; scene=$5
 xdpyinfo >/dev/null 2>&1 || [ -n "${DISPLAY:-}" ] || exit 77
-"$cloudscene" "$world/world.scene" --size 320x180 --camera "$camera" --screenshot "$work/shot.png" \
+"$cloudscene" "$world/$scene" --size 320x180 --camera "$camera" --screenshot "$work/shot.png" \
     >"$work/scene.out" 2>"$work/scene.err" &
 pid=$!
 win=$(timeout 15 xdotool search --sync --onlyvisible --name cloudscene 2>/dev/null | head -n 1)
@@ -58,29 +58,34 @@ fi
 wait "$pid"
 echo $? >"$work/scene.rc"
 DRIVE
-timeout 60 xvfb-run -a -s "-screen 0 1024x768x24" bash "$work/drive.sh" "$work" "$cloudscene" "$world" "$camera" \
-    >"$work/xvfb.out" 2>&1
-rc=$?
-if [ ! -f "$work/scene.rc" ] && [ ! -f "$work/drive.err" ]; then
-    # the server never ran our script: no X server here
-    echo "SKIP: the X server could not start (xvfb-run exit $rc): $(head -c 300 "$work/xvfb.out")"
-    exit 77
-fi
 failures=0
-fail() { echo "FAIL: $*" >&2; failures=$((failures + 1)); }
-[ -f "$work/drive.err" ] && fail "$(cat "$work/drive.err"); cloudscene said: $(head -c 300 "$work/scene.err" 2>/dev/null)"
-if [ -f "$work/scene.rc" ]; then
-    [ "$(cat "$work/scene.rc")" = 0 ] || fail "cloudscene exited $(cat "$work/scene.rc"): $(head -c 300 "$work/scene.err")"
-else
-    fail "no exit status from cloudscene (xvfb-run exit $rc)"
-fi
-if [ -s "$work/shot.png" ]; then
-    if r=$("$png_diff" --max 3 --mean 0.05 "$work/shot.png" "$work/headless.png" 2>&1); then
-        echo "window screenshot = headless frame ($r)"
-    elif [ $? -eq 2 ]; then
-        fail "the window's picture has another size than the 320x180 asked for (the server resized it?): $r; $(cat "$work/geometry" 2>/dev/null)"
-    else
-        fail "the window's screenshot differs from the headless frame: $r (bounds max 3 mean 0.05)"
+fail() { echo "FAIL: $scene: $*" >&2; failures=$((failures + 1)); }
+for scene in world.scene one_cloud.scene; do
+    rm -f "$work"/shot.png "$work"/scene.rc "$work"/drive.err "$work"/headless.png
+    "$cloudscene" "$world/$scene" --headless --size 320x180 --camera "$camera" -o "$work/headless.png" ||
+        { echo "FAIL: the headless frame of $scene" >&2; exit 1; }
+    timeout 60 xvfb-run -a -s "-screen 0 1024x768x24" bash "$work/drive.sh" "$work" "$cloudscene" "$world" "$camera" "$scene" \
+        >"$work/xvfb.out" 2>&1
+    rc=$?
+    if [ ! -f "$work/scene.rc" ] && [ ! -f "$work/drive.err" ]; then
+        # the server never ran our script: no X server here
+        echo "SKIP: the X server could not start (xvfb-run exit $rc): $(head -c 300 "$work/xvfb.out")"
+        exit 77
     fi
-fi
+    [ -f "$work/drive.err" ] && fail "$(cat "$work/drive.err"); cloudscene said: $(head -c 300 "$work/scene.err" 2>/dev/null)"
+    if [ -f "$work/scene.rc" ]; then
+        [ "$(cat "$work/scene.rc")" = 0 ] || fail "cloudscene exited $(cat "$work/scene.rc"): $(head -c 300 "$work/scene.err")"
+    else
+        fail "no exit status from cloudscene (xvfb-run exit $rc)"
+    fi
+    if [ -s "$work/shot.png" ]; then
+        if r=$("$png_diff" --max 3 --mean 0.05 "$work/shot.png" "$work/headless.png" 2>&1); then
+            echo "$scene: window screenshot = headless frame ($r)"
+        elif [ $? -eq 2 ]; then
+            fail "the window's picture has another size than the 320x180 asked for (the server resized it?): $r; $(cat "$work/geometry" 2>/dev/null)"
+        else
+            fail "the window's screenshot differs from the headless frame: $r (bounds max 3 mean 0.05)"
+        fi
+    fi
+done
 [ "$failures" -eq 0 ] || exit 1
