@@ -1750,12 +1750,15 @@ void scene_draw(Scene *s, int width, int height)
     glm_lookat(e, target, up, view);
 
     gl->Viewport(0, 0, width, height);
-    if (s->world)
-        gl->ClearColor(0.0f, 0.0f, 0.0f, 1.0f);
-    else
+    if (s->world) {
+        /* Every pixel is the terrain's or the sky box's (drawn where the depth is still
+         * the cleared far plane): clearing the colour too would be a pass for nothing. */
+        gl->Clear(GL_DEPTH_BUFFER_BIT);
+    } else {
         gl->ClearColor((float)s->desc.sky_horizon[0], (float)s->desc.sky_horizon[1], (float)s->desc.sky_horizon[2],
                        1.0f);
-    gl->Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+        gl->Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    }
     gl->MatrixMode(GL_PROJECTION);
     gl->LoadMatrixf((const GLfloat *)projection);
     gl->MatrixMode(GL_MODELVIEW);
