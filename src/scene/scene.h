@@ -100,7 +100,10 @@ typedef struct Scene {
     int shadow_size;
     float *shadow;            /* the combined shadow on the ground, shadow_size² values */
     int shadow_dirty;
-    unsigned *terrain_index;  /* triangle list */
+    unsigned *terrain_index;  /* triangle list, block after block (TerrainBlock) */
+    struct TerrainBlock *terrain_blocks; /* square pieces of the terrain, culled per frame */
+    struct BlockOrder *terrain_block_order; /* this frame's visible blocks */
+    size_t terrain_block_count;
     float *terrain_fog;       /* per terrain point, the optical depth of the fog this frame */
     size_t terrain_index_count;
     SceneWorld *world;        /* one world (a physical sky, SPEC §10); NULL: the thesis look */
