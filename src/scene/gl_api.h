@@ -67,7 +67,8 @@
     X(void, DrawPixels, (GLsizei, GLsizei, GLenum, GLenum, const GLvoid *))              \
     X(void, Fogi, (GLenum, GLint))                                                       \
     X(void, Fogf, (GLenum, GLfloat))                                                     \
-    X(void, Fogfv, (GLenum, const GLfloat *))
+    X(void, Fogfv, (GLenum, const GLfloat *))                                            \
+    X(void, AlphaFunc, (GLenum, GLclampf))
 
 /* What a scene of one physical world (SPEC §10) needs beyond OpenGL 1.3, loaded when
  * present (NULL when not; scene_gl_init refuses such a scene without them): a framebuffer
