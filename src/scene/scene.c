@@ -646,7 +646,7 @@ struct SceneWorld {
     SkyDome sky;
     ToneTable tone;
     float *terrain_sun, *terrain_sky; /* A/π·E_sun·max(0,n·s) and A/π·E_sky(n), RGB per point */
-    unsigned sky_cube;
+    unsigned sky_face[6];             /* the sky's radiance, a cube map's faces as 2D textures */
     unsigned fbo, colour, depth;      /* the linear frame */
     int width, height;                /* its size; 0: none yet */
     uint16_t *frame;                  /* read back, RGBA half floats */
@@ -706,8 +706,8 @@ static void world_free(const GLApi *gl, SceneWorld *w)
     if (!w)
         return;
     world_release_frame(gl, w);
-    if (gl && w->sky_cube)
-        gl->DeleteTextures(1, &w->sky_cube);
+    if (gl && w->sky_face[0])
+        gl->DeleteTextures(6, w->sky_face);
     free(w->terrain_sun);
     free(w->terrain_sky);
     free(w);
@@ -743,17 +743,24 @@ static CloudStatus world_gl_init(Scene *s, const GLApi *gl, Diagnostic *d)
     if (!texels)
         return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
     world_sky_cube(&w->sky, SKY_CUBE_SIZE, texels);
-    gl->GenTextures(1, &w->sky_cube);
-    gl->BindTexture(GL_TEXTURE_CUBE_MAP, w->sky_cube);
-    gl->TexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-    gl->TexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    gl->TexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    gl->TexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    /* A cube map's faces as six 2D textures: the sky box draws each face with its own,
+     * at the coordinates the cube map would take there (world_cube_coords, exact on a
+     * plane face), and clamped at its edges as a cube map without seamless filtering.
+     * The same texels at the same places, without the rasteriser choosing a face and
+     * dividing per pixel: the sky is most of a frame's pixels, and this was 10 % of
+     * the valley's frame time in llvmpipe. */
+    gl->GenTextures(6, w->sky_face);
     gl->PixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    for (int f = 0; f < 6; f++)
-        gl->TexImage2D(GL_TEXTURE_CUBE_MAP_POSITIVE_X + (GLenum)f, 0, GL_RGB16F_ARB, SKY_CUBE_SIZE, SKY_CUBE_SIZE, 0,
-                       GL_RGB, GL_FLOAT, texels + (size_t)f * face * 3);
-    gl->BindTexture(GL_TEXTURE_CUBE_MAP, 0);
+    for (int f = 0; f < 6; f++) {
+        gl->BindTexture(GL_TEXTURE_2D, w->sky_face[f]);
+        gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+        gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+        gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+        gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+        gl->TexImage2D(GL_TEXTURE_2D, 0, GL_RGB16F_ARB, SKY_CUBE_SIZE, SKY_CUBE_SIZE, 0, GL_RGB, GL_FLOAT,
+                       texels + (size_t)f * face * 3);
+    }
+    gl->BindTexture(GL_TEXTURE_2D, 0);
     free(texels);
     return CLOUD_OK;
 }
@@ -1743,45 +1750,49 @@ static void draw_terrain(Scene *s, const FogState *fog, const float sun[3], mat4
     gl->Disable(GL_LIGHTING);
 }
 
-/* One world's sky: a box around the eye whose corners carry their direction from the eye
- * as texture coordinates, so each pixel looks the sky's cube map up in its own direction
- * (the coordinates are linear on each face, and interpolated with perspective). */
+/* One world's sky: a box around the eye, each face with its cube map face's 2D texture at
+ * the coordinates the cube map takes in the direction of each corner from the eye (linear
+ * on a plane face, interpolated with perspective: so each pixel is looked up in its own
+ * direction). */
 static void draw_world_sky(Scene *s, const FogState *fog, const float eye[3], float size)
 {
     const GLApi *gl = s->gl;
     gl->ActiveTexture(GL_TEXTURE0);
-    gl->Enable(GL_TEXTURE_CUBE_MAP);
-    gl->BindTexture(GL_TEXTURE_CUBE_MAP, s->world->sky_cube);
+    gl->Enable(GL_TEXTURE_2D);
     gl->TexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_REPLACE);
+    /* each box face: its corner, its two edges, and the cube map face it lies in */
     static const float faces[6][9] = {
         {-1, -1, -1, 2, 0, 0, 0, 2, 0}, {1, -1, -1, 0, 0, 2, 0, 2, 0}, {1, -1, 1, -2, 0, 0, 0, 2, 0},
         {-1, -1, 1, 0, 0, -2, 0, 2, 0}, {-1, 1, -1, 2, 0, 0, 0, 0, 2}, {-1, -1, -1, 0, 0, 2, 2, 0, 0}};
+    static const int cube_face[6] = {5, 0, 4, 1, 2, 3}; /* −z, +x, +z, −x, +y, −y */
     static const int corner[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
     /* in fog, each face in cells whose corners carry the fog's optical depth */
     int cells = fog->active ? FOG_SKY_CELLS : 1;
     if (fog->active)
         fog_begin(s, fog);
-    gl->Begin(GL_QUADS);
     for (int f = 0; f < 6; f++) {
         const float *c = faces[f];
+        gl->BindTexture(GL_TEXTURE_2D, s->world->sky_face[cube_face[f]]);
+        gl->Begin(GL_QUADS);
         for (int b = 0; b < cells; b++)
             for (int a = 0; a < cells; a++)
                 for (int k = 0; k < 4; k++) {
                     float u = (float)(a + corner[k][0]) / (float)cells, v = (float)(b + corner[k][1]) / (float)cells;
                     float dx = c[0] + u * c[3] + v * c[6], dy = c[1] + u * c[4] + v * c[7],
                           dz = c[2] + u * c[5] + v * c[8];
-                    gl->TexCoord3f(dx, dy, dz);
+                    double dir[3] = {dx, dy, dz}, ts, tt;
+                    world_cube_coords(cube_face[f], dir, &ts, &tt);
+                    gl->TexCoord2f((float)ts, (float)tt);
                     if (fog->active)
                         gl->FogCoordf(fog_tau(fog, dx, dy, dz));
                     gl->Vertex3f(eye[0] + size * dx, eye[1] + size * dy, eye[2] + size * dz);
                 }
+        gl->End();
     }
-    gl->End();
     if (fog->active)
         fog_end(s);
-    gl->Disable(GL_TEXTURE_CUBE_MAP);
+    gl->Disable(GL_TEXTURE_2D);
 }
-
 
 /* One world's terrain: (sun part)·T + (sky part), per vertex, T the shadow texture. */
 static void draw_world_terrain(Scene *s, const FogState *fog, mat4 clip, const float eye[3])

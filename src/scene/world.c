@@ -120,6 +120,21 @@ void world_terrain_light(const SceneDesc *desc, const SkyDome *sky, const Terrai
     }
 }
 
+void world_cube_coords(int face, const double dir[3], double *s, double *t)
+{
+    double sc, tc, ma;
+    switch (face) { /* the OpenGL specification's table of cube map faces */
+    case 0: sc = -dir[2], tc = -dir[1], ma = dir[0]; break;  /* +x */
+    case 1: sc = dir[2], tc = -dir[1], ma = -dir[0]; break;  /* −x */
+    case 2: sc = dir[0], tc = dir[2], ma = dir[1]; break;    /* +y */
+    case 3: sc = dir[0], tc = -dir[2], ma = -dir[1]; break;  /* −y */
+    case 4: sc = dir[0], tc = -dir[1], ma = dir[2]; break;   /* +z */
+    default: sc = -dir[0], tc = -dir[1], ma = -dir[2]; break; /* −z */
+    }
+    *s = 0.5 * (sc / ma + 1.0);
+    *t = 0.5 * (tc / ma + 1.0);
+}
+
 void world_cube_direction(int face, double s, double t, double dir[3])
 {
     double sc = 2.0 * s - 1.0, tc = 2.0 * t - 1.0;

@@ -58,6 +58,10 @@ void world_sky_cube(const SkyDome *sky, int face_size, float *rgb);
 /* The direction a cube map texel stands for (GL's face orientation), unit length. */
 void world_cube_direction(int face, double s, double t, double dir[3]);
 
+/* Its inverse on one face: where direction dir (any length, in that face's half-space
+ * along its axis) falls in face `face`'s texture, s and t in [0, 1] on the face. */
+void world_cube_coords(int face, const double dir[3], double *s, double *t);
+
 /* The tone map's table for `exposure_ev` (WORLD_TONE_TABLE codes), and its use on a
  * bottom-up frame of RGBA floats into RGBA bytes (alpha 255). */
 typedef struct ToneTable {

@@ -1,7 +1,8 @@
 /* test_scene — the fly-through's state without GL (SPEC §8): the terrain's heights and
  * normals against the thesis' formula and a hand computation, the pictures' weights
  * (sum, continuity round a cloud, which view wins where), and the motion (frame-rate
- * independence, F1 moves the clouds, the pitch's clamp).
+ * independence, F1 moves the clouds, the pitch's clamp), and the sky box's texture
+ * coordinates on each cube face against the cube map's directions.
  * Usage: test_scene WORLD.scene   (the fixture of tests/scene/make_fixture.sh: terrain
  * size 33 spacing 16 height 20 seed 1; cloud 0 at <256, 220, 256> with 8 views 45° apart
  * from azimuth 180°, elevation 0, and pictures from below and above)
@@ -12,6 +13,7 @@
 
 #include "../unit/check.h"
 #include "scene.h"
+#include "world.h"
 
 #define PI 3.14159265358979323846
 
@@ -236,6 +238,28 @@ static void test_motion(Scene *s)
     CHECK_NEAR(s->viewer.pitch_deg, -89.0 + SCENE_PITCH_DEG_PER_S, 1e-9);
 }
 
+/* world_cube_coords inverts world_cube_direction on every face (the sky box draws each
+ * face with its own 2D texture at these coordinates: they must be the cube map's), and a
+ * direction's face is the one whose axis is its largest component. */
+static void test_cube_coords(void)
+{
+    static const int axis[6] = {0, 0, 1, 1, 2, 2};
+    double worst = 0.0;
+    for (int face = 0; face < 6; face++)
+        for (int i = 0; i <= 8; i++)
+            for (int j = 0; j <= 8; j++) {
+                double s = i / 8.0, t = j / 8.0 * 0.9 + 0.03, dir[3], s2, t2;
+                world_cube_direction(face, s, t, dir);
+                double scaled[3] = {3.0 * dir[0], 3.0 * dir[1], 3.0 * dir[2]}; /* any length */
+                world_cube_coords(face, scaled, &s2, &t2);
+                worst = fmax(worst, fmax(fabs(s2 - s), fabs(t2 - t)));
+                double major = fabs(dir[axis[face]]);
+                CHECK(major >= fabs(dir[0]) - 1e-12 && major >= fabs(dir[1]) - 1e-12 && major >= fabs(dir[2]) - 1e-12);
+                CHECK((dir[axis[face]] > 0.0) == (face % 2 == 0));
+            }
+    CHECK(worst < 1e-12);
+}
+
 int main(int argc, char **argv)
 {
     if (argc != 2) {
@@ -253,6 +277,7 @@ int main(int argc, char **argv)
     test_terrain(&s);
     test_weights(&s);
     test_motion(&s);
+    test_cube_coords();
     scene_free(&s);
     CHECK_DONE();
 }
