@@ -58,6 +58,13 @@ static void print_usage(FILE *stream)
           "    base Y            the flat base's y (default: the ellipsoids' lowest point)\n"
           "    wisps F           the lowest fraction of the height that is wispy (0..1,\n"
           "                      0.1)\n"
+          "    relief V          lobes V x the lobe size tall, in voxels along the normal,\n"
+          "                      alike on every axis, instead of billows (0.1..2; the\n"
+          "                      finest lobes are then 4 voxels)\n"
+          "    turrets C         the fraction of cells that raise a lobe, so lobes stand\n"
+          "                      apart with clefts between (0.1..1, 1)\n"
+          "    taper F [over T]  the base F as wide as the body, which widens over the\n"
+          "                      lowest T of the height (0.1..1, 1; T 0.05..1, 0.4)\n"
           "  Give the ellipsoids a border density (0.5-0.8) for a cumulus' sharp edge; a\n"
           "  description without 'shape cumulus' gives the thesis' densities exactly.\n"
           "\n",

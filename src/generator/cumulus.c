@@ -25,7 +25,7 @@ static uint32_t octave_key(uint32_t seed, int octave)
  * radius). A cell is visited only when it could hold a point nearer than the best so far. */
 #define BILLOW_JITTER_MIN 0.15
 #define BILLOW_RADIUS2 (0.65 * 0.65)
-static double billow_key(uint32_t key, double x, double y, double z)
+static double billow_key(uint32_t key, uint32_t cover, double x, double y, double z)
 {
     double fx = floor(x), fy = floor(y), fz = floor(z);
     uint32_t ix = (uint32_t)(int)fx, iy = (uint32_t)(int)fy, iz = (uint32_t)(int)fz;
@@ -45,6 +45,8 @@ static double billow_key(uint32_t key, double x, double y, double z)
         uint32_t h = noise_mix32(key ^ ((ix + (uint32_t)ox) * 0x8da6b343U +
                                   (iy + (uint32_t)oy) * 0xd8163841U +
                                   (iz + (uint32_t)oz) * 0xcb1ab31fU));
+        if (cover < CUMULUS_COVER_ALL && (noise_mix32(h ^ 0x5bd1e995U) >> 8) >= cover)
+            continue; /* this cell raises no lobe */
         double px = (double)ox + BILLOW_JITTER_MIN + ((double)(h & 0x3ffU) + 0.5) * scale - dx;
         double py = (double)oy + BILLOW_JITTER_MIN + ((double)((h >> 10) & 0x3ffU) + 0.5) * scale - dy;
         double pz = (double)oz + BILLOW_JITTER_MIN + ((double)((h >> 20) & 0x3ffU) + 0.5) * scale - dz;
@@ -57,7 +59,13 @@ static double billow_key(uint32_t key, double x, double y, double z)
 
 double cumulus_billow(uint32_t seed, int octave, double x, double y, double z)
 {
-    return billow_key(octave_key(seed, octave), x, y, z);
+    return billow_key(octave_key(seed, octave), CUMULUS_COVER_ALL, x, y, z);
+}
+
+double cumulus_billow_cover(uint32_t seed, int octave, uint32_t cover_threshold, double x,
+                            double y, double z)
+{
+    return billow_key(octave_key(seed, octave), cover_threshold, x, y, z);
 }
 
 /* The lattice of each octave is shifted by a hash of its key, so no two octaves share
@@ -74,6 +82,10 @@ CloudStatus cumulus_model_init(CumulusModel *model, const CloudDesc *desc, Diagn
     model->desc = desc;
     model->seed = desc->noise.seed;
     model->billows = shape->billows;
+    model->relief = shape->relief;
+    model->cover_threshold =
+        shape->cover < 1.0 ? (uint32_t)(shape->cover * (double)CUMULUS_COVER_ALL) : CUMULUS_COVER_ALL;
+    model->taper = shape->taper;
     model->ellipsoids = NULL;
     for (int o = 0; o < CUMULUS_MAX_OCTAVES; o++) {
         model->key[o] = octave_key(model->seed, o);
@@ -96,7 +108,10 @@ CloudStatus cumulus_model_init(CumulusModel *model, const CloudDesc *desc, Diagn
             lobe = 2.0;
         c->lobe_voxels = lobe;
         c->octaves = 1;
-        while (c->octaves < CUMULUS_MAX_OCTAVES && lobe / (double)(1 << c->octaves) >= 2.0)
+        /* With relief the finest lobes are 4 voxels: 2-voxel lobes as tall as wide would
+         * be single-voxel spikes. */
+        double finest = shape->relief > 0.0 ? 4.0 : 2.0;
+        while (c->octaves < CUMULUS_MAX_OCTAVES && lobe / (double)(1 << c->octaves) >= finest)
             c->octaves++;
         double sum = 0.0, amplitude = 1.0;
         for (int o = 0; o < c->octaves; o++) {
@@ -110,10 +125,20 @@ CloudStatus cumulus_model_init(CumulusModel *model, const CloudDesc *desc, Diagn
         c->rest[c->octaves] = 0.0;
         for (int o = c->octaves - 1; o >= 0; o--)
             c->rest[o] = c->rest[o + 1] + c->weight[o];
-        for (int a = 0; a < 3; a++)
-            c->outer[a] = e->semiaxis[a] * (1.0 + A) + 2.0 * EDGE_VOXELS;
+        double top;
+        if (shape->relief > 0.0) {
+            /* r < 1 + (V·L_0 + w/2)·|∇r| and |∇r| ≤ 1 / min a wherever ρ > 0. */
+            double smallest = fmin(e->semiaxis[0], fmin(e->semiaxis[1], e->semiaxis[2]));
+            double grow = 1.0 + (shape->relief * lobe + 2.0 * EDGE_VOXELS) / smallest;
+            for (int a = 0; a < 3; a++)
+                c->outer[a] = e->semiaxis[a] * grow;
+            top = e->center[1] + e->semiaxis[1] + shape->relief * lobe;
+        } else {
+            for (int a = 0; a < 3; a++)
+                c->outer[a] = e->semiaxis[a] * (1.0 + A) + 2.0 * EDGE_VOXELS;
+            top = e->center[1] + e->semiaxis[1] * (1.0 + A);
+        }
         double bottom = e->center[1] - e->semiaxis[1];
-        double top = e->center[1] + e->semiaxis[1] * (1.0 + A);
         if (i == 0 || bottom < lowest)
             lowest = bottom;
         if (i == 0 || top > highest)
@@ -123,6 +148,8 @@ CloudStatus cumulus_model_init(CumulusModel *model, const CloudDesc *desc, Diagn
     model->top_y = highest;
     model->wisp_height =
         highest > model->base_y ? shape->wisps * (highest - model->base_y) : 0.0;
+    model->taper_height =
+        highest > model->base_y ? shape->taper_height * (highest - model->base_y) : 0.0;
     return CLOUD_OK;
 }
 
@@ -148,15 +175,27 @@ double cumulus_density(const CumulusModel *model, size_t index, double px, doubl
     if (base_mask > 1.0)
         base_mask = 1.0;
 
-    double u = qx / e->semiaxis[0], v = qy / e->semiaxis[1], w = qz / e->semiaxis[2];
+    double ax = e->semiaxis[0], ay = e->semiaxis[1], az = e->semiaxis[2];
+    double h = model->taper < 1.0 && model->taper_height > 0.0
+                   ? (py - model->base_y) / model->taper_height
+                   : 1.0;
+    if (h < 1.0) {
+        /* The body bulges above a narrower base: F + (1 − F)·smoothstep; above the taper
+         * the axes are the ellipsoid's own, bit for bit. */
+        h = h < 0.0 ? 0.0 : h;
+        double width = model->taper + (1.0 - model->taper) * h * h * (3.0 - 2.0 * h);
+        ax *= width;
+        az *= width;
+    }
+    double u = qx / ax, v = qy / ay, w = qz / az;
     double r = sqrt(u * u + v * v + w * w);
     /* |∇r| in r per voxel, so that the surface ramp is w voxels wide whatever the axes. */
     double gradient;
     if (r > 1e-9) {
-        double gx = u / e->semiaxis[0], gy = v / e->semiaxis[1], gz = w / e->semiaxis[2];
+        double gx = u / ax, gy = v / ay, gz = w / az;
         gradient = sqrt(gx * gx + gy * gy + gz * gz) / r;
     } else {
-        double smallest = fmin(e->semiaxis[0], fmin(e->semiaxis[1], e->semiaxis[2]));
+        double smallest = fmin(ax, fmin(ay, az));
         gradient = 1.0 / smallest;
     }
     double ramp = EDGE_VOXELS * gradient; /* in units of r */
@@ -166,7 +205,8 @@ double cumulus_density(const CumulusModel *model, size_t index, double px, doubl
         t = (py - model->base_y) / model->wisp_height;
         t = t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t);
     }
-    const double A = model->billows;
+    /* relief: A in units of r that moves the surface by V·L_0 voxels here. */
+    const double A = model->relief > 0.0 ? model->relief * c->lobe_voxels * gradient : model->billows;
     /* r_s = 1 − 2A + A·t + 2A·D',  D' = (1 − t) + (2t − 1)·D */
     const double r0 = 1.0 - 2.0 * A + A * t + 2.0 * A * (1.0 - t);
     const double slope = 2.0 * A * (2.0 * t - 1.0); /* dr_s / dD */
@@ -181,7 +221,7 @@ double cumulus_density(const CumulusModel *model, size_t index, double px, doubl
         double x = px * s + model->offset[o][0];
         double y = py * s + model->offset[o][1];
         double z = pz * s + model->offset[o][2];
-        D += c->weight[o] * billow_key(model->key[o], x, y, z);
+        D += c->weight[o] * billow_key(model->key[o], model->cover_threshold, x, y, z);
     }
     double rs = r0 + slope * D;
     double mask = (rs - r) / ramp + 0.5;

@@ -28,7 +28,27 @@
  *           m_s = clamp((r_s − r) / (w·|∇r|) + ½, 0, 1)   the surface, w = 1.5 voxels wide
  *           m_b = clamp((y − base) / w + ½, 0, 1)           the flat base
  *
- * and 0 outside the ellipsoid of semi-axes a·(1 + A) + 2w. base defaults to the lowest
+ * Three optional items change it (issue 15's second round; without them the formulas
+ * above hold bit for bit):
+ *
+ *   relief V   A = V·L_0·|∇r| instead of `billows`: the surface moves by V·L_0·(2D' − 1)
+ *              voxels along its normal (and in by V·L_0 more at the base), so lobes are as
+ *              tall on the short axis of a flat ellipsoid as on its long ones — round, not
+ *              flattened on a humilis' top — and as tall as the lobe size says: V ≈ 1 makes
+ *              each octave's lobes about as tall as they are wide (the cauliflower)
+ *   turrets C  only a fraction C of the lattice cells (chosen by a second hash of the cell)
+ *              hold a feature point, so each octave's lobes stand apart with clefts between
+ *              them, where the next octave's lobes fill in — separate thermals (Scorer &
+ *              Ludlam's bubbles), not a uniform carpet whose envelope seen from the side is
+ *              smooth. The 2×2×2 search stays exact: a missing point only lengthens F1.
+ *   taper F over T   the horizontal semi-axes are scaled by
+ *              F + (1 − F)·s((y − base) / (T·(top − base))), s the smoothstep on [0,1]:
+ *              the base is F as wide as the body, which bulges above it over the lowest
+ *              T (default 0.4) of the height, so the flanks just above the base lie in the
+ *              shade of the body (mediocris and congestus are widest well above their base)
+ *
+ * and 0 outside the ellipsoid of semi-axes a·(1 + A) + 2w (with relief, a·(1 + (V·L_0 +
+ * 2w) / min a), which holds every point the formulas can reach). base defaults to the lowest
  * point of the ellipsoids, top is the highest point of their grown extents. The noise is
  * a pure function of (seed, octave, lattice cell): no state, no order dependence, so the
  * grid does not depend on the thread count. The lobes are multi-scale, not per-voxel
@@ -62,6 +82,10 @@ typedef struct CumulusModel {
     uint32_t key[CUMULUS_MAX_OCTAVES];  /* each octave's hash key */
     double offset[CUMULUS_MAX_OCTAVES][3]; /* each octave's lattice shift, in cells */
     double base_y, top_y, wisp_height;
+    double relief;                     /* V, 0: billows as a fraction of the radius */
+    uint32_t cover_threshold;          /* cells whose cover hash is below it hold a point;
+                                          CUMULUS_COVER_ALL: every cell, no hash */
+    double taper, taper_height;        /* F and T·(top − base); taper 1: none */
     CumulusEllipsoid *ellipsoids;      /* owned, one per ellipsoid of desc */
 } CumulusModel;
 
@@ -74,7 +98,14 @@ void cumulus_model_free(CumulusModel *model);
 /* ρ of ellipsoid `index` at object point p, before the noise factors: 0 outside. */
 double cumulus_density(const CumulusModel *model, size_t index, double px, double py, double pz);
 
+#define CUMULUS_COVER_ALL 0x1000000U /* 2^24 */
+
 /* The billow basis B at a point in cell units, for octave `octave`: in [0,1]. */
 double cumulus_billow(uint32_t seed, int octave, double x, double y, double z);
+
+/* The same with only the cells whose cover hash (24 bits) is below cover_threshold holding
+ * a feature point (`turrets`); CUMULUS_COVER_ALL gives cumulus_billow. */
+double cumulus_billow_cover(uint32_t seed, int octave, uint32_t cover_threshold, double x,
+                            double y, double z);
 
 #endif

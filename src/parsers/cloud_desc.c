@@ -44,11 +44,15 @@ typedef enum CumulusItem {
     CUMULUS_ROUGHNESS,
     CUMULUS_BASE,
     CUMULUS_WISPS,
+    CUMULUS_RELIEF,
+    CUMULUS_TURRETS,
+    CUMULUS_TAPER,
     CUMULUS_COUNT
 } CumulusItem;
 
 static const char *const cumulus_keyword[CUMULUS_COUNT] = {"billows", "lobe size", "roughness",
-                                                           "base", "wisps"};
+                                                           "base", "wisps", "relief",
+                                                           "turrets", "taper"};
 
 typedef struct Parser {
     Lexer lx;
@@ -253,7 +257,8 @@ static CloudStatus number_between(Parser *p, const char *what, double lo, double
 }
 
 /* CumulusItem = "billows" number | "lobe" "size" number | "roughness" number
- *             | "base" number | "wisps" number .   (extension) */
+ *             | "base" number | "wisps" number | "relief" number | "turrets" number
+ *             | "taper" number ["over" number] .   (extension) */
 static CloudStatus cumulus_setting(Parser *p, CumulusItem item, const Token *first)
 {
     const char *keyword = cumulus_keyword[item];
@@ -281,6 +286,22 @@ static CloudStatus cumulus_setting(Parser *p, CumulusItem item, const Token *fir
                               "between -1000000000 and 1000000000", &shape->base_y);
     case CUMULUS_WISPS:
         return number_between(p, "wisps", 0.0, 1.0, "between 0 and 1", &shape->wisps);
+    case CUMULUS_RELIEF:
+        return number_between(p, "relief", 0.1, 2.0, "between 0.1 and 2", &shape->relief);
+    case CUMULUS_TURRETS:
+        return number_between(p, "turrets", 0.1, 1.0, "between 0.1 and 1", &shape->cover);
+    case CUMULUS_TAPER: {
+        CloudStatus status_taper =
+            number_between(p, "taper", 0.1, 1.0, "between 0.1 and 1", &shape->taper);
+        Token next;
+        if (status_taper == CLOUD_OK)
+            status_taper = lexer_peek(&p->lx, &next);
+        if (status_taper != CLOUD_OK || !token_is_word(&p->lx, &next, "over"))
+            return status_taper;
+        lexer_consume(&p->lx);
+        return number_between(p, "taper height", 0.05, 1.0, "between 0.05 and 1",
+                              &shape->taper_height);
+    }
     case CUMULUS_COUNT:
         break;
     }
@@ -521,6 +542,10 @@ void cloud_desc_init(CloudDesc *desc)
     desc->shape.has_base = 0;
     desc->shape.base_y = 0.0;
     desc->shape.wisps = 0.1;
+    desc->shape.relief = 0.0;
+    desc->shape.cover = 1.0;
+    desc->shape.taper = 1.0;
+    desc->shape.taper_height = 0.4;
     desc->ellipsoids = NULL;
     desc->ellipsoid_count = 0;
 }

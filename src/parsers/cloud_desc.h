@@ -49,6 +49,15 @@ typedef struct ShapeSettings {
     double base_y;             /* object y of the flat base */
     double wisps;              /* the lowest fraction of the cloud's height that is wispy
                                   (eroded, not billowed); 0..1, default 0.1 */
+    double relief;             /* 0 (default): the surface moves by `billows` of the radius;
+                                  > 0 (`relief`, 0.1..2): by relief x the largest lobes'
+                                  size, in voxels along the normal, alike on every axis */
+    double cover;              /* the fraction of lattice cells that raise a lobe; 0.1..1,
+                                  default 1 (every cell: the model without `turrets`) */
+    double taper;              /* the width at the base as a fraction of the ellipsoids';
+                                  0.1..1, default 1 (no taper) */
+    double taper_height;       /* the fraction of the height (base to top) over which the
+                                  width grows back to full; 0.05..1, default 0.4 */
 } ShapeSettings;
 
 typedef struct Ellipsoid {

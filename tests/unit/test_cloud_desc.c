@@ -233,6 +233,32 @@ static void test_shape(void)
     CHECK_NEAR(c.shape.roughness, 0.6, 0);
     CHECK(c.shape.has_base == 0);
     CHECK_NEAR(c.shape.wisps, 0.1, 0);
+    CHECK_NEAR(c.shape.relief, 0, 0);
+    CHECK_NEAR(c.shape.cover, 1, 0);
+    CHECK_NEAR(c.shape.taper, 1, 0);
+    CHECK_NEAR(c.shape.taper_height, 0.4, 0);
+    cloud_desc_free(&c);
+
+    /* The second round's items: relief, turrets, taper with and without its height. */
+    CHECK(parse("cloud minimal coordinates <0,0,0> maximal coordinates <9,9,9>\n"
+                "shape cumulus relief 1.3 turrets 0.625 taper 0.4 over 0.3 roughness 0.65\n"
+                "ellipsoid center <1,1,1> semiaxis <2,2,2>\n",
+                &c, &d) == CLOUD_OK);
+    CHECK_NEAR(c.shape.relief, 1.3, 0);
+    CHECK_NEAR(c.shape.cover, 0.625, 0);
+    CHECK_NEAR(c.shape.taper, 0.4, 0);
+    CHECK_NEAR(c.shape.taper_height, 0.3, 0);
+    CHECK_NEAR(c.shape.roughness, 0.65, 0);
+    CHECK(c.ellipsoid_count == 1);
+    cloud_desc_free(&c);
+    CHECK(parse("cloud minimal coordinates <0,0,0> maximal coordinates <9,9,9>\n"
+                "shape cumulus taper 0.1 relief 2 turrets 1 wisps 0.2\n",
+                &c, &d) == CLOUD_OK);
+    CHECK_NEAR(c.shape.taper, 0.1, 0);
+    CHECK_NEAR(c.shape.taper_height, 0.4, 0);
+    CHECK_NEAR(c.shape.relief, 2, 0);
+    CHECK_NEAR(c.shape.cover, 1, 0);
+    CHECK_NEAR(c.shape.wisps, 0.2, 0);
     cloud_desc_free(&c);
 
     CHECK(parse("cloud minimal coordinates <0,0,0> maximal coordinates <9,9,9>\n"
@@ -427,6 +453,17 @@ static const BadCase bad_cases[] = {
      "base must be between -1000000000 and 1000000000, not 2e9"},
     {HEAD "shape cumulus wisps 1.5", 2, 21, VAL, "wisps must be between 0 and 1, not 1.5"},
     {HEAD "shape cumulus wisps x", 2, 21, SYN, "expected a number for the wisps, found 'x'"},
+    {HEAD "shape cumulus relief 2.5", 2, 22, VAL, "relief must be between 0.1 and 2, not 2.5"},
+    {HEAD "shape cumulus relief 0", 2, 22, VAL, "relief must be between 0.1 and 2, not 0"},
+    {HEAD "shape cumulus turrets 0.05", 2, 23, VAL, "turrets must be between 0.1 and 1, not 0.05"},
+    {HEAD "shape cumulus taper 1.5", 2, 21, VAL, "taper must be between 0.1 and 1, not 1.5"},
+    {HEAD "shape cumulus taper 0.5 over 2", 2, 30, VAL,
+     "taper height must be between 0.05 and 1, not 2"},
+    {HEAD "shape cumulus taper 0.5 over", 2, 29, SYN,
+     "expected a number for the taper height, found end of file"},
+    {HEAD "shape cumulus relief 1 turrets 0.5 relief 1", 2, 36, SYN,
+     "'relief' given twice (first at line 2)"},
+    {HEAD "turrets 0.5", 2, 1, SYN, "'turrets' must follow 'shape cumulus'"},
     /* CRLF: columns count from the LF */
     {"cloud\r\nminimal coordinates <0,0,0>\r\nmaximal coordinates <1,1\r\n", 4, 1, SYN,
      "expected ',' between the triple's numbers, found end of file"},

@@ -1,5 +1,6 @@
 /* test_generator — densities against SPEC §3's closed form at chosen voxels, clamping,
  * and the noise rules: deterministic, bounded, zero outside, thread-count independent. */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -300,9 +301,139 @@ static void test_cumulus(void)
     grid_free(&other);
 }
 
+/* Occupied voxels of g with density > 0, and how many of them have no occupied
+ * 6-neighbour. */
+static int occupied_voxels(const VoxelGrid *g, int *isolated)
+{
+    int n = 0;
+    *isolated = 0;
+    for (int z = 0; z < g->nz; z++)
+        for (int y = 0; y < g->ny; y++)
+            for (int x = 0; x < g->nx; x++) {
+                if (!(g->density[grid_index(g, x, y, z)] > 0.0f))
+                    continue;
+                n++;
+                int neighbours = 0;
+                const int dx[6] = {-1, 1, 0, 0, 0, 0}, dy[6] = {0, 0, -1, 1, 0, 0}, dz[6] = {0, 0, 0, 0, -1, 1};
+                for (int k = 0; k < 6; k++) {
+                    int a = x + dx[k], b = y + dy[k], c = z + dz[k];
+                    if (a >= 0 && a < g->nx && b >= 0 && b < g->ny && c >= 0 && c < g->nz &&
+                        g->density[grid_index(g, a, b, c)] > 0.0f)
+                        neighbours++;
+                }
+                if (neighbours == 0)
+                    (*isolated)++;
+            }
+    return n;
+}
+
+/* The highest object y with an occupied voxel, and the widest |x| of one in row y. */
+static int highest_y(const CloudDesc *desc, const VoxelGrid *g)
+{
+    for (int y = g->ny - 1; y >= 0; y--)
+        for (int z = 0; z < g->nz; z++)
+            for (int x = 0; x < g->nx; x++)
+                if (g->density[grid_index(g, x, y, z)] > 0.0f)
+                    return y + desc->min[1];
+    return desc->min[1] - 1;
+}
+
+static int widest_x(const CloudDesc *desc, const VoxelGrid *g, int y)
+{
+    int widest = -1;
+    for (int z = 0; z < g->nz; z++)
+        for (int x = 0; x < g->nx; x++)
+            if (g->density[grid_index(g, x, y - desc->min[1], z)] > 0.0f) {
+                int ax = abs(x + desc->min[0]);
+                widest = ax > widest ? ax : widest;
+            }
+    return widest;
+}
+
+/* Issue 15's second round: relief, turrets and taper — each changes the cloud as it says,
+ * the rest of the model stays as it was, seeded and thread-count independent, no speckle. */
+static void test_cumulus_relief_turrets_taper(void)
+{
+    CloudDesc desc = make_cloud(48);
+    Ellipsoid e = ellipsoid(0, -10, 0, 34, 10, 30, 1.0, 0.7); /* flat: a_y << a_x */
+    desc.ellipsoids = &e;
+    desc.ellipsoid_count = 1;
+    desc.shape.kind = CLOUD_SHAPE_CUMULUS;
+    desc.shape.billows = 0.5;
+    desc.shape.lobe_size_voxels = 16;
+    desc.shape.has_base = 1;
+    desc.shape.base_y = -14;
+    desc.noise.seed = 5;
+    GeneratorOptions t1 = {.threads = 1}, t2 = {.threads = 2};
+    VoxelGrid billows, relief, relief2, turrets, tapered;
+    CHECK(generator_build_grid(&desc, &t2, &billows, NULL) == CLOUD_OK);
+    size_t bytes = grid_voxel_count(&billows) * sizeof(float);
+
+    /* relief: the top's lobes as tall as the lobe size says, not A of the short axis:
+     * billows 0.5 reach at most a_y·1.5 + 2 above the centre, relief 1 well beyond. */
+    int top_billows = highest_y(&desc, &billows);
+    CHECK(top_billows <= -10 + 15 + 2);
+    desc.shape.relief = 1.0;
+    CHECK(generator_build_grid(&desc, &t1, &relief, NULL) == CLOUD_OK);
+    CHECK(generator_build_grid(&desc, &t2, &relief2, NULL) == CLOUD_OK);
+    CHECK(memcmp(relief.density, relief2.density, bytes) == 0);
+    int top_relief = highest_y(&desc, &relief);
+    CHECK(top_relief > -10 + 15 + 2);
+    CHECK(top_relief <= -10 + 10 + 16 + 2); /* never beyond a_y + V·L_0 + the ramp */
+    int isolated, occupied = occupied_voxels(&relief, &isolated);
+    CHECK(occupied > 20000);
+    CHECK(isolated * 1000 <= occupied);
+
+    /* turrets: fewer cells hold a lobe, so the basis is never larger and often smaller;
+     * all cells is the plain basis bit for bit. */
+    int never_larger = 1, smaller = 0, same_all = 1;
+    for (int i = 0; i < 4000; i++) {
+        double x = i * 0.37, y = i * 0.11 - 50, z = -i * 0.23;
+        double full = cumulus_billow(3, i % 5, x, y, z);
+        double half = cumulus_billow_cover(3, i % 5, CUMULUS_COVER_ALL / 2, x, y, z);
+        if (half > full)
+            never_larger = 0;
+        if (half < full)
+            smaller++;
+        if (cumulus_billow_cover(3, i % 5, CUMULUS_COVER_ALL, x, y, z) != full)
+            same_all = 0;
+    }
+    CHECK(never_larger);
+    CHECK(smaller > 400);
+    CHECK(same_all);
+    desc.shape.cover = 0.5;
+    CHECK(generator_build_grid(&desc, &t2, &turrets, NULL) == CLOUD_OK);
+    CHECK(memcmp(turrets.density, relief.density, bytes) != 0);
+    int turret_isolated, turret_occupied = occupied_voxels(&turrets, &turret_isolated);
+    CHECK(turret_occupied < occupied);
+    CHECK(turret_isolated * 1000 <= turret_occupied);
+
+    /* taper: narrower at the base, the same bits above the taper's height. */
+    desc.shape.taper = 0.3;
+    desc.shape.taper_height = 0.25;
+    CHECK(generator_build_grid(&desc, &t2, &tapered, NULL) == CLOUD_OK);
+    int top = highest_y(&desc, &turrets);
+    CHECK(highest_y(&desc, &tapered) == top);
+    CHECK(widest_x(&desc, &tapered, -13) < widest_x(&desc, &turrets, -13) * 2 / 3);
+    double top_y = -10 + 10 + 16.0; /* the model's top: a_y + V·L_0 above the centre */
+    int above = (int)ceil(-14 + 0.25 * (top_y + 14)) + 1, same_above = 1;
+    for (int y = above; y <= 48; y++)
+        for (int z = -48; z <= 48; z++)
+            for (int x = -48; x <= 48; x++)
+                if (at(&desc, &tapered, x, y, z) != at(&desc, &turrets, x, y, z))
+                    same_above = 0;
+    CHECK(same_above);
+    grid_free(&billows);
+    grid_free(&relief);
+    grid_free(&relief2);
+    grid_free(&turrets);
+    grid_free(&tapered);
+}
+
 int main(void)
 {
     test_cumulus();
+    test_cumulus_relief_turrets_taper();
     test_single_ellipsoid();
     test_offset_grid_and_decimal_ellipsoid();
     test_overlap_clamps();
