@@ -127,11 +127,16 @@ CloudStatus cumulus_model_init(CumulusModel *model, const CloudDesc *desc, Diagn
             c->rest[o] = c->rest[o + 1] + c->weight[o];
         double top;
         if (shape->relief > 0.0) {
-            /* r < 1 + (V·L_0 + w/2)·|∇r| and |∇r| ≤ 1 / min a wherever ρ > 0. */
+            /* Along a ray from the centre ρ > 0 reaches at most V·L_0 voxels beyond the
+             * (tapered) ellipsoid, plus the ramp's half, w/2 along the normal, which along
+             * the ray is at most w/2 · max a / min a (the taper F dividing min a); the
+             * ellipsoid of semi-axes a + k holds every point k beyond the ellipsoid along
+             * its ray (power means), so this is exact. */
             double smallest = fmin(e->semiaxis[0], fmin(e->semiaxis[1], e->semiaxis[2]));
-            double grow = 1.0 + (shape->relief * lobe + 2.0 * EDGE_VOXELS) / smallest;
+            double largest = fmax(e->semiaxis[0], fmax(e->semiaxis[1], e->semiaxis[2]));
+            double ramp = 2.0 * EDGE_VOXELS * largest / (smallest * shape->taper);
             for (int a = 0; a < 3; a++)
-                c->outer[a] = e->semiaxis[a] * grow;
+                c->outer[a] = e->semiaxis[a] + shape->relief * lobe + ramp;
             top = e->center[1] + e->semiaxis[1] + shape->relief * lobe;
         } else {
             for (int a = 0; a < 3; a++)
@@ -205,8 +210,13 @@ double cumulus_density(const CumulusModel *model, size_t index, double px, doubl
         t = (py - model->base_y) / model->wisp_height;
         t = t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t);
     }
-    /* relief: A in units of r that moves the surface by V·L_0 voxels here. */
-    const double A = model->relief > 0.0 ? model->relief * c->lobe_voxels * gradient : model->billows;
+    /* relief: A in units of r that moves the surface by V·L_0 voxels along the ray from
+     * the centre (∂r/∂|q| = r/|q|), Wrenninge's pyroclastic displacement. */
+    double A = model->billows;
+    if (model->relief > 0.0) {
+        double distance = sqrt(qx * qx + qy * qy + qz * qz);
+        A = model->relief * c->lobe_voxels * (distance > 1e-9 ? r / distance : gradient);
+    }
     /* r_s = 1 − 2A + A·t + 2A·D',  D' = (1 − t) + (2t − 1)·D */
     const double r0 = 1.0 - 2.0 * A + A * t + 2.0 * A * (1.0 - t);
     const double slope = 2.0 * A * (2.0 * t - 1.0); /* dr_s / dD */

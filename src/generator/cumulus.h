@@ -31,8 +31,10 @@
  * Three optional items change it (issue 15's second round; without them the formulas
  * above hold bit for bit):
  *
- *   relief V   A = V·L_0·|∇r| instead of `billows`: the surface moves by V·L_0·(2D' − 1)
- *              voxels along its normal (and in by V·L_0 more at the base), so lobes are as
+ *   relief V   A = V·L_0·r/|p − c| instead of `billows`: the surface moves by
+ *              V·L_0·(2D' − 1) voxels along the ray from the centre (and in by V·L_0 more
+ *              at the base: Wrenninge's pyroclastic sphere, displaced radially in
+ *              distance, on an ellipsoid), so lobes are as
  *              tall on the short axis of a flat ellipsoid as on its long ones — round, not
  *              flattened on a humilis' top — and as tall as the lobe size says: V ≈ 1 makes
  *              each octave's lobes about as tall as they are wide (the cauliflower)
@@ -47,8 +49,8 @@
  *              T (default 0.4) of the height, so the flanks just above the base lie in the
  *              shade of the body (mediocris and congestus are widest well above their base)
  *
- * and 0 outside the ellipsoid of semi-axes a·(1 + A) + 2w (with relief, a·(1 + (V·L_0 +
- * 2w) / min a), which holds every point the formulas can reach). base defaults to the lowest
+ * and 0 outside the ellipsoid of semi-axes a·(1 + A) + 2w (with relief, a + V·L_0 +
+ * 2w·max a / (F·min a), which holds every point the formulas can reach). base defaults to the lowest
  * point of the ellipsoids, top is the highest point of their grown extents. The noise is
  * a pure function of (seed, octave, lattice cell): no state, no order dependence, so the
  * grid does not depend on the thread count. The lobes are multi-scale, not per-voxel
