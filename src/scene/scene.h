@@ -26,8 +26,9 @@
  * tone-mapped radiance of the world, drawn in linear light into a float framebuffer object
  * and tone-mapped once at the end (world.h):
  *  - the sky: a cube map of the sky model's radiance (sky_model.h, as cloudrender's),
- *    looked up per pixel by the direction (texture coordinates = the box's corners minus
- *    the eye); below the horizon the `below` radiance;
+ *    each face a 2D texture on its face of a box round the eye, looked up per pixel by
+ *    the direction (the cube map's coordinates of the corners' directions from the eye,
+ *    linear on a face); below the horizon the `below` radiance;
  *  - the terrain: Lambertian, A/π·(E_sun·max(0,n·s)·T + E_sky(n)) per vertex, the sun's
  *    part as the primary colour modulated by the shadow texture T (the clouds'
  *    transmittances multiplied), the sky's as the secondary colour added after it;
