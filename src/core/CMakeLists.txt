@@ -8,6 +8,7 @@ add_library(cloudcore STATIC
     cleanup.c
     input_file.c
     grid.c
+    big_alloc.c
     image.c
     image_exr.c
     image_png.c

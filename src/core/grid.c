@@ -9,6 +9,7 @@
 #include <sys/stat.h>
 
 #include "atomic_file.h"
+#include "big_alloc.h"
 #include "input_file.h"
 #include "vdb.h"
 
@@ -42,7 +43,7 @@ CloudStatus grid_init(VoxelGrid *grid, int nx, int ny, int nz, Diagnostic *d)
     if (status != CLOUD_OK)
         return status;
     size_t count = (size_t)nx * (size_t)ny * (size_t)nz;
-    grid->density = calloc(count, sizeof *grid->density);
+    grid->density = big_calloc(count, sizeof *grid->density);
     if (!grid->density)
         return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0,
                         "out of memory for a grid of %d x %d x %d voxels", nx, ny, nz);

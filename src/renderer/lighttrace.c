@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "big_alloc.h"
 #include "random.h"
 #include "sh.h"
 
@@ -518,7 +519,7 @@ static float *trace_lanes(const Tracer *t, size_t floats, long long *events_out)
 #endif
         for (int lane = me; lane < lanes; lane += threads) {
             if (lane > 0)
-                sums[lane] = calloc(floats, sizeof(float));
+                sums[lane] = big_calloc(floats, sizeof(float));
             size_t scratch = 2 * (size_t)in->eye_count + (in->band > 0 ? (size_t)sh_count(in->band) : 0);
             float *eye_scratch = malloc(scratch * sizeof *eye_scratch);
             Tally mine = {sums[lane], eye_scratch, eye_scratch ? eye_scratch + in->eye_count : NULL,
@@ -726,7 +727,7 @@ CloudStatus light_trace(const LightTraceInput *in, ScatteredLight *out, Diagnost
             memcpy(out->eyes, in->eyes, (size_t)in->eye_count * sizeof *out->eyes);
     }
     size_t floats = cell_count * t.eye_stride;
-    out->value = calloc(floats, sizeof *out->value);
+    out->value = big_calloc(floats, sizeof *out->value);
     out->occupied = calloc(cell_count, sizeof *out->occupied);
     if (!out->value || !out->occupied || (in->band > 0 && !out->eyes)) {
         scattered_light_free(out);

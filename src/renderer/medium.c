@@ -6,6 +6,8 @@
 #include <math.h>
 #include <stdlib.h>
 
+#include "big_alloc.h"
+
 void medium_init(Medium *volume, const VoxelGrid *grid, const double position[3],
                  double extinction_per_km, double voxel_size_m)
 {
@@ -176,7 +178,7 @@ bool medium_free_path(const Medium *volume, vec3s origin, vec3s dir, double targ
 bool voxel_field_create(VoxelField *field, const Medium *medium, int channels)
 {
     field->channels = channels;
-    field->value = calloc(grid_voxel_count(medium->grid) * (size_t)channels, sizeof *field->value);
+    field->value = big_calloc(grid_voxel_count(medium->grid) * (size_t)channels, sizeof *field->value);
     return field->value != NULL;
 }
 

@@ -4,6 +4,8 @@
 #include <float.h>
 #include <stdlib.h>
 
+#include "big_alloc.h"
+
 float sun_optical_depth(const Medium *volume, vec3s point, vec3s to_sun)
 {
     VoxelWalk walk;
@@ -26,7 +28,7 @@ CloudStatus sun_tracer_init(SunTracer *tracer, const Medium *volume, vec3s light
     const VoxelGrid *grid = volume->grid;
     tracer->volume = volume;
     tracer->to_sun = glms_vec3_negate(light_dir);
-    tracer->full_sun = malloc(grid_voxel_count(grid));
+    tracer->full_sun = big_calloc(grid_voxel_count(grid), 1);
     if (!tracer->full_sun)
         return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory for the sunlight pass");
     const ptrdiff_t stride[3] = {1, grid->nx, (ptrdiff_t)grid->nx * grid->ny};
