@@ -17,7 +17,8 @@
 #include "cloud_math.h"
 enum {
     BATCH = 512,            /* photons per random stream */
-    MAX_EVENTS = 1000000    /* a guard; albedo-1 photons end by leaving the grid */
+    MAX_EVENTS = 1000000,   /* a guard; albedo-1 photons end by leaving the grid */
+    BRICK_SHIFT = 2         /* bricks of 4³ voxels for the flights' empty-space test */
 };
 
 typedef struct Emitter {
@@ -46,6 +47,8 @@ typedef struct Tracer {
     Emitter emit;
     size_t eye_stride;      /* floats per cell: eyes × channels */
     size_t *cell_of[3];     /* per voxel coordinate on each axis, its part of the cell's index */
+    unsigned char *empty;   /* per brick of BRICK³ voxels, 1 when every voxel in it is empty */
+    int bricks[2];          /* bricks along x and y */
     float moments[SH_MAX_BAND + 1]; /* with a band: the phase function's p_l */
 } Tracer;
 
@@ -197,17 +200,27 @@ static bool fly(const Tracer *t, Random *rng, Tally *tally, bool from_event, vec
             tally->eye_along[e] = glms_vec3_dot(to_eye, d);
             tally->eye_distance2[e] = glms_vec3_dot(to_eye, to_eye);
         }
-    MediumPiece piece;
+    const unsigned char *empty = t->empty;
+    const size_t bricks_x = (size_t)t->bricks[0], bricks_xy = bricks_x * (size_t)t->bricks[1];
     for (;;) {
         int voxel[3] = {walk.cell[0], walk.cell[1], walk.cell[2]}; /* the one the next step yields */
-        if (!medium_walk_next(&walk, vol, &piece))
+        size_t index;
+        float t0, t1;
+        if (!voxel_walk_next(&walk, &index, &t0, &t1))
             return false;
-        /* the walk is memory-bound: ask for the next voxel's density while this one is done
-         * (a GCC/Clang builtin; other compilers skip the hint) */
+        /* The walk is memory-bound, and much of it crosses empty space (sky photons that
+         * miss the cloud, photons on their way out): a voxel of an empty brick is skipped
+         * without reading its density (a 4³ brick's flag is one byte of a table that stays
+         * in cache), exactly as a voxel of density 0 is. */
+        if (empty[(size_t)(voxel[0] >> BRICK_SHIFT) + bricks_x * (size_t)(voxel[1] >> BRICK_SHIFT) +
+                  bricks_xy * (size_t)(voxel[2] >> BRICK_SHIFT)])
+            continue;
+        /* and the next voxel's density asked for while this one is done (a GCC/Clang
+         * builtin; other compilers skip the hint) */
 #if defined(__GNUC__)
         __builtin_prefetch(vol->density + walk.index);
 #endif
-        float sigma = piece.sigma, t0 = piece.t0, t1 = piece.t1;
+        float sigma = vol->density[index] * vol->sigma_per_density;
         if (!(sigma > 0.0f) || !(t1 > t0))
             continue;
         float optical = sigma * (t1 - t0);
@@ -447,6 +460,8 @@ static int choose_passes(const float *a, const float *b, size_t stride, size_t f
 
 static void free_axes(Tracer *t)
 {
+    free(t->empty);
+    t->empty = NULL;
     for (int a = 0; a < 3; a++) {
         free(t->cell_of[a]);
         t->cell_of[a] = NULL;
@@ -481,12 +496,25 @@ static bool cells_init(Tracer *t, ScatteredLight *out, const LightTraceInput *in
             t->cell_of[a][i] = axis_stride * (size_t)((i - out->lo[a]) / in->cell);
         axis_stride *= (size_t)out->cells[a];
     }
+    int bricks[3];
+    for (int a = 0; a < 3; a++)
+        bricks[a] = ((vol->n[a] - 1) >> BRICK_SHIFT) + 1;
+    t->bricks[0] = bricks[0];
+    t->bricks[1] = bricks[1];
+    size_t brick_count = (size_t)bricks[0] * (size_t)bricks[1] * (size_t)bricks[2];
+    t->empty = malloc(brick_count);
+    if (!t->empty)
+        return false;
+    memset(t->empty, 1, brick_count);
     const VoxelGrid *grid = vol->grid;
     for (int k = vol->lo[2]; k < vol->hi[2]; k++)
         for (int j = vol->lo[1]; j < vol->hi[1]; j++)
             for (int i = vol->lo[0]; i < vol->hi[0]; i++)
-                if (vol->density[grid_index(grid, i, j, k)] > 0.0f)
+                if (vol->density[grid_index(grid, i, j, k)] > 0.0f) {
                     out->occupied[t->cell_of[0][i] + t->cell_of[1][j] + t->cell_of[2][k]]++;
+                    t->empty[(size_t)(i >> BRICK_SHIFT) +
+                             (size_t)bricks[0] * ((size_t)(j >> BRICK_SHIFT) + (size_t)bricks[1] * (size_t)(k >> BRICK_SHIFT))] = 0;
+                }
     return true;
 }
 
