@@ -50,6 +50,7 @@ typedef struct Tracer {
     unsigned char *empty;   /* per brick of BRICK³ voxels, 1 when every voxel in it is empty */
     int bricks[2];          /* bricks along x and y */
     float moments[SH_MAX_BAND + 1]; /* with a band: the phase function's p_l */
+    ShNorms norms;                  /* with a band: the Y_k's constants */
 } Tracer;
 
 static void basis_across(vec3s d, vec3s *a, vec3s *b)
@@ -189,7 +190,7 @@ static bool fly(const Tracer *t, Random *rng, Tally *tally, bool from_event, vec
     float tau = 0.0f;
     const int band = in->band, coefficients = band > 0 ? sh_count(band) : 0;
     if (score && band > 0) {
-        sh_eval(band, d, tally->basis);
+        sh_eval_with(&t->norms, d, tally->basis);
         for (int l = 0; l <= band; l++)
             for (int k = l * l; k < (l + 1) * (l + 1); k++)
                 tally->basis[k] *= t->moments[l];
@@ -626,6 +627,8 @@ static void sh_field_of_eye(const ScatteredLight *light, const Medium *volume, c
 {
     const int coefficients = light->coefficients, channels = light->channels;
     const size_t stride = (size_t)coefficients * (size_t)channels;
+    ShNorms norms;
+    sh_norms_init(&norms, light->band);
 #pragma omp parallel for schedule(static)
     for (int z = 0; z < light->cells[2]; z++) {
         float basis[(SH_MAX_BAND + 1) * (SH_MAX_BAND + 1)];
@@ -647,7 +650,7 @@ static void sh_field_of_eye(const ScatteredLight *light, const Medium *volume, c
                 vec3s to_eye = glms_vec3_sub(eye, centre);
                 float len = glms_vec3_norm(to_eye);
                 to_eye = len > 0.0f ? glms_vec3_scale(to_eye, 1.0f / len) : (vec3s){{0.0f, 1.0f, 0.0f}};
-                sh_eval(light->band, to_eye, basis);
+                sh_eval_with(&norms, to_eye, basis);
                 const float *v = value + cell * stride;
                 for (int k = 0; k < coefficients; k++)
                     for (int ch = 0; ch < channels; ch++)
@@ -750,6 +753,7 @@ CloudStatus light_trace(const LightTraceInput *in, ScatteredLight *out, Diagnost
         sh_phase_moments(in->phase, in->band, moments);
         for (int l = 0; l <= in->band; l++)
             t.moments[l] = (float)moments[l];
+        sh_norms_init(&t.norms, in->band);
         out->eyes = malloc((size_t)in->eye_count * sizeof *out->eyes);
         if (out->eyes)
             memcpy(out->eyes, in->eyes, (size_t)in->eye_count * sizeof *out->eyes);

@@ -5,8 +5,24 @@
 
 #include "cloud_math.h"
 
-void sh_eval(int band, vec3s d, float *out)
+void sh_norms_init(ShNorms *norms, int band)
 {
+    norms->band = band;
+    for (int m = 0; m <= band; m++)
+        for (int l = m; l <= band; l++) {
+            /* K_l^m = sqrt((2l + 1)/(4π) · (l − m)!/(l + m)!) */
+            double ratio = 1.0;
+            for (int k = l - m + 1; k <= l + m; k++)
+                ratio /= k;
+            double k_lm = sqrt((2.0 * l + 1.0) / (4.0 * CLOUD_PI) * ratio);
+            /* m > 0 takes √2·K, formed as sh_eval always formed it */
+            norms->k[l * l + l + m] = m == 0 ? k_lm : sqrt(2.0) * k_lm;
+        }
+}
+
+void sh_eval_with(const ShNorms *norms, vec3s d, float *out)
+{
+    const int band = norms->band;
     /* z is the polar axis; r^m·(cos mφ, sin mφ) = (x + iy)^m, and the associated Legendre
      * function P_l^m(z) = r^m·Q_l^m(z) with Q a polynomial, so no division by r. */
     double x = d.raw[0], y = d.raw[1], z = d.raw[2];
@@ -29,20 +45,23 @@ void sh_eval(int band, vec3s d, float *out)
             re = r2;
         }
         for (int l = m; l <= band; l++) {
-            /* K_l^m = sqrt((2l + 1)/(4π) · (l − m)!/(l + m)!) */
-            double ratio = 1.0;
-            for (int k = l - m + 1; k <= l + m; k++)
-                ratio /= k;
-            double k_lm = sqrt((2.0 * l + 1.0) / (4.0 * CLOUD_PI) * ratio);
             int centre = l * l + l;
+            double k = norms->k[centre + m];
             if (m == 0) {
-                out[centre] = (float)(k_lm * q[l][0]);
+                out[centre] = (float)(k * q[l][0]);
             } else {
-                out[centre + m] = (float)(sqrt(2.0) * k_lm * q[l][m] * re);
-                out[centre - m] = (float)(sqrt(2.0) * k_lm * q[l][m] * im);
+                out[centre + m] = (float)(k * q[l][m] * re);
+                out[centre - m] = (float)(k * q[l][m] * im);
             }
         }
     }
+}
+
+void sh_eval(int band, vec3s d, float *out)
+{
+    ShNorms norms;
+    sh_norms_init(&norms, band);
+    sh_eval_with(&norms, d, out);
 }
 
 void sh_phase_moments(const PhaseTable *phase, int band, double *out)

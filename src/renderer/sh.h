@@ -23,6 +23,20 @@ static inline int sh_count(int band)
 /* Y_k(d) for every k up to `band` (≤ SH_MAX_BAND) into out; d a unit vector. */
 void sh_eval(int band, vec3s d, float *out);
 
+/* The normalisation constants of every Y_k to a band (√2·K_l^m for m ≠ 0), which cost
+ * most of sh_eval (a factorial ratio and a square root each): made once, they let
+ * sh_eval_with evaluate a light tracer's flights and a view's cells at a fraction of
+ * the cost, to the same bits. */
+typedef struct ShNorms {
+    int band;
+    double k[(SH_MAX_BAND + 1) * (SH_MAX_BAND + 1)]; /* at k = l² + l + m, m ≥ 0 */
+} ShNorms;
+
+void sh_norms_init(ShNorms *norms, int band);
+
+/* sh_eval(norms->band, d, out), with the constants made */
+void sh_eval_with(const ShNorms *norms, vec3s d, float *out);
+
 /* The Legendre moments p_0 … p_band of the tabulated phase function. */
 void sh_phase_moments(const PhaseTable *phase, int band, double *out);
 
