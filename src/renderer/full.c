@@ -128,11 +128,11 @@ CloudStatus full_scene_render(FullScene *scene, int view, const RenderOptions *o
     if (scene->traced && scene->scattered.smoothing_passes)
         stats->smoothing_passes = scene->scattered.smoothing_passes[view];
     double start = clock_seconds();
-    VoxelField sun = {NULL, 1}, sky = {NULL, 3};
+    EyeLight eye = {NULL, NULL, 0, NULL};
     CloudStatus status = CLOUD_OK;
     int saved_threads = render_threads_begin(options);
     if (scene->traced)
-        status = scattered_light_voxels(&scene->scattered, &scene->physics->medium, view, &sun, &sky, d);
+        status = scattered_light_eye(&scene->scattered, &scene->physics->medium, view, &eye, d);
     render_threads_end(saved_threads);
     stats->seconds[STAGE_SCATTERING] += clock_seconds() - start;
     if (status != CLOUD_OK)
@@ -141,10 +141,10 @@ CloudStatus full_scene_render(FullScene *scene, int view, const RenderOptions *o
     const CloudPhysics *physics = scene->physics;
     RaycastInput input = {.volume = &physics->medium, .sun = physics_sun(physics), .shadow = &scene->sun_tracer,
                           .phase = &physics->phase, .albedo = physics->albedo,
-                          .multiple = sun.value ? &sun : NULL, .multiple_rgb = sky.value ? &sky : NULL};
+                          .multiple_at = scene->traced ? eye_light_at : NULL, .multiple_source = &eye,
+                          .multiple_rgb_at = scene->scattered.channels == 4};
     status = raycast_image(&input, &scene->views[view], options, out, d);
-    voxel_field_free(&sun);
-    voxel_field_free(&sky);
+    eye_light_free(&eye);
     stats->bytes[STAGE_RAYCAST] = sizeof(float) * 4 * (size_t)scene->views[view].width * (size_t)scene->views[view].height;
     stats->seconds[STAGE_RAYCAST] = clock_seconds() - t;
     stats->total_seconds = clock_seconds() - start + scene->prepared.seconds[STAGE_PHASE] +

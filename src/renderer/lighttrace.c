@@ -792,15 +792,61 @@ CloudStatus light_trace(const LightTraceInput *in, ScatteredLight *out, Diagnost
     return CLOUD_OK;
 }
 
-/* Per-cell values to voxels: every occupied voxel gets the trilinear interpolation between
- * the centres of the occupied cells around it. `values` holds a cell's channels at
- * values[cell·stride + channel]; channel 0 goes into sun, channels 1..3 (with a sky) into
- * sky. The one interpolation of the traced light, for one eye's field and for the mean. */
+/* Per-cell values to one voxel (i, j, k): the trilinear interpolation between the centres
+ * of the occupied cells around it, into out[0 .. channels); 0 when no occupied cell is
+ * near (out untouched). `values` holds a cell's channels at values[cell·stride + channel].
+ * The one interpolation of the traced light, for one eye's field and for the mean, whole
+ * (cells_to_voxels) or voxel by voxel as the ray caster asks (eye_light_at). */
+static inline int cell_light_voxel(const ScatteredLight *light, const float *values, size_t stride, int i, int j,
+                                   int k, float out[4])
+{
+    const int s = light->cell;
+    int voxel[3] = {i, j, k};
+    int c0[3];
+    float f[3];
+    for (int a = 0; a < 3; a++) {
+        /* cell coordinates, cell centres at integers */
+        float q = ((float)(voxel[a] - light->lo[a]) + 0.5f) / (float)s - 0.5f;
+        if (s == 1)
+            q = (float)(voxel[a] - light->lo[a]);
+        c0[a] = (int)floorf(q);
+        f[a] = q - (float)c0[a];
+    }
+    float sum[4] = {0.0f, 0.0f, 0.0f, 0.0f}, total = 0.0f;
+    for (int corner = 0; corner < 8; corner++) {
+        int c[3];
+        float w = 1.0f;
+        for (int a = 0; a < 3; a++) {
+            int upper = (corner >> a) & 1;
+            c[a] = c0[a] + upper;
+            w *= upper ? f[a] : 1.0f - f[a];
+            if (c[a] < 0 || c[a] >= light->cells[a])
+                w = 0.0f;
+        }
+        if (w <= 0.0f)
+            continue;
+        size_t cell = (size_t)c[0] + (size_t)light->cells[0] * ((size_t)c[1] + (size_t)light->cells[1] * (size_t)c[2]);
+        if (!light->occupied[cell])
+            continue;
+        const float *v = values + cell * stride;
+        for (int ch = 0; ch < light->channels; ch++)
+            sum[ch] += w * v[ch];
+        total += w;
+    }
+    if (total <= 0.0f)
+        return 0;
+    for (int ch = 0; ch < light->channels; ch++)
+        out[ch] = sum[ch] / total;
+    return 1;
+}
+
+/* Every occupied voxel's interpolation (cell_light_voxel): channel 0 into sun, channels
+ * 1..3 (with a sky) into sky. */
 static void cells_to_voxels(const ScatteredLight *light, const Medium *volume, const float *values, size_t stride,
                             float *sun, float *sky)
 {
     const VoxelGrid *grid = volume->grid;
-    const int s = light->cell, has_sky = light->channels == 4;
+    const int has_sky = light->channels == 4;
 #pragma omp parallel for schedule(static)
     for (int k = volume->lo[2]; k < volume->hi[2]; k++)
         for (int j = volume->lo[1]; j < volume->hi[1]; j++)
@@ -808,45 +854,49 @@ static void cells_to_voxels(const ScatteredLight *light, const Medium *volume, c
                 size_t index = grid_index(grid, i, j, k);
                 if (grid->density[index] <= 0.0f)
                     continue;
-                int voxel[3] = {i, j, k};
-                int c0[3];
-                float f[3];
-                for (int a = 0; a < 3; a++) {
-                    /* cell coordinates, cell centres at integers */
-                    float q = ((float)(voxel[a] - light->lo[a]) + 0.5f) / (float)s - 0.5f;
-                    if (s == 1)
-                        q = (float)(voxel[a] - light->lo[a]);
-                    c0[a] = (int)floorf(q);
-                    f[a] = q - (float)c0[a];
-                }
-                float sum[4] = {0.0f, 0.0f, 0.0f, 0.0f}, total = 0.0f;
-                for (int corner = 0; corner < 8; corner++) {
-                    int c[3];
-                    float w = 1.0f;
-                    for (int a = 0; a < 3; a++) {
-                        int upper = (corner >> a) & 1;
-                        c[a] = c0[a] + upper;
-                        w *= upper ? f[a] : 1.0f - f[a];
-                        if (c[a] < 0 || c[a] >= light->cells[a])
-                            w = 0.0f;
-                    }
-                    if (w <= 0.0f)
-                        continue;
-                    size_t cell = (size_t)c[0] + (size_t)light->cells[0] * ((size_t)c[1] + (size_t)light->cells[1] * (size_t)c[2]);
-                    if (!light->occupied[cell])
-                        continue;
-                    const float *v = values + cell * stride;
-                    for (int ch = 0; ch < light->channels; ch++)
-                        sum[ch] += w * v[ch];
-                    total += w;
-                }
-                if (total <= 0.0f)
+                float v[4];
+                if (!cell_light_voxel(light, values, stride, i, j, k, v))
                     continue;
-                sun[index] = sum[0] / total;
+                sun[index] = v[0];
                 if (has_sky)
                     for (int ch = 0; ch < 3; ch++)
-                        sky[3 * index + (size_t)ch] = sum[1 + ch] / total;
+                        sky[3 * index + (size_t)ch] = v[1 + ch];
             }
+}
+
+CloudStatus scattered_light_eye(const ScatteredLight *light, const Medium *volume, int eye, EyeLight *out,
+                                Diagnostic *d)
+{
+    out->light = light;
+    out->evaluated = NULL;
+    out->values = light->value + (size_t)eye * (size_t)light->channels;
+    out->stride = (size_t)light->eye_count * (size_t)light->channels;
+    if (light->band > 0) {
+        /* this eye's field per cell, then interpolated as a one-eye light */
+        size_t cell_count = (size_t)light->cells[0] * (size_t)light->cells[1] * (size_t)light->cells[2];
+        out->evaluated = malloc(cell_count * (size_t)light->channels * sizeof *out->evaluated);
+        if (!out->evaluated)
+            return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory for the scattered light");
+        sh_field_of_eye(light, volume, light->value, light->eyes[eye], out->evaluated, 1);
+        out->values = out->evaluated;
+        out->stride = (size_t)light->channels;
+    }
+    return CLOUD_OK;
+}
+
+void eye_light_at(const void *eye_light, const int voxel[3], float out[4])
+{
+    const EyeLight *e = eye_light;
+    out[0] = out[1] = out[2] = out[3] = 0.0f;
+    (void)cell_light_voxel(e->light, e->values, e->stride, voxel[0], voxel[1], voxel[2], out);
+}
+
+void eye_light_free(EyeLight *eye_light)
+{
+    if (!eye_light)
+        return;
+    free(eye_light->evaluated);
+    eye_light->evaluated = NULL;
 }
 
 /* The fields *sun (one channel) and, with a sky, *sky (three), all zero; false when out of

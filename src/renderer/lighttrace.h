@@ -95,6 +95,27 @@ CloudStatus light_trace(const LightTraceInput *in, ScatteredLight *out, Diagnost
 CloudStatus scattered_light_voxels(const ScatteredLight *light, const Medium *volume, int eye,
                                    VoxelField *sun, VoxelField *sky, Diagnostic *d);
 
+/* Eye `eye`'s light as scattered_light_voxels gives it, voxel by voxel when asked: a
+ * view's rays see the cloud's skin, a small part of its voxels, and filling every voxel's
+ * field for every view of a large set cost a sixth of the views' time. With a band the
+ * eye's field per cell is made here (owned; free with eye_light_free). */
+typedef struct EyeLight {
+    const ScatteredLight *light; /* not owned */
+    const float *values;         /* the eye's values of cell 0 … */
+    size_t stride;               /* … and floats from one cell to the next */
+    float *evaluated;            /* with a band: the eye's field per cell; owned */
+} EyeLight;
+
+CloudStatus scattered_light_eye(const ScatteredLight *light, const Medium *volume, int eye, EyeLight *out,
+                                Diagnostic *d);
+
+/* The voxel's values, the same bits as scattered_light_voxels' fields: out[0] the sun's
+ * (channel 0), out[1..3] the sky's (0 without one). Takes a const EyeLight * (the ray
+ * caster's RaycastInput.multiple_at). */
+void eye_light_at(const void *eye_light, const int voxel[3], float out[4]);
+
+void eye_light_free(EyeLight *eye_light);
+
 /* The same for no eye: per voxel the direction mean of the light, (1/4π)∫L dω, which
  * is the mean of the phase-weighted radiance ∫p(ω→eye)L dω over every eye direction (the
  * phase function integrates to 1). With a band, exact (the coefficient of Y_00); per eye,

@@ -44,7 +44,10 @@ static void cast_ray(const CastContext *cx, vec3s dir, float *pixel)
         VoxelWalk walk = begun; /* a local no call sees: kept in registers (sunlight.c) */
         MediumPiece at;
         float reuse_t = -1.0f, reuse_tau = 0.0f;
-        while (medium_walk_next(&walk, vol, &at)) {
+        for (;;) {
+            const int voxel[3] = {walk.cell[0], walk.cell[1], walk.cell[2]}; /* the one the next step yields */
+            if (!medium_walk_next(&walk, vol, &at))
+                break;
             const size_t index = at.cell;
             const float t0 = at.t0, t1 = at.t1;
             float length = t1 - t0;
@@ -52,7 +55,10 @@ static void cast_ray(const CastContext *cx, vec3s dir, float *pixel)
                 continue;
             float sigma = at.sigma;
             float keep = expf(-sigma * length);
-            float multiple = in->multiple ? in->multiple->value[index] : 0.0f;
+            float on_demand[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+            if (in->multiple_at)
+                in->multiple_at(in->multiple_source, voxel, on_demand);
+            float multiple = in->multiple_at ? on_demand[0] : in->multiple ? in->multiple->value[index] : 0.0f;
             /* τ_sun is traced a hair inside the voxel at both ends of its piece of ray: a sun
              * ray from a point on a face it runs along would see two columns of voxels. */
             float inset = 1e-3f * length;
@@ -85,8 +91,8 @@ static void cast_ray(const CastContext *cx, vec3s dir, float *pixel)
                 through *= piece_keep;
             }
             radiance += transmittance * in->albedo * (p_sun * single + multiple * (1.0f - keep));
-            if (in->multiple_rgb) {
-                const float *rgb = in->multiple_rgb->value + 3 * index;
+            if (in->multiple_at ? in->multiple_rgb_at : in->multiple_rgb != NULL) {
+                const float *rgb = in->multiple_at ? on_demand + 1 : in->multiple_rgb->value + 3 * index;
                 for (int c = 0; c < 3; c++)
                     sky[c] += transmittance * in->albedo * rgb[c] * (1.0f - keep);
             }

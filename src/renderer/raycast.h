@@ -34,6 +34,12 @@ typedef struct RaycastInput {
     float albedo;
     const VoxelField *multiple;     /* one channel, or NULL */
     const VoxelField *multiple_rgb; /* three channels, or NULL */
+    /* Or both per voxel on demand, when multiple_at is set (the fields then unused): the
+     * voxel's `multiple` into out[0] and, where multiple_rgb_at, its `multiple_rgb` into
+     * out[1..3]; called only for occupied voxels a ray reaches, from any thread. */
+    void (*multiple_at)(const void *source, const int voxel[3], float out[4]);
+    const void *multiple_source;
+    int multiple_rgb_at;
 } RaycastInput;
 
 /* The image of `view`'s camera into *out (free with image_free). */
