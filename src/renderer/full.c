@@ -21,6 +21,7 @@ struct FullScene {
     CameraSpec *views;
     int view_count;
     SunTracer sun_tracer;
+    VoxelField sun_depth;     /* τ_sun at voxel centres, for the ray caster's shadow test */
     ScatteredLight scattered;
     int traced;               /* 0 when nothing beyond order 1 of sunlight is wanted */
     RenderStats prepared;
@@ -67,6 +68,13 @@ CloudStatus full_scene_create_band(const CloudPhysics *physics, const CameraSpec
     scene->prepared.seconds[STAGE_PHASE] = physics->setup_seconds;
 
     CloudStatus status = sun_tracer_init(&scene->sun_tracer, volume, physics_sun(physics)->travel, d);
+    /* A large set's views see the cloud from every side, many from its shadowed side,
+     * where each voxel's walk towards the sun goes on to τ = 16: τ_sun at every voxel's
+     * centre (one walk each) tells the ray caster which need none. It costs about what a
+     * few views save, so single pictures and small sets go without (0.8 s of CPU for
+     * cumulus_mediocris, against 0.3-0.5 s saved on its 512^2 side view). */
+    if (status == CLOUD_OK && view_count > FULL_EXACT_EYES)
+        status = sun_field_compute_to(&scene->sun_depth, &scene->sun_tracer, SUN_TAU_MAX + RAYCAST_DARK_MARGIN, d);
     int has_sky = sky != NULL;
     scene->traced = has_sky || physics->order != 1;
     if (status == CLOUD_OK && scene->traced) {
@@ -111,6 +119,7 @@ void full_scene_destroy(FullScene *scene)
         return;
     scattered_light_free(&scene->scattered);
     sun_tracer_free(&scene->sun_tracer);
+    voxel_field_free(&scene->sun_depth);
     free(scene->views);
     free(scene);
 }
@@ -142,7 +151,8 @@ CloudStatus full_scene_render(FullScene *scene, int view, const RenderOptions *o
     RaycastInput input = {.volume = &physics->medium, .sun = physics_sun(physics), .shadow = &scene->sun_tracer,
                           .phase = &physics->phase, .albedo = physics->albedo,
                           .multiple_at = scene->traced ? eye_light_at : NULL, .multiple_source = &eye,
-                          .multiple_rgb_at = scene->scattered.channels == 4};
+                          .multiple_rgb_at = scene->scattered.channels == 4, 
+                          .sun_depth = scene->sun_depth.value ? &scene->sun_depth : NULL};
     status = raycast_image(&input, &scene->views[view], options, out, d);
     eye_light_free(&eye);
     stats->bytes[STAGE_RAYCAST] = sizeof(float) * 4 * (size_t)scene->views[view].width * (size_t)scene->views[view].height;

@@ -67,20 +67,34 @@ static void cast_ray(const CastContext *cx, vec3s dir, float *pixel)
              * there (in a dense cloud most sun rays from the shaded side would otherwise walk
              * to τ = 16). */
             float limit = SUN_TAU_MAX + logf(transmittance);
-            float tau_a = reuse_t == t0 ? reuse_tau : sun_at(cx, o, dir, t0 + inset, limit);
-            float tau_b = sun_at(cx, o, dir, t1 - inset, limit);
-            /* τ_sun is piecewise linear along the ray, with a kink wherever the sun ray
-             * from it slides past a voxel edge upstream. Traced at the middle too; where
-             * the middle is off the straight line by more than BEND (a shadow edge), at
-             * the quarter points as well. Each piece between traced points is closed-form. */
-            int dark = tau_a > limit && tau_b > limit; /* no sunlight worth tracing here */
-            float tau_m = dark ? 0.5f * (tau_a + tau_b) : sun_at(cx, o, dir, 0.5f * (t0 + t1), limit);
-            float ts[5] = {tau_a, 0.0f, tau_m, 0.0f, tau_b};
-            int pieces = 2;
-            if (!dark && fabsf(tau_m - 0.5f * (tau_a + tau_b)) > BEND) {
-                ts[1] = sun_at(cx, o, dir, t0 + 0.25f * length, limit);
-                ts[3] = sun_at(cx, o, dir, t0 + 0.75f * length, limit);
-                pieces = 4;
+            float ts[5];
+            int pieces = 2, shadowed = in->sun_depth && in->sun_depth->value[index] > limit + RAYCAST_DARK_MARGIN;
+            if (shadowed) {
+                /* Deep in shadow: the voxel's centre lies beyond the limit by the margin, so
+                 * its sunlight is below e^−limit of the sun, which is all a traced dark piece
+                 * would give too; taken at the centre's τ_sun without a walk. */
+                float tau = in->sun_depth->value[index];
+                for (int k = 0; k < 5; k++)
+                    ts[k] = tau;
+            } else {
+                float tau_a = reuse_t == t0 ? reuse_tau : sun_at(cx, o, dir, t0 + inset, limit);
+                float tau_b = sun_at(cx, o, dir, t1 - inset, limit);
+                /* τ_sun is piecewise linear along the ray, with a kink wherever the sun ray
+                 * from it slides past a voxel edge upstream. Traced at the middle too; where
+                 * the middle is off the straight line by more than BEND (a shadow edge), at
+                 * the quarter points as well. Each piece between traced points is
+                 * closed-form. */
+                int dark = tau_a > limit && tau_b > limit; /* no sunlight worth tracing here */
+                float tau_m = dark ? 0.5f * (tau_a + tau_b) : sun_at(cx, o, dir, 0.5f * (t0 + t1), limit);
+                ts[0] = tau_a;
+                ts[1] = ts[3] = 0.0f;
+                ts[2] = tau_m;
+                ts[4] = tau_b;
+                if (!dark && fabsf(tau_m - 0.5f * (tau_a + tau_b)) > BEND) {
+                    ts[1] = sun_at(cx, o, dir, t0 + 0.25f * length, limit);
+                    ts[3] = sun_at(cx, o, dir, t0 + 0.75f * length, limit);
+                    pieces = 4;
+                }
             }
             float piece = length / (float)pieces, through = 1.0f, piece_keep = expf(-sigma * piece);
             float single = 0.0f;
@@ -97,8 +111,10 @@ static void cast_ray(const CastContext *cx, vec3s dir, float *pixel)
                     sky[c] += transmittance * in->albedo * rgb[c] * (1.0f - keep);
             }
             transmittance *= keep;
-            reuse_t = cx->sun_continuous ? t1 : -1.0f;
-            reuse_tau = tau_b;
+            /* the next piece starts where this one ends (not for a shadowed piece, whose
+             * τ_sun was not traced: the next may be lit) */
+            reuse_t = cx->sun_continuous && !shadowed ? t1 : -1.0f;
+            reuse_tau = ts[4];
             if (transmittance < TRANSMITTANCE_CUTOFF) {
                 /* Less than 1e−5 of the light from behind gets through: treated as none, and
                  * only alpha is left to find, which needs no sunlight. */

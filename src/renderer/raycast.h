@@ -40,7 +40,17 @@ typedef struct RaycastInput {
     void (*multiple_at)(const void *source, const int voxel[3], float out[4]);
     const void *multiple_source;
     int multiple_rgb_at;
+    /* Optional: τ_sun at the centre of every occupied voxel, traced to at least
+     * SUN_TAU_MAX + RAYCAST_DARK_MARGIN (sun_field_compute_to). A piece of ray in a voxel
+     * whose centre lies deeper in shadow than the piece's limit by the margin is taken as
+     * dark without tracing it, where the walks towards the sun are longest. */
+    const VoxelField *sun_depth;
 } RaycastInput;
+
+/* τ_sun within a voxel strays from its centre's by less than σ√3 through the voxel itself
+ * plus what the parallel sun rays from its other points meet upstream: 2 leaves room for
+ * ten voxels' worth of a thin cloud's density (σ ≈ 0.2 a voxel) missed by one of them. */
+#define RAYCAST_DARK_MARGIN 2.0f
 
 /* The image of `view`'s camera into *out (free with image_free). */
 CloudStatus raycast_image(const RaycastInput *in, const CameraSpec *view, const RenderOptions *options,

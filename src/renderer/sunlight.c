@@ -105,6 +105,11 @@ float sun_tracer_depth_to(const SunTracer *tracer, vec3s point, float tau_limit)
 
 CloudStatus sun_field_compute(VoxelField *field, const SunTracer *tracer, Diagnostic *d)
 {
+    return sun_field_compute_to(field, tracer, SUN_TAU_MAX, d);
+}
+
+CloudStatus sun_field_compute_to(VoxelField *field, const SunTracer *tracer, float tau_limit, Diagnostic *d)
+{
     const Medium *volume = tracer->volume;
     const VoxelGrid *grid = volume->grid;
     if (!voxel_field_create(field, volume, 1))
@@ -120,7 +125,7 @@ CloudStatus sun_field_compute(VoxelField *field, const SunTracer *tracer, Diagno
                 vec3s centre = {{volume->origin.raw[0] + (float)i + 0.5f,
                                  volume->origin.raw[1] + (float)j + 0.5f,
                                  volume->origin.raw[2] + (float)k + 0.5f}};
-                field->value[v] = sun_tracer_depth(tracer, centre);
+                field->value[v] = sun_tracer_depth_to(tracer, centre, tau_limit);
             }
     return CLOUD_OK;
 }

@@ -50,6 +50,10 @@ float sun_tracer_depth_to(const SunTracer *tracer, vec3s point, float limit);
  * channel (medium.h), freed with voxel_field_free. */
 CloudStatus sun_field_compute(VoxelField *field, const SunTracer *tracer, Diagnostic *d);
 
+/* The same with each walk stopping once τ exceeds tau_limit (which may exceed
+ * SUN_TAU_MAX): the ray caster's test of which voxels are too deep in shadow to trace. */
+CloudStatus sun_field_compute_to(VoxelField *field, const SunTracer *tracer, float tau_limit, Diagnostic *d);
+
 /* τ_sun at a world point (exact; stops at SUN_TAU_MAX). to_sun = −L, normalised. The plain
  * walk, the definition SunTracer is tested against. */
 float sun_optical_depth(const Medium *volume, vec3s point, vec3s to_sun);
