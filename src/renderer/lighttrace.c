@@ -670,22 +670,43 @@ static int compare_ints(const void *a, const void *b)
 
 /* With a band: one smoothing for every coefficient (so for every eye: the evaluation is
  * linear), the median of the passes cross-validation chooses for up to five eyes spread
- * over the set; then the sums become means over occupied voxels. */
+ * over the set; then the sums become means over occupied voxels.
+ *
+ * The cells are few (a band's sums are large, so cells are several voxels) and the work
+ * many small pieces: the five tries, then the coefficients four at a time. Each piece is
+ * one thread's (the loops inside run on the thread that calls them: no nested teams),
+ * rather than every piece a parallel loop of its own: a thousand small loops and their
+ * barriers, where a thread that the busy machine had descheduled kept the other
+ * spinning (light tracing of an oct:6 set took 19 s with the threads spinning, 2 s with
+ * OMP_WAIT_POLICY=passive). The arithmetic of each piece is what it was: the same bits. */
 static bool smooth_halves_sh(ScatteredLight *out, const Medium *volume, const float *other_half, size_t floats)
 {
     size_t cell_count = (size_t)out->cells[0] * (size_t)out->cells[1] * (size_t)out->cells[2];
     const size_t channels = (size_t)out->channels, stride = (size_t)out->coefficients * channels;
-    float *a = malloc(cell_count * channels * sizeof *a), *b = malloc(cell_count * channels * sizeof *b);
-    float *weight = malloc(cell_count * sizeof *weight);
-    int *passes = calloc((size_t)out->eye_count, sizeof *passes);
+    int threads = 1;
+#ifdef _OPENMP
+    threads = omp_get_max_threads();
+#endif
     int chosen[5], tries = out->eye_count < 5 ? out->eye_count : 5;
-    bool ok = a && b && weight && passes;
-    for (int i = 0; ok && i < tries; i++) {
-        int eye = tries > 1 ? (int)((long long)i * (out->eye_count - 1) / (tries - 1)) : 0;
-        sh_field_of_eye(out, volume, out->value, out->eyes[eye], a, 0);
-        sh_field_of_eye(out, volume, other_half, out->eyes[eye], b, 0);
-        chosen[i] = choose_passes(a, b, channels, 0, channels, out->occupied, out->cells);
-        ok = chosen[i] >= 0;
+    /* per try, its two fields; per thread, a weight to smooth beside a group */
+    float *a = malloc((size_t)tries * cell_count * channels * sizeof *a);
+    float *b = malloc((size_t)tries * cell_count * channels * sizeof *b);
+    float *weight = malloc(cell_count * sizeof *weight);
+    float *scratch = malloc((size_t)threads * cell_count * sizeof *scratch);
+    int *passes = calloc((size_t)out->eye_count, sizeof *passes);
+    bool ok = a && b && weight && scratch && passes;
+    int failed = 0;
+    if (ok) {
+#pragma omp parallel for schedule(dynamic, 1) reduction(| : failed)
+        for (int i = 0; i < tries; i++) {
+            int eye = tries > 1 ? (int)((long long)i * (out->eye_count - 1) / (tries - 1)) : 0;
+            float *ai = a + (size_t)i * cell_count * channels, *bi = b + (size_t)i * cell_count * channels;
+            sh_field_of_eye(out, volume, out->value, out->eyes[eye], ai, 0);
+            sh_field_of_eye(out, volume, other_half, out->eyes[eye], bi, 0);
+            chosen[i] = choose_passes(ai, bi, channels, 0, channels, out->occupied, out->cells);
+            failed |= chosen[i] < 0;
+        }
+        ok = !failed;
     }
     int median = 0;
     if (ok) {
@@ -693,12 +714,24 @@ static bool smooth_halves_sh(ScatteredLight *out, const Medium *volume, const fl
         median = chosen[tries / 2];
         for (size_t i = 0; i < floats; i++)
             out->value[i] += other_half[i];
-    }
-    for (size_t group = 0; ok && group < stride; group += 4) {
+        const long long groups = (long long)((stride + 3) / 4);
+#pragma omp parallel for schedule(dynamic, 1) reduction(| : failed)
+        for (long long g = 0; g < groups; g++) {
+            int me = 0;
+#ifdef _OPENMP
+            me = omp_get_thread_num();
+#endif
+            float *w = scratch + (size_t)me * cell_count;
+            for (size_t cell = 0; cell < cell_count; cell++)
+                w[cell] = (float)out->occupied[cell];
+            size_t group = (size_t)g * 4, count = stride - group < 4 ? stride - group : 4;
+            failed |= smooth_cells(out->value, stride, group, count, w, out->cells, median) != 0;
+        }
+        /* the smoothed occupancy, the same for every group */
         for (size_t cell = 0; cell < cell_count; cell++)
             weight[cell] = (float)out->occupied[cell];
-        size_t count = stride - group < 4 ? stride - group : 4;
-        ok = smooth_cells(out->value, stride, group, count, weight, out->cells, median) == 0;
+        failed |= smooth_cells(out->value, stride, 0, 0, weight, out->cells, median) != 0;
+        ok = !failed;
     }
     if (ok) {
         if (median == 0)
@@ -715,6 +748,7 @@ static bool smooth_halves_sh(ScatteredLight *out, const Medium *volume, const fl
     free(a);
     free(b);
     free(weight);
+    free(scratch);
     if (!ok) {
         free(passes);
         return false;
