@@ -254,4 +254,5 @@ const CloudMethod method_full = {
     .render = full_render,
     .destroy = full_destroy,
     .mean_light = full_mean_light,
+    .render_concurrent = 1, /* full_scene_render reads the scene only */
 };

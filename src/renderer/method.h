@@ -80,6 +80,10 @@ typedef struct CloudMethod {
      * three-channel field (voxel_field_free); zero where nothing beyond order 1 is traced.
      * A view set's inside field (viewset.h). */
     CloudStatus (*mean_light)(void *scene, const RenderOptions *options, VoxelField *out_rgb, Diagnostic *d);
+    /* Nonzero when render may run for different cameras on several threads at once (it
+     * only reads the scene): a view set then renders its views side by side, one a
+     * thread, rather than one after another each over the threads. */
+    int render_concurrent;
 } CloudMethod;
 
 /* The methods, by name ("nishita", "pathtrace", "full"; any letter case) or by id; NULL

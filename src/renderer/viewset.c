@@ -23,6 +23,10 @@
 #include "viewset_folder.h"
 
 #include "cloud_math.h"
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 enum { SHADOW_MAX_SIDE = 4096 };
 
 static void rotate_about_y(double v[3], double c, double s)
@@ -357,6 +361,45 @@ static char *duplicate(const char *s)
     return c;
 }
 
+/* Camera i of the set: its picture (and for an octahedral set its depth picture) into
+ * the temporary folder, their names and placement into m's entry for it. */
+static CloudStatus render_view(const CloudMethod *method, void *scene, const CameraSpec *cameras, int i,
+                               int view_count, int digits, int octahedral, const Medium *vol,
+                               const RenderParams *params, const RenderOptions *render_options, SetWriter *w,
+                               ViewSetManifest *m, Diagnostic *d)
+{
+    const CameraSpec *view = &cameras[i];
+    MethodOutput rendered;
+    CloudStatus status = method->render(scene, i, render_options, &rendered, NULL, d);
+    Image image = rendered.image; /* the picture; further layers are not part of a set */
+    rendered.image.rgba = NULL;
+    method_output_free(&rendered);
+    char suffix[16];
+    ViewPicture *pic = i < view_count ? &m->views[i] : i == view_count ? &m->below : &m->above;
+    if (i < view_count)
+        snprintf(suffix, sizeof suffix, "view%0*d", digits, i);
+    else
+        snprintf(suffix, sizeof suffix, "%s", i == view_count ? "below" : "above");
+    if (status == CLOUD_OK)
+        status = write_picture(w, &image, suffix, 0, &pic->file, d);
+    image_free(&image);
+    if (status == CLOUD_OK && octahedral) {
+        /* the depth the fly-through reprojects the picture by */
+        char depth_suffix[32];
+        snprintf(depth_suffix, sizeof depth_suffix, "%s_depth", suffix);
+        status = viewset_depth_picture(vol, view, params->cloud_position, &image, d);
+        if (status == CLOUD_OK)
+            status = write_exr_only(w, &image, depth_suffix, &pic->depth_file, d);
+        image_free(&image);
+    }
+    if (status != CLOUD_OK)
+        return status;
+    viewset_describe(view, params->cloud_position, pic);
+    if (i >= view_count)
+        pic->azimuth_deg = 0.0;
+    return CLOUD_OK;
+}
+
 CloudStatus viewset_render(const VoxelGrid *grid, const RenderParams *params,
                            const ViewSetOptions *options, const RenderOptions *render_options,
                            ViewSetStats *stats, Diagnostic *d)
@@ -465,41 +508,45 @@ CloudStatus viewset_render(const VoxelGrid *grid, const RenderParams *params,
     stats->seconds_sunlight = clock_seconds() - t;
     t = clock_seconds();
     int digits = view_count > 100 ? 3 : 2;
-    for (int i = 0; i < camera_count && status == CLOUD_OK; i++) {
-        const CameraSpec *view = &cameras[i];
-        MethodOutput rendered;
-        status = method->render(scene, i, render_options, &rendered, NULL, d);
-        image = rendered.image; /* the picture; further layers are not part of a set */
-        rendered.image.rgba = NULL;
-        method_output_free(&rendered);
-        char suffix[16];
-        ViewPicture *pic = i < view_count ? &m.views[i] : i == view_count ? &m.below : &m.above;
-        if (i < view_count)
-            snprintf(suffix, sizeof suffix, "view%0*d", digits, i);
-        else
-            snprintf(suffix, sizeof suffix, "%s", i == view_count ? "below" : "above");
-        if (status == CLOUD_OK)
-            status = write_picture(&w, &image, suffix, 0, &pic->file, d);
-        image_free(&image);
-        if (status == CLOUD_OK && octahedral) {
-            /* the depth the fly-through reprojects the picture by */
-            char depth_suffix[32];
-            snprintf(depth_suffix, sizeof depth_suffix, "%s_depth", suffix);
-            status = viewset_depth_picture(vol, view, params->cloud_position, &image, d);
-            if (status == CLOUD_OK)
-                status = write_exr_only(&w, &image, depth_suffix, &pic->depth_file, d);
-            image_free(&image);
+    /* A method that allows it renders its views side by side, one a thread (each view's
+     * own loops then run on that thread: nested regions get one): many small pictures
+     * keep both threads busy without a barrier per view, and one view's files are
+     * written while another is rendered. The pictures are the same either way. */
+    int threads = 1;
+#ifdef _OPENMP
+    threads = render_options && render_options->threads > 0 ? render_options->threads : omp_get_max_threads();
+#endif
+    int concurrent = method->render_concurrent && camera_count > 1 && threads > 1;
+    int failed_at = camera_count; /* the first camera that failed, whose diagnostic is kept */
+    if (status == CLOUD_OK) {
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads) if (concurrent)
+        for (int i = 0; i < camera_count; i++) {
+            int stop;
+#pragma omp atomic read
+            stop = failed_at;
+            if (stop < camera_count)
+                continue; /* one has failed: the set is not made */
+            Diagnostic mine;
+            diag_clear(&mine);
+            CloudStatus done = render_view(method, scene, cameras, i, view_count, digits, octahedral, vol, params,
+                                           render_options, &w, &m, &mine);
+            if (done != CLOUD_OK) {
+#pragma omp critical(viewset_failure)
+                if (i < failed_at) {
+                    status = done;
+                    if (d)
+                        *d = mine;
+#pragma omp atomic write
+                    failed_at = i;
+                }
+            }
         }
-        if (status != CLOUD_OK)
-            break;
-        viewset_describe(view, params->cloud_position, pic);
-        stats->pictures++;
-        if (i < view_count) {
-            m.view_count++;
-        } else {
-            pic->azimuth_deg = 0.0;
-            m.has_above = i > view_count;
-        }
+    }
+    if (m.views)
+        m.view_count = (size_t)view_count; /* every entry, so that a failed set frees what it got */
+    if (status == CLOUD_OK) {
+        stats->pictures += camera_count;
+        m.has_above = camera_count > view_count + 1;
     }
     stats->seconds_views = clock_seconds() - t;
     t = clock_seconds();
