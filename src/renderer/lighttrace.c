@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "big_alloc.h"
 #include "random.h"
 #include "sh.h"
 
@@ -16,7 +17,8 @@
 #include "cloud_math.h"
 enum {
     BATCH = 512,            /* photons per random stream */
-    MAX_EVENTS = 1000000    /* a guard; albedo-1 photons end by leaving the grid */
+    MAX_EVENTS = 1000000,   /* a guard; albedo-1 photons end by leaving the grid */
+    BRICK_SHIFT = 2         /* bricks of 4³ voxels for the flights' empty-space test */
 };
 
 typedef struct Emitter {
@@ -45,7 +47,10 @@ typedef struct Tracer {
     Emitter emit;
     size_t eye_stride;      /* floats per cell: eyes × channels */
     size_t *cell_of[3];     /* per voxel coordinate on each axis, its part of the cell's index */
+    unsigned char *empty;   /* per brick of BRICK³ voxels, 1 when every voxel in it is empty */
+    int bricks[2];          /* bricks along x and y */
     float moments[SH_MAX_BAND + 1]; /* with a band: the phase function's p_l */
+    ShNorms norms;                  /* with a band: the Y_k's constants */
 } Tracer;
 
 static void basis_across(vec3s d, vec3s *a, vec3s *b)
@@ -185,7 +190,7 @@ static bool fly(const Tracer *t, Random *rng, Tally *tally, bool from_event, vec
     float tau = 0.0f;
     const int band = in->band, coefficients = band > 0 ? sh_count(band) : 0;
     if (score && band > 0) {
-        sh_eval(band, d, tally->basis);
+        sh_eval_with(&t->norms, d, tally->basis);
         for (int l = 0; l <= band; l++)
             for (int k = l * l; k < (l + 1) * (l + 1); k++)
                 tally->basis[k] *= t->moments[l];
@@ -196,17 +201,27 @@ static bool fly(const Tracer *t, Random *rng, Tally *tally, bool from_event, vec
             tally->eye_along[e] = glms_vec3_dot(to_eye, d);
             tally->eye_distance2[e] = glms_vec3_dot(to_eye, to_eye);
         }
-    MediumPiece piece;
+    const unsigned char *empty = t->empty;
+    const size_t bricks_x = (size_t)t->bricks[0], bricks_xy = bricks_x * (size_t)t->bricks[1];
     for (;;) {
         int voxel[3] = {walk.cell[0], walk.cell[1], walk.cell[2]}; /* the one the next step yields */
-        if (!medium_walk_next(&walk, vol, &piece))
+        size_t index;
+        float t0, t1;
+        if (!voxel_walk_next(&walk, &index, &t0, &t1))
             return false;
-        /* the walk is memory-bound: ask for the next voxel's density while this one is done
-         * (a GCC/Clang builtin; other compilers skip the hint) */
+        /* The walk is memory-bound, and much of it crosses empty space (sky photons that
+         * miss the cloud, photons on their way out): a voxel of an empty brick is skipped
+         * without reading its density (a 4³ brick's flag is one byte of a table that stays
+         * in cache), exactly as a voxel of density 0 is. */
+        if (empty[(size_t)(voxel[0] >> BRICK_SHIFT) + bricks_x * (size_t)(voxel[1] >> BRICK_SHIFT) +
+                  bricks_xy * (size_t)(voxel[2] >> BRICK_SHIFT)])
+            continue;
+        /* and the next voxel's density asked for while this one is done (a GCC/Clang
+         * builtin; other compilers skip the hint) */
 #if defined(__GNUC__)
         __builtin_prefetch(vol->density + walk.index);
 #endif
-        float sigma = piece.sigma, t0 = piece.t0, t1 = piece.t1;
+        float sigma = vol->density[index] * vol->sigma_per_density;
         if (!(sigma > 0.0f) || !(t1 > t0))
             continue;
         float optical = sigma * (t1 - t0);
@@ -446,6 +461,8 @@ static int choose_passes(const float *a, const float *b, size_t stride, size_t f
 
 static void free_axes(Tracer *t)
 {
+    free(t->empty);
+    t->empty = NULL;
     for (int a = 0; a < 3; a++) {
         free(t->cell_of[a]);
         t->cell_of[a] = NULL;
@@ -480,12 +497,25 @@ static bool cells_init(Tracer *t, ScatteredLight *out, const LightTraceInput *in
             t->cell_of[a][i] = axis_stride * (size_t)((i - out->lo[a]) / in->cell);
         axis_stride *= (size_t)out->cells[a];
     }
+    int bricks[3];
+    for (int a = 0; a < 3; a++)
+        bricks[a] = ((vol->n[a] - 1) >> BRICK_SHIFT) + 1;
+    t->bricks[0] = bricks[0];
+    t->bricks[1] = bricks[1];
+    size_t brick_count = (size_t)bricks[0] * (size_t)bricks[1] * (size_t)bricks[2];
+    t->empty = malloc(brick_count);
+    if (!t->empty)
+        return false;
+    memset(t->empty, 1, brick_count);
     const VoxelGrid *grid = vol->grid;
     for (int k = vol->lo[2]; k < vol->hi[2]; k++)
         for (int j = vol->lo[1]; j < vol->hi[1]; j++)
             for (int i = vol->lo[0]; i < vol->hi[0]; i++)
-                if (vol->density[grid_index(grid, i, j, k)] > 0.0f)
+                if (vol->density[grid_index(grid, i, j, k)] > 0.0f) {
                     out->occupied[t->cell_of[0][i] + t->cell_of[1][j] + t->cell_of[2][k]]++;
+                    t->empty[(size_t)(i >> BRICK_SHIFT) +
+                             (size_t)bricks[0] * ((size_t)(j >> BRICK_SHIFT) + (size_t)bricks[1] * (size_t)(k >> BRICK_SHIFT))] = 0;
+                }
     return true;
 }
 
@@ -518,7 +548,7 @@ static float *trace_lanes(const Tracer *t, size_t floats, long long *events_out)
 #endif
         for (int lane = me; lane < lanes; lane += threads) {
             if (lane > 0)
-                sums[lane] = calloc(floats, sizeof(float));
+                sums[lane] = big_calloc(floats, sizeof(float));
             size_t scratch = 2 * (size_t)in->eye_count + (in->band > 0 ? (size_t)sh_count(in->band) : 0);
             float *eye_scratch = malloc(scratch * sizeof *eye_scratch);
             Tally mine = {sums[lane], eye_scratch, eye_scratch ? eye_scratch + in->eye_count : NULL,
@@ -597,6 +627,8 @@ static void sh_field_of_eye(const ScatteredLight *light, const Medium *volume, c
 {
     const int coefficients = light->coefficients, channels = light->channels;
     const size_t stride = (size_t)coefficients * (size_t)channels;
+    ShNorms norms;
+    sh_norms_init(&norms, light->band);
 #pragma omp parallel for schedule(static)
     for (int z = 0; z < light->cells[2]; z++) {
         float basis[(SH_MAX_BAND + 1) * (SH_MAX_BAND + 1)];
@@ -618,7 +650,7 @@ static void sh_field_of_eye(const ScatteredLight *light, const Medium *volume, c
                 vec3s to_eye = glms_vec3_sub(eye, centre);
                 float len = glms_vec3_norm(to_eye);
                 to_eye = len > 0.0f ? glms_vec3_scale(to_eye, 1.0f / len) : (vec3s){{0.0f, 1.0f, 0.0f}};
-                sh_eval(light->band, to_eye, basis);
+                sh_eval_with(&norms, to_eye, basis);
                 const float *v = value + cell * stride;
                 for (int k = 0; k < coefficients; k++)
                     for (int ch = 0; ch < channels; ch++)
@@ -638,22 +670,43 @@ static int compare_ints(const void *a, const void *b)
 
 /* With a band: one smoothing for every coefficient (so for every eye: the evaluation is
  * linear), the median of the passes cross-validation chooses for up to five eyes spread
- * over the set; then the sums become means over occupied voxels. */
+ * over the set; then the sums become means over occupied voxels.
+ *
+ * The cells are few (a band's sums are large, so cells are several voxels) and the work
+ * many small pieces: the five tries, then the coefficients four at a time. Each piece is
+ * one thread's (the loops inside run on the thread that calls them: no nested teams),
+ * rather than every piece a parallel loop of its own: a thousand small loops and their
+ * barriers, where a thread that the busy machine had descheduled kept the other
+ * spinning (light tracing of an oct:6 set took 19 s with the threads spinning, 2 s with
+ * OMP_WAIT_POLICY=passive). The arithmetic of each piece is what it was: the same bits. */
 static bool smooth_halves_sh(ScatteredLight *out, const Medium *volume, const float *other_half, size_t floats)
 {
     size_t cell_count = (size_t)out->cells[0] * (size_t)out->cells[1] * (size_t)out->cells[2];
     const size_t channels = (size_t)out->channels, stride = (size_t)out->coefficients * channels;
-    float *a = malloc(cell_count * channels * sizeof *a), *b = malloc(cell_count * channels * sizeof *b);
-    float *weight = malloc(cell_count * sizeof *weight);
-    int *passes = calloc((size_t)out->eye_count, sizeof *passes);
+    int threads = 1;
+#ifdef _OPENMP
+    threads = omp_get_max_threads();
+#endif
     int chosen[5], tries = out->eye_count < 5 ? out->eye_count : 5;
-    bool ok = a && b && weight && passes;
-    for (int i = 0; ok && i < tries; i++) {
-        int eye = tries > 1 ? (int)((long long)i * (out->eye_count - 1) / (tries - 1)) : 0;
-        sh_field_of_eye(out, volume, out->value, out->eyes[eye], a, 0);
-        sh_field_of_eye(out, volume, other_half, out->eyes[eye], b, 0);
-        chosen[i] = choose_passes(a, b, channels, 0, channels, out->occupied, out->cells);
-        ok = chosen[i] >= 0;
+    /* per try, its two fields; per thread, a weight to smooth beside a group */
+    float *a = malloc((size_t)tries * cell_count * channels * sizeof *a);
+    float *b = malloc((size_t)tries * cell_count * channels * sizeof *b);
+    float *weight = malloc(cell_count * sizeof *weight);
+    float *scratch = malloc((size_t)threads * cell_count * sizeof *scratch);
+    int *passes = calloc((size_t)out->eye_count, sizeof *passes);
+    bool ok = a && b && weight && scratch && passes;
+    int failed = 0;
+    if (ok) {
+#pragma omp parallel for schedule(dynamic, 1) reduction(| : failed)
+        for (int i = 0; i < tries; i++) {
+            int eye = tries > 1 ? (int)((long long)i * (out->eye_count - 1) / (tries - 1)) : 0;
+            float *ai = a + (size_t)i * cell_count * channels, *bi = b + (size_t)i * cell_count * channels;
+            sh_field_of_eye(out, volume, out->value, out->eyes[eye], ai, 0);
+            sh_field_of_eye(out, volume, other_half, out->eyes[eye], bi, 0);
+            chosen[i] = choose_passes(ai, bi, channels, 0, channels, out->occupied, out->cells);
+            failed |= chosen[i] < 0;
+        }
+        ok = !failed;
     }
     int median = 0;
     if (ok) {
@@ -661,12 +714,24 @@ static bool smooth_halves_sh(ScatteredLight *out, const Medium *volume, const fl
         median = chosen[tries / 2];
         for (size_t i = 0; i < floats; i++)
             out->value[i] += other_half[i];
-    }
-    for (size_t group = 0; ok && group < stride; group += 4) {
+        const long long groups = (long long)((stride + 3) / 4);
+#pragma omp parallel for schedule(dynamic, 1) reduction(| : failed)
+        for (long long g = 0; g < groups; g++) {
+            int me = 0;
+#ifdef _OPENMP
+            me = omp_get_thread_num();
+#endif
+            float *w = scratch + (size_t)me * cell_count;
+            for (size_t cell = 0; cell < cell_count; cell++)
+                w[cell] = (float)out->occupied[cell];
+            size_t group = (size_t)g * 4, count = stride - group < 4 ? stride - group : 4;
+            failed |= smooth_cells(out->value, stride, group, count, w, out->cells, median) != 0;
+        }
+        /* the smoothed occupancy, the same for every group */
         for (size_t cell = 0; cell < cell_count; cell++)
             weight[cell] = (float)out->occupied[cell];
-        size_t count = stride - group < 4 ? stride - group : 4;
-        ok = smooth_cells(out->value, stride, group, count, weight, out->cells, median) == 0;
+        failed |= smooth_cells(out->value, stride, 0, 0, weight, out->cells, median) != 0;
+        ok = !failed;
     }
     if (ok) {
         if (median == 0)
@@ -683,6 +748,7 @@ static bool smooth_halves_sh(ScatteredLight *out, const Medium *volume, const fl
     free(a);
     free(b);
     free(weight);
+    free(scratch);
     if (!ok) {
         free(passes);
         return false;
@@ -721,12 +787,13 @@ CloudStatus light_trace(const LightTraceInput *in, ScatteredLight *out, Diagnost
         sh_phase_moments(in->phase, in->band, moments);
         for (int l = 0; l <= in->band; l++)
             t.moments[l] = (float)moments[l];
+        sh_norms_init(&t.norms, in->band);
         out->eyes = malloc((size_t)in->eye_count * sizeof *out->eyes);
         if (out->eyes)
             memcpy(out->eyes, in->eyes, (size_t)in->eye_count * sizeof *out->eyes);
     }
     size_t floats = cell_count * t.eye_stride;
-    out->value = calloc(floats, sizeof *out->value);
+    out->value = big_calloc(floats, sizeof *out->value);
     out->occupied = calloc(cell_count, sizeof *out->occupied);
     if (!out->value || !out->occupied || (in->band > 0 && !out->eyes)) {
         scattered_light_free(out);
@@ -759,15 +826,61 @@ CloudStatus light_trace(const LightTraceInput *in, ScatteredLight *out, Diagnost
     return CLOUD_OK;
 }
 
-/* Per-cell values to voxels: every occupied voxel gets the trilinear interpolation between
- * the centres of the occupied cells around it. `values` holds a cell's channels at
- * values[cell·stride + channel]; channel 0 goes into sun, channels 1..3 (with a sky) into
- * sky. The one interpolation of the traced light, for one eye's field and for the mean. */
+/* Per-cell values to one voxel (i, j, k): the trilinear interpolation between the centres
+ * of the occupied cells around it, into out[0 .. channels); 0 when no occupied cell is
+ * near (out untouched). `values` holds a cell's channels at values[cell·stride + channel].
+ * The one interpolation of the traced light, for one eye's field and for the mean, whole
+ * (cells_to_voxels) or voxel by voxel as the ray caster asks (eye_light_at). */
+static inline int cell_light_voxel(const ScatteredLight *light, const float *values, size_t stride, int i, int j,
+                                   int k, float out[4])
+{
+    const int s = light->cell;
+    int voxel[3] = {i, j, k};
+    int c0[3];
+    float f[3];
+    for (int a = 0; a < 3; a++) {
+        /* cell coordinates, cell centres at integers */
+        float q = ((float)(voxel[a] - light->lo[a]) + 0.5f) / (float)s - 0.5f;
+        if (s == 1)
+            q = (float)(voxel[a] - light->lo[a]);
+        c0[a] = (int)floorf(q);
+        f[a] = q - (float)c0[a];
+    }
+    float sum[4] = {0.0f, 0.0f, 0.0f, 0.0f}, total = 0.0f;
+    for (int corner = 0; corner < 8; corner++) {
+        int c[3];
+        float w = 1.0f;
+        for (int a = 0; a < 3; a++) {
+            int upper = (corner >> a) & 1;
+            c[a] = c0[a] + upper;
+            w *= upper ? f[a] : 1.0f - f[a];
+            if (c[a] < 0 || c[a] >= light->cells[a])
+                w = 0.0f;
+        }
+        if (w <= 0.0f)
+            continue;
+        size_t cell = (size_t)c[0] + (size_t)light->cells[0] * ((size_t)c[1] + (size_t)light->cells[1] * (size_t)c[2]);
+        if (!light->occupied[cell])
+            continue;
+        const float *v = values + cell * stride;
+        for (int ch = 0; ch < light->channels; ch++)
+            sum[ch] += w * v[ch];
+        total += w;
+    }
+    if (total <= 0.0f)
+        return 0;
+    for (int ch = 0; ch < light->channels; ch++)
+        out[ch] = sum[ch] / total;
+    return 1;
+}
+
+/* Every occupied voxel's interpolation (cell_light_voxel): channel 0 into sun, channels
+ * 1..3 (with a sky) into sky. */
 static void cells_to_voxels(const ScatteredLight *light, const Medium *volume, const float *values, size_t stride,
                             float *sun, float *sky)
 {
     const VoxelGrid *grid = volume->grid;
-    const int s = light->cell, has_sky = light->channels == 4;
+    const int has_sky = light->channels == 4;
 #pragma omp parallel for schedule(static)
     for (int k = volume->lo[2]; k < volume->hi[2]; k++)
         for (int j = volume->lo[1]; j < volume->hi[1]; j++)
@@ -775,45 +888,49 @@ static void cells_to_voxels(const ScatteredLight *light, const Medium *volume, c
                 size_t index = grid_index(grid, i, j, k);
                 if (grid->density[index] <= 0.0f)
                     continue;
-                int voxel[3] = {i, j, k};
-                int c0[3];
-                float f[3];
-                for (int a = 0; a < 3; a++) {
-                    /* cell coordinates, cell centres at integers */
-                    float q = ((float)(voxel[a] - light->lo[a]) + 0.5f) / (float)s - 0.5f;
-                    if (s == 1)
-                        q = (float)(voxel[a] - light->lo[a]);
-                    c0[a] = (int)floorf(q);
-                    f[a] = q - (float)c0[a];
-                }
-                float sum[4] = {0.0f, 0.0f, 0.0f, 0.0f}, total = 0.0f;
-                for (int corner = 0; corner < 8; corner++) {
-                    int c[3];
-                    float w = 1.0f;
-                    for (int a = 0; a < 3; a++) {
-                        int upper = (corner >> a) & 1;
-                        c[a] = c0[a] + upper;
-                        w *= upper ? f[a] : 1.0f - f[a];
-                        if (c[a] < 0 || c[a] >= light->cells[a])
-                            w = 0.0f;
-                    }
-                    if (w <= 0.0f)
-                        continue;
-                    size_t cell = (size_t)c[0] + (size_t)light->cells[0] * ((size_t)c[1] + (size_t)light->cells[1] * (size_t)c[2]);
-                    if (!light->occupied[cell])
-                        continue;
-                    const float *v = values + cell * stride;
-                    for (int ch = 0; ch < light->channels; ch++)
-                        sum[ch] += w * v[ch];
-                    total += w;
-                }
-                if (total <= 0.0f)
+                float v[4];
+                if (!cell_light_voxel(light, values, stride, i, j, k, v))
                     continue;
-                sun[index] = sum[0] / total;
+                sun[index] = v[0];
                 if (has_sky)
                     for (int ch = 0; ch < 3; ch++)
-                        sky[3 * index + (size_t)ch] = sum[1 + ch] / total;
+                        sky[3 * index + (size_t)ch] = v[1 + ch];
             }
+}
+
+CloudStatus scattered_light_eye(const ScatteredLight *light, const Medium *volume, int eye, EyeLight *out,
+                                Diagnostic *d)
+{
+    out->light = light;
+    out->evaluated = NULL;
+    out->values = light->value + (size_t)eye * (size_t)light->channels;
+    out->stride = (size_t)light->eye_count * (size_t)light->channels;
+    if (light->band > 0) {
+        /* this eye's field per cell, then interpolated as a one-eye light */
+        size_t cell_count = (size_t)light->cells[0] * (size_t)light->cells[1] * (size_t)light->cells[2];
+        out->evaluated = malloc(cell_count * (size_t)light->channels * sizeof *out->evaluated);
+        if (!out->evaluated)
+            return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory for the scattered light");
+        sh_field_of_eye(light, volume, light->value, light->eyes[eye], out->evaluated, 1);
+        out->values = out->evaluated;
+        out->stride = (size_t)light->channels;
+    }
+    return CLOUD_OK;
+}
+
+void eye_light_at(const void *eye_light, const int voxel[3], float out[4])
+{
+    const EyeLight *e = eye_light;
+    out[0] = out[1] = out[2] = out[3] = 0.0f;
+    (void)cell_light_voxel(e->light, e->values, e->stride, voxel[0], voxel[1], voxel[2], out);
+}
+
+void eye_light_free(EyeLight *eye_light)
+{
+    if (!eye_light)
+        return;
+    free(eye_light->evaluated);
+    eye_light->evaluated = NULL;
 }
 
 /* The fields *sun (one channel) and, with a sky, *sky (three), all zero; false when out of

@@ -4,6 +4,8 @@
 #include <float.h>
 #include <stdlib.h>
 
+#include "big_alloc.h"
+
 float sun_optical_depth(const Medium *volume, vec3s point, vec3s to_sun)
 {
     VoxelWalk walk;
@@ -26,7 +28,7 @@ CloudStatus sun_tracer_init(SunTracer *tracer, const Medium *volume, vec3s light
     const VoxelGrid *grid = volume->grid;
     tracer->volume = volume;
     tracer->to_sun = glms_vec3_negate(light_dir);
-    tracer->full_sun = malloc(grid_voxel_count(grid));
+    tracer->full_sun = big_calloc(grid_voxel_count(grid), 1);
     if (!tracer->full_sun)
         return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory for the sunlight pass");
     const ptrdiff_t stride[3] = {1, grid->nx, (ptrdiff_t)grid->nx * grid->ny};
@@ -103,6 +105,11 @@ float sun_tracer_depth_to(const SunTracer *tracer, vec3s point, float tau_limit)
 
 CloudStatus sun_field_compute(VoxelField *field, const SunTracer *tracer, Diagnostic *d)
 {
+    return sun_field_compute_to(field, tracer, SUN_TAU_MAX, d);
+}
+
+CloudStatus sun_field_compute_to(VoxelField *field, const SunTracer *tracer, float tau_limit, Diagnostic *d)
+{
     const Medium *volume = tracer->volume;
     const VoxelGrid *grid = volume->grid;
     if (!voxel_field_create(field, volume, 1))
@@ -118,7 +125,7 @@ CloudStatus sun_field_compute(VoxelField *field, const SunTracer *tracer, Diagno
                 vec3s centre = {{volume->origin.raw[0] + (float)i + 0.5f,
                                  volume->origin.raw[1] + (float)j + 0.5f,
                                  volume->origin.raw[2] + (float)k + 0.5f}};
-                field->value[v] = sun_tracer_depth(tracer, centre);
+                field->value[v] = sun_tracer_depth_to(tracer, centre, tau_limit);
             }
     return CLOUD_OK;
 }
