@@ -260,6 +260,20 @@ static void test_shape(void)
     CHECK_NEAR(c.shape.cover, 1, 0);
     CHECK_NEAR(c.shape.wisps, 0.2, 0);
     cloud_desc_free(&c);
+    /* The other ends of the ranges are accepted too. */
+    CHECK(parse("cloud minimal coordinates <0,0,0> maximal coordinates <9,9,9>\n"
+                "shape cumulus relief 0.1 turrets 0.1 taper 1 over 0.05\n",
+                &c, &d) == CLOUD_OK);
+    CHECK_NEAR(c.shape.relief, 0.1, 0);
+    CHECK_NEAR(c.shape.cover, 0.1, 0);
+    CHECK_NEAR(c.shape.taper, 1, 0);
+    CHECK_NEAR(c.shape.taper_height, 0.05, 0);
+    cloud_desc_free(&c);
+    CHECK(parse("cloud minimal coordinates <0,0,0> maximal coordinates <9,9,9>\n"
+                "shape cumulus taper 0.1 over 1\n",
+                &c, &d) == CLOUD_OK);
+    CHECK_NEAR(c.shape.taper_height, 1, 0);
+    cloud_desc_free(&c);
 
     CHECK(parse("cloud minimal coordinates <0,0,0> maximal coordinates <9,9,9>\n"
                 "noise seed 3\n"
@@ -464,6 +478,26 @@ static const BadCase bad_cases[] = {
     {HEAD "shape cumulus relief 1 turrets 0.5 relief 1", 2, 36, SYN,
      "'relief' given twice (first at line 2)"},
     {HEAD "turrets 0.5", 2, 1, SYN, "'turrets' must follow 'shape cumulus'"},
+    /* The new items' other limits, 'over' out of place, and items out of place. */
+    {HEAD "shape cumulus relief 2.0000001", 2, 22, VAL,
+     "relief must be between 0.1 and 2, not 2.0000001"},
+    {HEAD "shape cumulus relief nan", 2, 22, SYN, "expected a number for the relief, found 'nan'"},
+    {HEAD "shape cumulus turrets 1.5", 2, 23, VAL, "turrets must be between 0.1 and 1, not 1.5"},
+    {HEAD "shape cumulus taper 0.09", 2, 21, VAL, "taper must be between 0.1 and 1, not 0.09"},
+    {HEAD "shape cumulus taper 0.5 over 0.049", 2, 30, VAL,
+     "taper height must be between 0.05 and 1, not 0.049"},
+    {HEAD "shape cumulus taper 0.5 over\nellipsoid center <1,1,1> semiaxis <1,1,1>", 3, 1, SYN,
+     "expected a number for the taper height, found 'ellipsoid'"},
+    {HEAD "shape cumulus taper 0.5 over 0.3\n  taper 0.6", 3, 3, SYN,
+     "'taper' given twice (first at line 2)"},
+    {HEAD "shape cumulus taper 0.5 over 0.3 over 0.3", 2, 34, SYN,
+     "expected a noise setting, 'ellipsoid' or end of file, found 'over'"},
+    {HEAD "shape cumulus over 0.5", 2, 15, SYN,
+     "expected a noise setting, 'ellipsoid' or end of file, found 'over'"},
+    {HEAD "relief 1 shape cumulus", 2, 1, SYN, "'relief' must follow 'shape cumulus'"},
+    {HEAD "shape ellipsoids taper 0.5", 2, 18, SYN, "'taper' must follow 'shape cumulus'"},
+    {HEAD "shape cumulus\nellipsoid center <1,1,1> semiaxis <1,1,1>\nrelief 1", 4, 1, SYN,
+     "expected 'ellipsoid' or end of file, found 'relief'"},
     /* CRLF: columns count from the LF */
     {"cloud\r\nminimal coordinates <0,0,0>\r\nmaximal coordinates <1,1\r\n", 4, 1, SYN,
      "expected ',' between the triple's numbers, found end of file"},
