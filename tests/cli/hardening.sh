@@ -258,5 +258,41 @@ sed 's/maximal coordinates <15, 15, 15>/maximal coordinates <1290, 1290, 1290>/'
 quick 1 "$cloudgen" huge.cloud -o huge.txt
 err_has "huge.cloud:3:21: error: the grid would hold 2151685171 voxels, more than the limit of 2147483648"
 
+# --- 10. shape cumulus' relief, turrets and taper at their limits -------------------------
+# Lobes far larger than the grid, a taper over a twentieth of the height of an ellipsoid
+# smaller than a voxel, sparse turrets on one voxel, semi-axes 600 orders of magnitude
+# apart: each a whole grid of densities in [0,1], in bounded time.
+# limits NAME NX*NY*NZ LINES...: the description, then cloudgen must give that full grid
+limits() {
+    local name=$1 voxels=$2; shift 2
+    printf '%s\n' "$@" >"$name.cloud"
+    quick 0 "$cloudgen" "$name.cloud" -o "$name.txt"
+    awk -v want="$voxels" 'NR <= 3 { n = NR == 1 ? $1 : n * $1; next }
+        !($1 >= 0 && $1 <= 1) { bad = 1 } END { exit !(n == want && NR - 3 == want && !bad) }' \
+        "$name.txt" || fail "$name.cloud did not give a full grid of densities in [0,1]"
+}
+grid16='cloud minimal coordinates <0,0,0> maximal coordinates <15,15,15>'
+limits huge_lobes 4096 "$grid16" 'shape cumulus relief 2 lobe size 4096' \
+    'ellipsoid center <8,8,8> semiaxis <0.01,0.01,0.01>' \
+    'ellipsoid center <8,8,8> semiaxis <6,5,6> border density 0.7'
+limits thin_taper 4096 "$grid16" 'shape cumulus taper 0.1 over 0.05 relief 2' \
+    'ellipsoid center <8,8,8> semiaxis <0.05,0.01,0.05>'
+limits one_voxel 1 'cloud minimal coordinates <0,0,0> maximal coordinates <0,0,0>' \
+    'shape cumulus turrets 0.1 relief 2 taper 0.1 over 0.05 lobe size 4096' \
+    'ellipsoid center <0,0,0> semiaxis <1,1,1>'
+limits skewed 4096 "$grid16" 'shape cumulus relief 2 turrets 0.1 taper 0.1 over 0.05' \
+    'ellipsoid center <8,8,8> semiaxis <1e300,1e-300,1>'
+# ... and past them, or out of place: a positioned error and no grid
+printf '%s\n' "$grid16" 'shape cumulus taper 0.5 over 0.3' '  taper 0.5 over 0.3' >twice.cloud
+quick 1 "$cloudgen" twice.cloud -o twice.txt
+err_has "twice.cloud:3:3: error: 'taper' given twice (first at line 2)"
+printf '%s\n' "$grid16" 'noise octaves 3 relief 1' >no_shape.cloud
+quick 1 "$cloudgen" no_shape.cloud -o no_shape.txt
+err_has "no_shape.cloud:2:17: error: 'relief' must follow 'shape cumulus'"
+printf '%s\n' "$grid16" 'shape cumulus turrets 0.1 relief 2.01' >past.cloud
+quick 1 "$cloudgen" past.cloud -o past.txt
+err_has "past.cloud:2:34: error: relief must be between 0.1 and 2, not 2.01"
+[ -e twice.txt ] || [ -e no_shape.txt ] || [ -e past.txt ] && fail "a refused cumulus item left a grid"
+
 no_temporaries "$work" "the whole script"
 finish cli.hardening
