@@ -2,7 +2,8 @@
 # links no GL); cloudscene: a GLFW window or an OSMesa buffer opened at run time.
 add_library(cloudscenelib STATIC gl_api.c terrain.c world.c inside.c scene.c flight.c)
 target_include_directories(cloudscenelib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(cloudscenelib PUBLIC cloudparse cloudcore)
+find_package(Threads REQUIRED) # the tone map's second thread (world.c)
+target_link_libraries(cloudscenelib PUBLIC cloudparse cloudcore Threads::Threads)
 cloud_target_defaults(cloudscenelib)
 
 add_executable(cloudscene cloudscene.c context.c)

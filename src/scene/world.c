@@ -2,6 +2,7 @@
 #include "world.h"
 
 #include <math.h>
+#include <pthread.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -201,16 +202,44 @@ float world_half_to_float(uint16_t half)
     return sign ? -v : v;
 }
 
-void world_tonemap_half(const ToneTable *t, const uint16_t *rgba, size_t pixels, unsigned char *out)
+typedef struct ToneJob {
+    const ToneTable *table;
+    const uint16_t *rgba;
+    size_t pixels;
+    unsigned char *out;
+} ToneJob;
+
+static void *tonemap_half_job(void *arg)
 {
-    for (size_t i = 0; i < pixels; i++) {
-        const uint16_t *p = rgba + 4 * i;
-        unsigned char *o = out + 4 * i;
-        o[0] = t->half_code[p[0]];
-        o[1] = t->half_code[p[1]];
-        o[2] = t->half_code[p[2]];
+    const ToneJob *job = arg;
+    const unsigned char *code = job->table->half_code;
+    for (size_t i = 0; i < job->pixels; i++) {
+        const uint16_t *p = job->rgba + 4 * i;
+        unsigned char *o = job->out + 4 * i;
+        o[0] = code[p[0]];
+        o[1] = code[p[1]];
+        o[2] = code[p[2]];
         o[3] = 255;
     }
+    return NULL;
+}
+
+void world_tonemap_half(const ToneTable *t, const uint16_t *rgba, size_t pixels, unsigned char *out)
+{
+    /* The second half on a thread of its own, made for this frame (tens of µs against
+     * the ~1.5 ms of a 1280 × 720 frame's table loads): the GL driver's threads are idle
+     * by now, and a thread that ends leaves no waiting worker behind to take their cores
+     * in the next frame, as OpenMP's would. */
+    size_t first = pixels / 2;
+    ToneJob head = {t, rgba, first, out}, tail = {t, rgba + 4 * first, pixels - first, out + 4 * first};
+    pthread_t thread;
+    if (pixels < WORLD_TONE_THREAD_PIXELS || pthread_create(&thread, NULL, tonemap_half_job, &tail) != 0) {
+        head.pixels = pixels; /* small, or no thread to be had: all here */
+        tonemap_half_job(&head);
+        return;
+    }
+    tonemap_half_job(&head);
+    pthread_join(thread, NULL);
 }
 
 unsigned char world_tone_lookup(const ToneTable *t, float radiance)

@@ -75,8 +75,9 @@ void world_tone_table(double exposure_ev, ToneTable *table);
 void world_tonemap(const ToneTable *table, const float *rgba, size_t pixels, unsigned char *out);
 unsigned char world_tone_lookup(const ToneTable *table, float radiance);
 
-/* The same for a frame of RGBA half floats. One thread: it runs once a frame, between
- * the GL driver's own threads, where OpenMP's waiting workers would take their cores. */
+/* The same for a frame of RGBA half floats; from WORLD_TONE_THREAD_PIXELS pixels on, in
+ * two threads (the caller's and one made for the call). */
+enum { WORLD_TONE_THREAD_PIXELS = 1 << 16 };
 void world_tonemap_half(const ToneTable *table, const uint16_t *rgba, size_t pixels, unsigned char *out);
 
 /* A binary16 value as a float (exact). */
