@@ -151,7 +151,7 @@ CloudStatus full_scene_render(FullScene *scene, int view, const RenderOptions *o
     RaycastInput input = {.volume = &physics->medium, .sun = physics_sun(physics), .shadow = &scene->sun_tracer,
                           .phase = &physics->phase, .albedo = physics->albedo,
                           .multiple_at = scene->traced ? eye_light_at : NULL, .multiple_source = &eye,
-                          .multiple_rgb_at = scene->scattered.channels == 4, 
+                          .multiple_rgb_at = scene->scattered.channels == 4,
                           .sun_depth = scene->sun_depth.value ? &scene->sun_depth : NULL};
     status = raycast_image(&input, &scene->views[view], options, out, d);
     eye_light_free(&eye);

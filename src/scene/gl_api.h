@@ -62,7 +62,6 @@
     X(void, ActiveTexture, (GLenum))                                                     \
     X(void, MultiTexCoord2f, (GLenum, GLfloat, GLfloat))                                 \
     X(const GLubyte *, GetString, (GLenum))                                              \
-    X(void, TexCoord3f, (GLfloat, GLfloat, GLfloat))                                     \
     X(void, ColorPointer, (GLint, GLenum, GLsizei, const GLvoid *))                      \
     X(void, DrawPixels, (GLsizei, GLsizei, GLenum, GLenum, const GLvoid *))              \
     X(void, Fogi, (GLenum, GLint))                                                       \

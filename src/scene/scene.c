@@ -747,7 +747,7 @@ static CloudStatus world_gl_init(Scene *s, const GLApi *gl, Diagnostic *d)
      * at the coordinates the cube map would take there (world_cube_coords, exact on a
      * plane face), and clamped at its edges as a cube map without seamless filtering.
      * The same texels at the same places, without the rasteriser choosing a face and
-     * dividing per pixel: the sky is most of a frame's pixels, and this was 10 % of
+     * dividing per pixel: the sky is most of a frame's pixels, and this was 10–25 % of
      * the valley's frame time in llvmpipe. */
     gl->GenTextures(6, w->sky_face);
     gl->PixelStorei(GL_UNPACK_ALIGNMENT, 1);
@@ -867,7 +867,6 @@ typedef struct BlockOrder {
     size_t block;
     float distance;
 } BlockOrder;
-
 
 static CloudStatus terrain_blocks_build(Scene *s)
 {
@@ -1008,8 +1007,8 @@ CloudStatus scene_gl_init(Scene *s, const GLApi *gl, int max_texture, Diagnostic
     gl->GenTextures(1, &s->shadow_texture);
     /* the terrain's triangles */
     int n = s->terrain.size;
-    s->terrain_index_count = (size_t)(n - 1) * (size_t)(n - 1) * 6;
-    s->terrain_index = malloc(s->terrain_index_count * sizeof *s->terrain_index);
+    size_t index_count = (size_t)(n - 1) * (size_t)(n - 1) * 6; /* two triangles a cell */
+    s->terrain_index = malloc(index_count * sizeof *s->terrain_index);
     s->terrain_fog = malloc((size_t)n * (size_t)n * sizeof *s->terrain_fog);
     if (!s->shadow || !s->terrain_index || !s->terrain_fog)
         return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");

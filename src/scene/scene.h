@@ -106,7 +106,6 @@ typedef struct Scene {
     struct BlockOrder *terrain_block_order; /* this frame's visible blocks */
     size_t terrain_block_count;
     float *terrain_fog;       /* per terrain point, the optical depth of the fog this frame */
-    size_t terrain_index_count;
     SceneWorld *world;        /* one world (a physical sky, SPEC §10); NULL: the thesis look */
     int frame_in_memory;      /* one world: keep the tone-mapped frame for scene_frame_pixels
                                  rather than draw it into the default framebuffer, where
