@@ -21,6 +21,7 @@
 #include "nishita.h"
 #include "raycast.h"
 #include "render.h"
+#include "sky.h"
 #include "full.h"
 #include "method.h"
 #include "render_params.h"
@@ -78,6 +79,10 @@ static void print_usage(FILE *stream)
           "                          every method, pictures and view sets alike; default 1,\n"
           "                          the pixel's centre (SPEC 5); pathtrace spreads the\n"
           "                          paths of --spp over the strata\n"
+          "      --background=WHAT   black (the default: the cloud alone, premultiplied, for\n"
+          "                          compositing) or sky: the picture over the sky it was\n"
+          "                          lit by, opaque, as an eye sees them (needs the file's\n"
+          "                          sky item; one picture, not a view set)\n"
           "      --view-size=PX      octahedral: pixels a side of each view (default: the\n"
           "                          file's resolution)\n"
           "      --out-dir=DIR       the view set's folder (default: NAME-views, here)\n"
@@ -334,7 +339,7 @@ static char *default_output(const char *params_path, const char *ext)
  * `output`, or NAME.exr and NAME.png here), the grid, the method, the files. */
 static int render_picture(const char *params_path, const RenderParams *params, const CloudMethod *chosen,
                           const char *output, int threads, int quiet, int stats, int order_images,
-                          const char *error_image)
+                          const char *error_image, int over_sky)
 {
     Diagnostic diag;
     diag_clear(&diag);
@@ -376,6 +381,11 @@ static int render_picture(const char *params_path, const RenderParams *params, c
         fprintf(stderr, "%s\n", rendered.summary);
     if (stats)
         print_stats(&render_stats, params, &grid);
+    /* only the picture is put over the sky; the layers (orders, error) stay the cloud's */
+    if (over_sky && sky_composite_picture(params, &rendered.image, &diag) != CLOUD_OK) {
+        diag_write(stderr, &diag);
+        goto finish;
+    }
     for (int i = 0; i < 2 && outputs[i]; i++) {
         if (image_write(&rendered.image, outputs[i], params->exposure_ev, &diag) != CLOUD_OK) {
             diag_write(stderr, &diag);
@@ -413,6 +423,7 @@ int main(int argc, char **argv)
         {"above", no_argument, NULL, 'A'},
         {"view-size", required_argument, NULL, 'Z'},
         {"pixel-samples", required_argument, NULL, 'X'},
+        {"background", required_argument, NULL, 'B'},
         {"ground", required_argument, NULL, 'G'},
         {"threads", required_argument, NULL, 'j'},
         {"stats", no_argument, NULL, 'S'},
@@ -429,7 +440,7 @@ int main(int argc, char **argv)
     const char *out_dir = NULL;
     double ground = 0.0;
     double exposure = 0.0;
-    int have_exposure = 0;
+    int have_exposure = 0, over_sky = 0;
     int c;
     while ((c = getopt_long(argc, argv, "o:m:n:p:e:j:s:qhV", options, NULL)) != -1) {
         switch (c) {
@@ -502,6 +513,13 @@ int main(int argc, char **argv)
                 return 2;
             }
             break;
+        case 'B':
+            if (strcmp(optarg, "black") != 0 && strcmp(optarg, "sky") != 0) {
+                fprintf(stderr, "cloudrender: --background wants 'black' or 'sky', not '%s'\n", optarg);
+                return 2;
+            }
+            over_sky = strcmp(optarg, "sky") == 0;
+            break;
         case 'Z':
             if (!parse_int(optarg, 1, CLOUD_IMAGE_MAX_SIDE, &view_size)) {
                 fprintf(stderr, "cloudrender: --view-size wants pixels from 1 to %d, not '%s'\n", CLOUD_IMAGE_MAX_SIDE,
@@ -569,6 +587,12 @@ int main(int argc, char **argv)
     }
     if (grid && above) {
         fputs("cloudrender: an octahedral view set (--views oct:N) sees the cloud from every side: no --above\n",
+              stderr);
+        return 2;
+    }
+    if (views && over_sky) {
+        fputs("cloudrender: a view set's pictures are the cloud alone, for the fly-through to put over its "
+              "sky: no --background sky\n",
               stderr);
         return 2;
     }
@@ -641,8 +665,14 @@ int main(int argc, char **argv)
         exit_code = make_view_set(params_path, &params, set, threads, quiet, stats);
         goto finish;
     }
+    if (over_sky && params.sky == SKY_NONE) {
+        fprintf(stderr, "%s: error: --background sky puts the picture over the sky it was lit by, and the file "
+                        "gives no 'sky' item (methods full and pathtrace render one)\n",
+                params_path);
+        goto finish;
+    }
     exit_code = render_picture(params_path, &params, chosen, output, threads, quiet, stats, order_images,
-                               error_image);
+                               error_image, over_sky);
 finish:
     render_params_free(&params);
     return exit_code;

@@ -20,4 +20,12 @@ void sky_model_init(SkyModel *sky, const RenderParams *params, vec3s to_sun);
 /* The sky's RGB radiance seen in direction `dir` (unit; looking at the sky). */
 void sky_radiance(const SkyModel *sky, vec3s dir, double rgb[3]);
 
+/* The picture over the sky it was lit by, as an eye would see them together (SPEC §10's
+ * composite, L_cloud + T·L_behind): each pixel's radiance gains (1 − α)·L_sky in the
+ * direction of its centre's ray — `below` under the horizon — and α becomes 1. The image
+ * is `params`' camera's picture. CLOUD_ERR_VALUE (nothing changed) when params give no
+ * sky, or the image is not the camera's size. */
+struct Image;
+CloudStatus sky_composite_picture(const RenderParams *params, struct Image *image, Diagnostic *d);
+
 #endif

@@ -71,6 +71,7 @@ value_for() { # a valid value for an option's argument
         ground) echo -5 ;;
         view-size) echo 8 ;;
         pixel-samples) echo 4 ;;
+        background) echo black ;;
         *) return 1 ;;
     esac
 }
@@ -274,6 +275,22 @@ cmp -s "$work/full1.exr" "$work/nishita1.exr" || fail "method full at order 1 di
 variant fullsky '$a method full\nphotons 50000\nsky preetham turbidity 3'
 expect 0 "$cloudrender" --quiet "$work/fullsky.render" -o "$work/fullsky.exr" --stats
 err_has "from the sky"
+# --background sky: the picture over the sky it was lit by (values: test_render); black is
+# the default; refused without a sky (exit 1) and for view sets (exit 2), writing nothing.
+expect 0 "$cloudrender" --quiet --background black "$work/fullsky.render" -o "$work/fullsky_black.exr"
+cmp -s "$work/fullsky.exr" "$work/fullsky_black.exr" || fail "--background black changed the picture"
+expect 0 "$cloudrender" --quiet --background sky "$work/fullsky.render" -o "$work/fullsky_over.exr"
+is_exr "$work/fullsky_over.exr" || fail "--background sky wrote no EXR"
+cmp -s "$work/fullsky.exr" "$work/fullsky_over.exr" && fail "--background sky changed nothing"
+expect 1 "$cloudrender" --background sky "$work/base.render" -o "$work/nosky.exr"
+err_has "$work/base.render: error: --background sky puts the picture over the sky it was lit by"
+[ -e "$work/nosky.exr" ] && fail "a refused --background sky wrote a picture"
+expect 2 "$cloudrender" --background sky --views 2 --out-dir "$work/skyset" "$work/fullsky.render"
+err_has "no --background sky"
+[ -e "$work/skyset" ] && fail "a refused --background sky made a view set folder"
+expect 2 "$cloudrender" --background blue "$work/base.render" -o "$work/blue.exr"
+err_has "--background wants 'black' or 'sky', not 'blue'"
+[ -e "$work/blue.exr" ] && fail "a refused --background wrote a picture"
 # Orders nishita cannot compute; the command line wins over the file.
 variant order0 '$a order 0'
 refuse "$work/order0.render" "$work/order0.render: error: method nishita computes orders 1 to 3; the file asks for 0"

@@ -2,7 +2,7 @@
  * empty grid, Beer–Lambert alpha of a homogeneous slab, thin-slab single scattering
  * (reflected and transmitted), a homogeneous sphere's single scattering by 1-D quadrature,
  * mirror symmetry, orders that only add light, thread-count independence; the fast sun
- * tracer against the plain walk and Beer–Lambert. */
+ * tracer against the plain walk and Beer–Lambert; a picture put over a uniform sky. */
 #include <stdlib.h>
 #include <string.h>
 
@@ -17,6 +17,8 @@
 #include "render.h"
 #include "sunlight.h"
 #include "medium.h"
+#include "camera.h"
+#include "sky.h"
 
 #define PI 3.14159265358979323846
 
@@ -457,6 +459,63 @@ static void test_sun_tracer(void)
     grid_free(&block);
 }
 
+
+/* --background sky: over a uniform sky S (ground G below the horizon) a pixel of radiance
+ * L and alpha α becomes L + (1 − α)·S (or G), alpha 1; without a sky, or for a picture of
+ * another size, the picture is refused unchanged. */
+static void test_sky_composite(void)
+{
+    VoxelGrid g = filled_grid(10, 10, 10, 0.3f);
+    RenderParams p = base_params();
+    set3(p.observer, 0, 0, -30);
+    set3(p.view_direction, 0, -0.1, 1);
+    set3(p.light_vector, 1, -1, 0.5);
+    p.pixel_distance = 0.04;
+    p.width = p.height = 16;
+    p.pattern_size = 5;
+    Image img = render(&g, &p, 0);
+    Image before;
+    Diagnostic d;
+    CHECK(image_create(&before, 16, 16, NULL) == CLOUD_OK);
+    memcpy(before.rgba, img.rgba, sizeof(float) * 4 * 16 * 16);
+    CHECK(sky_composite_picture(&p, &img, &d) == CLOUD_ERR_VALUE); /* no sky */
+    CHECK(memcmp(before.rgba, img.rgba, sizeof(float) * 4 * 16 * 16) == 0);
+    p.sky = SKY_UNIFORM;
+    set3(p.sky_radiance, 0.2, 0.3, 0.5);
+    set3(p.ground_radiance, 0.05, 0.1, 0.02);
+    p.width = 15;
+    CHECK(sky_composite_picture(&p, &img, &d) == CLOUD_ERR_VALUE); /* not its camera's size */
+    CHECK(memcmp(before.rgba, img.rgba, sizeof(float) * 4 * 16 * 16) == 0);
+    p.width = 16;
+    CHECK(sky_composite_picture(&p, &img, &d) == CLOUD_OK);
+    CameraSpec spec = camera_spec_of(&p);
+    Camera camera;
+    CHECK(camera_init(&camera, &spec, NULL) == CLOUD_OK);
+    int compared = 0, wrong = 0, partly = 0, sky_rows = 0, ground_rows = 0;
+    for (int v = 0; v < 16; v++)
+        for (int u = 0; u < 16; u++) {
+            float y = camera_ray(&camera, u, v).raw[1];
+            if (fabsf(y) < 1e-3f)
+                continue; /* on the horizon: either */
+            const double *behind = y > 0.0f ? p.sky_radiance : p.ground_radiance;
+            sky_rows += y > 0.0f;
+            ground_rows += y < 0.0f;
+            const float *was = image_pixel(&before, u, v), *now = image_pixel(&img, u, v);
+            partly += was[3] > 0.01f && was[3] < 0.99f;
+            for (int c = 0; c < 3; c++)
+                wrong += fabs((double)now[c] - ((double)was[c] + (1.0 - (double)was[3]) * behind[c])) > 1e-6;
+            wrong += now[3] != 1.0f;
+            compared++;
+        }
+    CHECK(compared > 200);
+    CHECK(sky_rows > 0 && ground_rows > 0);
+    CHECK(partly > 0); /* the cloud's edge: the blend itself is tested, not only 0 and 1 */
+    CHECK(wrong == 0);
+    image_free(&before);
+    image_free(&img);
+    grid_free(&g);
+}
+
 int main(void)
 {
     test_empty_grid();
@@ -468,5 +527,6 @@ int main(void)
     test_bad_parameters();
     test_sun_colour_and_sky();
     test_sun_tracer();
+    test_sky_composite();
     CHECK_DONE();
 }
