@@ -20,3 +20,7 @@ cloud_target_defaults(base_top)
 add_executable(silhouette_dimension EXCLUDE_FROM_ALL silhouette_dimension.c)
 target_link_libraries(silhouette_dimension PRIVATE cloudcore)
 cloud_target_defaults(silhouette_dimension)
+# The README's pictures side by side (bench/readme_pictures.sh).
+add_executable(montage EXCLUDE_FROM_ALL montage.c)
+target_link_libraries(montage PRIVATE cloudcore)
+cloud_target_defaults(montage)
