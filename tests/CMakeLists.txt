@@ -58,3 +58,18 @@ endif()
 cloud_add_unit_test(test_sky_model unit/test_sky_model.c cloudcore)
 add_test(NAME analytic.sky_model COMMAND test_sky_model)
 set_tests_properties(analytic.sky_model PROPERTIES LABELS "unit;analytic")
+
+# The timeouts above are hang guards sized for a plain build. Under AddressSanitizer and
+# UBSan every test runs several times slower (analytic.full and cli.scene_fly_into passed
+# their guards by minutes on 2 cores, beside the 240-wide congestus' golden), so a
+# sanitizer build gives each test three times its guard: still a hang guard, never a timing.
+if(CLOUD_SANITIZE)
+    get_property(cloud_tests DIRECTORY PROPERTY TESTS)
+    foreach(test IN LISTS cloud_tests)
+        get_test_property(${test} TIMEOUT guard)
+        if(guard)
+            math(EXPR guard "${guard} * 3")
+            set_tests_properties(${test} PROPERTIES TIMEOUT ${guard})
+        endif()
+    endforeach()
+endif()
