@@ -20,7 +20,7 @@
 
 enum {
     ORDER_MAX = 1000,
-    EXTENSION_COUNT = 18 /* the RENDER_SET_* bits */
+    EXTENSION_COUNT = 20 /* the RENDER_SET_* bits */
 };
 
 #define MAX_PIXELS ((double)CLOUD_IMAGE_MAX_PIXELS)
@@ -41,9 +41,10 @@ typedef struct Parser {
 static const char *const extension_keyword[EXTENSION_COUNT] = {
     "voxel size", "extinction",   "asymmetry", "mie weight", "albedo",   "up vector", "method",
     "order",      "pattern size", "samples",   "seed",       "exposure", "output",
-    "sky",        "sun colour", "photons",  "liquid water content", "droplet radius"};
+    "sky",        "sun colour", "photons",  "liquid water content", "droplet radius",
+    "pixel samples", "background"};
 
-enum { SET_EXTINCTION = 1, SET_LIQUID_WATER = 16, SET_DROPLET_RADIUS = 17 }; /* bit indices */
+enum { SET_EXTINCTION = 1, SET_SKY = 13, SET_LIQUID_WATER = 16, SET_DROPLET_RADIUS = 17, SET_BACKGROUND = 19 }; /* bit indices */
 
 /* Liquid water content and droplet radius are the alternative to `extinction`: a file
  * gives one or the other; refused at whichever of them comes second. */
@@ -77,6 +78,17 @@ static CloudStatus optics_from_water(Parser *p)
     r->extinction_per_km = 1500.0 * r->liquid_water_g_m3 / r->droplet_radius_um;
     r->set |= RENDER_SET_EXTINCTION;
     return CLOUD_OK;
+}
+
+/* `background sky` puts the picture over the sky it was lit by: without a sky there is
+ * none, refused at the item. */
+static CloudStatus check_background(Parser *p)
+{
+    if (!p->params.background_sky || p->set_line[SET_SKY])
+        return CLOUD_OK;
+    return lexer_error_at(&p->lx, CLOUD_ERR_SYNTAX, p->set_offset[SET_BACKGROUND],
+                          "'background sky' puts the picture over the sky it was lit by, and the file "
+                          "gives no 'sky' item");
 }
 
 /* An integer in lo..hi for `what`. */
@@ -342,7 +354,8 @@ static CloudStatus method(Parser *p)
  *           | "samples" integer | "seed" integer | "exposure" number | "output" name
  *           | "sky" ("uniform" Colour | "preetham" "turbidity" number ["scale" number])
  *             ["below" Colour] | "sun colour" Colour | "photons" integer
- *           | "liquid water content" number | "droplet radius" number .
+ *           | "liquid water content" number | "droplet radius" number
+ *           | "pixel samples" integer | "background" ("black" | "sky") .
  * (all extensions; each at most once) */
 static CloudStatus extension(Parser *p, const Token *first)
 {
@@ -477,6 +490,25 @@ static CloudStatus extension(Parser *p, const Token *first)
         status = number_in(p, keyword, BOUND_CLOSED, 1, BOUND_CLOSED, 100,
                            "between 1 and 100", &r->droplet_radius_um);
         break;
+    case RENDER_SET_PIXEL_SAMPLES:
+        status = integer_in(p, keyword, 1, RENDER_MAX_PIXEL_SAMPLES, &v);
+        r->pixel_samples = (int)v;
+        break;
+    case RENDER_SET_BACKGROUND: {
+        /* Background = "background" ("black" | "sky") */
+        int sky = 0, black = 0;
+        status = lexer_accept_word(&p->lx, "sky", &sky);
+        if (status == CLOUD_OK && !sky)
+            status = lexer_accept_word(&p->lx, "black", &black);
+        if (status == CLOUD_OK && !sky && !black) {
+            Token tok;
+            status = lexer_peek(&p->lx, &tok);
+            if (status == CLOUD_OK)
+                status = lexer_error_found(&p->lx, &tok, "expected 'black' or 'sky' after 'background'");
+        }
+        r->background_sky = sky;
+        break;
+    }
     default:
         break;
     }
@@ -539,6 +571,8 @@ static CloudStatus render_parameters(Parser *p)
         status = check_up_vector(p);
     if (status == CLOUD_OK)
         status = optics_from_water(p);
+    if (status == CLOUD_OK)
+        status = check_background(p);
     return status;
 }
 

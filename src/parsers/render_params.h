@@ -38,7 +38,9 @@ enum {
     RENDER_SET_SUN_COLOUR = 1u << 14,
     RENDER_SET_PHOTONS = 1u << 15,
     RENDER_SET_LIQUID_WATER = 1u << 16,   /* with RENDER_SET_DROPLET_RADIUS, sets the extinction */
-    RENDER_SET_DROPLET_RADIUS = 1u << 17
+    RENDER_SET_DROPLET_RADIUS = 1u << 17,
+    RENDER_SET_PIXEL_SAMPLES = 1u << 18,
+    RENDER_SET_BACKGROUND = 1u << 19
 };
 
 typedef enum SkyKind {
@@ -72,6 +74,8 @@ typedef struct RenderParams {
     int pattern_size;              /* odd, 11 */
     int samples_per_pixel;         /* path tracing, 64 */
     int pixel_samples;             /* rays per pixel, stratified over it (box filter); 1: its centre */
+    int background_sky;            /* 1: one picture is put over its sky (cloudrender --background
+                                      sky); 0: the cloud alone, premultiplied over black */
     uint32_t seed;                 /* path tracing, 1 */
     double exposure_ev;            /* PNG tone mapping, 0 */
     char *output;                  /* output name relative to the parameter file's folder, or NULL; owned */
@@ -92,7 +96,8 @@ typedef struct RenderParams {
 enum {
     RENDER_PARAMS_MAX_FILE_BYTES = 1 << 20,
     RENDER_MAX_RESOLUTION = 16384,   /* per side */
-    RENDER_MAX_PATTERN_SIZE = 63
+    RENDER_MAX_PATTERN_SIZE = 63,
+    RENDER_MAX_PIXEL_SAMPLES = 1024
 };
 #define RENDER_DEFAULT_PHOTONS 1600000LL
 #define RENDER_MAX_PHOTONS 1000000000000LL

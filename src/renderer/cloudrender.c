@@ -39,7 +39,9 @@ static void print_usage(FILE *stream)
           "of the sun's irradiance. PARAMS may be '-' for standard input (the data file is\n"
           "then relative to the current folder).\n"
           "\n"
-          "Options (each also sayable in the parameter file; the command line wins):\n"
+          "Options (the command line wins over the parameter file, which can also say\n"
+          "output, method, order, pattern size, exposure, spp as 'samples', seed,\n"
+          "photons, pixel samples and background):\n"
           "  -o, --output=FILE       write FILE, format by extension: .exr (linear radiance\n"
           "                          and alpha, 32-bit float) or .png (8-bit, tone mapped,\n"
           "                          straight alpha); default: PARAMS' name with .exr and\n"
@@ -73,8 +75,9 @@ static void print_usage(FILE *stream)
           "                          S x S views (S from 2 to 32) over the whole sphere\n"
           "                          (the octahedral map of game impostors), each framing\n"
           "                          the cloud tightly, each with a depth picture for the\n"
-          "                          fly-through's parallax\n"
-          "      --pixel-samples=N   N rays per pixel at the centres of a grid of strata\n"
+          "                          fly-through's parallax\n",
+          stream);
+    fputs("      --pixel-samples=N   N rays per pixel at the centres of a grid of strata\n"
           "                          over it, averaged (a box filter: antialiased edges),\n"
           "                          every method, pictures and view sets alike; default 1,\n"
           "                          the pixel's centre (SPEC 5); pathtrace spreads the\n"
@@ -82,7 +85,7 @@ static void print_usage(FILE *stream)
           "      --background=WHAT   black (the default: the cloud alone, premultiplied, for\n"
           "                          compositing) or sky: the picture over the sky it was\n"
           "                          lit by, opaque, as an eye sees them (needs the file's\n"
-          "                          sky item; one picture, not a view set)\n"
+          "                          sky item; one picture: a view set is the cloud alone)\n"
           "      --view-size=PX      octahedral: pixels a side of each view (default: the\n"
           "                          file's resolution)\n"
           "      --out-dir=DIR       the view set's folder (default: NAME-views, here)\n"
@@ -339,7 +342,7 @@ static char *default_output(const char *params_path, const char *ext)
  * `output`, or NAME.exr and NAME.png here), the grid, the method, the files. */
 static int render_picture(const char *params_path, const RenderParams *params, const CloudMethod *chosen,
                           const char *output, int threads, int quiet, int stats, int order_images,
-                          const char *error_image, int over_sky)
+                          const char *error_image)
 {
     Diagnostic diag;
     diag_clear(&diag);
@@ -382,7 +385,7 @@ static int render_picture(const char *params_path, const RenderParams *params, c
     if (stats)
         print_stats(&render_stats, params, &grid);
     /* only the picture is put over the sky; the layers (orders, error) stay the cloud's */
-    if (over_sky && sky_composite_picture(params, &rendered.image, &diag) != CLOUD_OK) {
+    if (params->background_sky && sky_composite_picture(params, &rendered.image, &diag) != CLOUD_OK) {
         diag_write(stderr, &diag);
         goto finish;
     }
@@ -440,7 +443,7 @@ int main(int argc, char **argv)
     const char *out_dir = NULL;
     double ground = 0.0;
     double exposure = 0.0;
-    int have_exposure = 0, over_sky = 0;
+    int have_exposure = 0, over_sky = -1; /* --background: -1 not given, 0 black, 1 sky */
     int c;
     while ((c = getopt_long(argc, argv, "o:m:n:p:e:j:s:qhV", options, NULL)) != -1) {
         switch (c) {
@@ -508,7 +511,7 @@ int main(int argc, char **argv)
             }
             break;
         case 'X':
-            if (!parse_int(optarg, 1, 1024, &pixel_samples)) {
+            if (!parse_int(optarg, 1, RENDER_MAX_PIXEL_SAMPLES, &pixel_samples)) {
                 fprintf(stderr, "cloudrender: --pixel-samples wants an integer from 1 to 1024, not '%s'\n", optarg);
                 return 2;
             }
@@ -590,7 +593,7 @@ int main(int argc, char **argv)
               stderr);
         return 2;
     }
-    if (views && over_sky) {
+    if (views && over_sky == 1) {
         fputs("cloudrender: a view set's pictures are the cloud alone, for the fly-through to put over its "
               "sky: no --background sky\n",
               stderr);
@@ -665,14 +668,18 @@ int main(int argc, char **argv)
         exit_code = make_view_set(params_path, &params, set, threads, quiet, stats);
         goto finish;
     }
-    if (over_sky && params.sky == SKY_NONE) {
+    /* a file's `background sky` is for its picture: a view set from the same file is the
+     * cloud alone, as every view set is */
+    if (over_sky >= 0)
+        params.background_sky = over_sky;
+    if (params.background_sky && params.sky == SKY_NONE) {
         fprintf(stderr, "%s: error: --background sky puts the picture over the sky it was lit by, and the file "
                         "gives no 'sky' item (methods full and pathtrace render one)\n",
                 params_path);
         goto finish;
     }
     exit_code = render_picture(params_path, &params, chosen, output, threads, quiet, stats, order_images,
-                               error_image, over_sky);
+                               error_image);
 finish:
     render_params_free(&params);
     return exit_code;

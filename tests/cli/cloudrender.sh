@@ -288,6 +288,22 @@ err_has "$work/base.render: error: --background sky puts the picture over the sk
 expect 2 "$cloudrender" --background sky --views 2 --out-dir "$work/skyset" "$work/fullsky.render"
 err_has "no --background sky"
 [ -e "$work/skyset" ] && fail "a refused --background sky made a view set folder"
+# The same said in the file; the command line wins; a view set from that file is the cloud
+# alone, as every view set (the file's background is for its one picture).
+variant fullsky_file '$a method full\nphotons 50000\nsky preetham turbidity 3\nbackground sky'
+expect 0 "$cloudrender" --quiet "$work/fullsky_file.render" -o "$work/fullsky_file.exr"
+cmp -s "$work/fullsky_over.exr" "$work/fullsky_file.exr" || fail "the file's 'background sky' differs from --background sky"
+expect 0 "$cloudrender" --quiet --background black "$work/fullsky_file.render" -o "$work/fullsky_file_black.exr"
+cmp -s "$work/fullsky.exr" "$work/fullsky_file_black.exr" || fail "--background black did not win over the file's 'background sky'"
+expect 0 "$cloudrender" --quiet --views 2 --out-dir "$work/fileset" "$work/fullsky_file.render"
+[ -s "$work/fileset/fullsky_file.views" ] || fail "a file with 'background sky' made no view set"
+# pixel samples in the file, as --pixel-samples
+variant px4 '$a pixel samples 4'
+expect 0 "$cloudrender" --quiet "$work/px4.render" -o "$work/px4.exr"
+expect 0 "$cloudrender" --quiet --pixel-samples 4 "$work/base.render" -o "$work/px4_cli.exr"
+cmp -s "$work/px4.exr" "$work/px4_cli.exr" || fail "'pixel samples 4' in the file differs from --pixel-samples 4"
+expect 0 "$cloudrender" --quiet "$work/base.render" -o "$work/px1.exr"
+cmp -s "$work/px4.exr" "$work/px1.exr" && fail "'pixel samples 4' changed nothing"
 expect 2 "$cloudrender" --background blue "$work/base.render" -o "$work/blue.exr"
 err_has "--background wants 'black' or 'sky', not 'blue'"
 [ -e "$work/blue.exr" ] && fail "a refused --background wrote a picture"

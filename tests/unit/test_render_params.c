@@ -38,6 +38,8 @@ static void check_defaults(const RenderParams *r)
     CHECK(r->output == NULL);
     CHECK_NEAR(r->liquid_water_g_m3, 0, 0);
     CHECK_NEAR(r->droplet_radius_um, 0, 0);
+    CHECK(r->pixel_samples == 1);
+    CHECK(r->background_sky == 0);
     CHECK(r->set == 0);
 }
 
@@ -418,6 +420,16 @@ static const BadCase bad_cases[] = {
      "droplet radius must be between 1 and 100, not 101"},
     {HEAD "liquid water content 0.3 droplet radius", 9, 40, SYN,
      "expected a number for the droplet radius, found end of file"},
+    /* the picture items of the command line, sayable in the file too (SPEC §5) */
+    {HEAD "pixel samples 0", 9, 15, VAL, "pixel samples must be between 1 and 1024, not 0"},
+    {HEAD "pixel samples 1025", 9, 15, VAL, "pixel samples must be between 1 and 1024, not 1025"},
+    {HEAD "pixel samples 2.5", 9, 15, SYN, "expected an integer for the pixel samples, found '2.5'"},
+    {HEAD "pixel distance 0.1", 9, 7, SYN, "expected 'pixel samples', found 'distance'"},
+    {HEAD "background blue", 9, 12, SYN, "expected 'black' or 'sky' after 'background', found 'blue'"},
+    {HEAD "background", 9, 11, SYN, "expected 'black' or 'sky' after 'background', found end of file"},
+    {HEAD "albedo 1\nbackground sky", 10, 1, SYN,
+     "'background sky' puts the picture over the sky it was lit by, and the file gives no 'sky' item"},
+    {HEAD "background black background sky", 9, 18, SYN, "'background' given twice (first at line 9)"},
 };
 
 static void test_bad_table(void)
@@ -557,8 +569,27 @@ static void test_optics_from_water(void)
     render_params_free(&r);
 }
 
+/* pixel samples and background: the values, either background, a sky after it. */
+static void test_picture_items(void)
+{
+    RenderParams r;
+    Diagnostic d;
+    CHECK(parse(HEAD "pixel samples 16\nbackground black\n", &r, &d) == CLOUD_OK);
+    CHECK(r.pixel_samples == 16 && r.background_sky == 0);
+    CHECK((r.set & RENDER_SET_PIXEL_SAMPLES) && (r.set & RENDER_SET_BACKGROUND));
+    render_params_free(&r);
+    CHECK(parse(HEAD "background sky\nmethod full\nsky uniform <0.1, 0.2, 0.3>\npixel samples 1024\n", &r, &d) ==
+          CLOUD_OK);
+    CHECK(r.background_sky == 1 && r.pixel_samples == 1024 && r.sky == SKY_UNIFORM);
+    render_params_free(&r);
+    CHECK(parse(HEAD "Pixel Samples 1 BACKGROUND SKY sky preetham turbidity 3\n", &r, &d) == CLOUD_OK);
+    CHECK(r.background_sky == 1 && r.pixel_samples == 1);
+    render_params_free(&r);
+}
+
 int main(void)
 {
+    test_picture_items();
     test_optics_from_water();
     test_light_extensions();
     test_init();
