@@ -15,7 +15,8 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cp "$src/examples/$name.cloud" "$src/examples/$name.render" "$work/"
 cd "$work"
-"$build/src/generator/cloudgen" "$name.cloud" -o "$name.txt"
+# the grid the .render names (.txt or .vdb)
+"$build/src/generator/cloudgen" "$name.cloud" -o "$(awk 'tolower($1) == "cloud" { print $2; exit }' "$name.render")"
 "$build/src/renderer/cloudrender" --quiet "$name.render" --views 8 --out-dir ring
 "$build/src/renderer/cloudrender" --quiet "$name.render" --views oct:16 --view-size 128 --out-dir oct
 "$PY" "$src/bench/impostor_fidelity.py" "$build" "$work" "$work/$name.render" \
