@@ -512,7 +512,8 @@ int main(int argc, char **argv)
             break;
         case 'X':
             if (!parse_int(optarg, 1, RENDER_MAX_PIXEL_SAMPLES, &pixel_samples)) {
-                fprintf(stderr, "cloudrender: --pixel-samples wants an integer from 1 to 1024, not '%s'\n", optarg);
+                fprintf(stderr, "cloudrender: --pixel-samples wants an integer from 1 to %d, not '%s'\n",
+                        RENDER_MAX_PIXEL_SAMPLES, optarg);
                 return 2;
             }
             break;
