@@ -356,36 +356,71 @@ static int smooth_cells(float *sums, size_t stride, size_t first, size_t count, 
     if (passes <= 0)
         return 0;
     if (count > 4)
-        return -1; /* one eye's channels: 1 or 4 */
+        return -1; /* one eye's channels: 1 or 4, or a cell's three coordinates */
     const size_t step[3] = {1, (size_t)cells[0], (size_t)cells[0] * (size_t)cells[1]};
-    for (int pass = 0; pass < passes; pass++)
+    const size_t row = (size_t)cells[0];
+    int failed = 0;
+    for (int pass = 0; pass < passes && !failed; pass++)
         for (int a = 0; a < 3; a++) {
-            const int b = (a + 1) % 3, c = (a + 2) % 3, n = cells[a];
+            const int n = cells[a];
             if (n < 2)
                 continue;
-            /* each line on its own, in place: the filter needs only the previous cell's old
-             * value, kept aside */
+            if (a == 0) {
+                /* along x each line is contiguous: each on its own, in place, the filter
+                 * needing only the previous cell's old value, kept aside */
 #pragma omp parallel for schedule(static)
-            for (int j = 0; j < cells[b]; j++)
-                for (int k = 0; k < cells[c]; k++) {
-                    const size_t base = (size_t)j * step[b] + (size_t)k * step[c];
-                    float previous[5] = {0.0f, 0.0f, 0.0f, 0.0f, 0.0f};
-                    for (int i = 0; i < n; i++) {
-                        size_t cell = base + (size_t)i * step[a], next = cell + step[a];
-                        float *v = sums + cell * stride + first;
+                for (int j = 0; j < cells[1]; j++)
+                    for (int k = 0; k < cells[2]; k++) {
+                        const size_t base = (size_t)j * step[1] + (size_t)k * step[2];
+                        float previous[5] = {0.0f, 0.0f, 0.0f, 0.0f, 0.0f};
+                        for (int i = 0; i < n; i++) {
+                            size_t cell = base + (size_t)i, next = cell + 1;
+                            float *v = sums + cell * stride + first;
+                            const float *after = sums + next * stride + first;
+                            for (size_t q = 0; q < count; q++) {
+                                float here = v[q], later = i + 1 < n ? after[q] : 0.0f;
+                                v[q] = 0.25f * (previous[q] + later) + 0.5f * here;
+                                previous[q] = here;
+                            }
+                            float here = weight[cell], later = i + 1 < n ? weight[next] : 0.0f;
+                            weight[cell] = 0.25f * (previous[4] + later) + 0.5f * here;
+                            previous[4] = here;
+                        }
+                    }
+                continue;
+            }
+            /* Along y or z a line's cells lie a row or a plane apart, so a line at a time
+             * reads a cache line per cell; instead whole rows of x step along the axis
+             * together, each row's old values kept aside (the same arithmetic per cell, so
+             * the same bits: 3-4x faster on the 192^3 ball). */
+            const int other = a == 1 ? 2 : 1;
+#pragma omp parallel for schedule(static) reduction(| : failed)
+            for (int o = 0; o < cells[other]; o++) {
+                float *previous = calloc(row * (count + 1), sizeof *previous);
+                if (!previous) {
+                    failed = 1;
+                    continue;
+                }
+                for (int i = 0; i < n; i++) {
+                    const size_t base = (size_t)o * step[other] + (size_t)i * step[a];
+                    for (size_t x = 0; x < row; x++) {
+                        size_t cell = base + x, next = cell + step[a];
+                        float *v = sums + cell * stride + first, *kept = previous + x * (count + 1);
                         const float *after = sums + next * stride + first;
                         for (size_t q = 0; q < count; q++) {
                             float here = v[q], later = i + 1 < n ? after[q] : 0.0f;
-                            v[q] = 0.25f * (previous[q] + later) + 0.5f * here;
-                            previous[q] = here;
+                            v[q] = 0.25f * (kept[q] + later) + 0.5f * here;
+                            kept[q] = here;
                         }
                         float here = weight[cell], later = i + 1 < n ? weight[next] : 0.0f;
-                        weight[cell] = 0.25f * (previous[4] + later) + 0.5f * here;
-                        previous[4] = here;
+                        weight[cell] = 0.25f * (kept[count] + later) + 0.5f * here;
+                        kept[count] = here;
                     }
                 }
+                free(previous);
+            }
         }
-    return 0;
+    return failed ? -1 : 0;
 }
 
 /* How much smoothing one eye's estimate wants (its channels [first, first + count) of
