@@ -423,10 +423,145 @@ static int smooth_cells(float *sums, size_t stride, size_t first, size_t count, 
     return failed ? -1 : 0;
 }
 
+/* The first-order correction at the cloud's boundary. A normalised convolution is a mean
+ * over the occupied cells under its kernel; inside the cloud that mean sits at the cell
+ * itself, but at the cloud's skin the kernel's mass is one-sided and the mean sits at the
+ * kernel's centroid c̄, a cell or more inwards. Where the light changes across the skin
+ * (at real optical depths it rises steeply inwards from a free surface, the way a diffusing
+ * field does) the smoothed value is that of the wrong place, and the skin is what the eye
+ * sees: side lit at τ 100, eight passes made the picture 1.5 % too bright. The correction
+ * moves the value back along the field's own gradient, f = f̄ − ∇f·(c̄ − x) (a
+ * local-linear fit's first-order term, Knutsson & Westin's 1993 "normalised differential
+ * convolution" reduced to a shift), with ∇f taken from the corrected field itself: two
+ * rounds of f ← f̄ − ∇f·(c̄ − x) from f = f̄ (BOUNDARY_ROUNDS; one took deep100_side from
+ * 6.6 % to 5.3 % relative RMSE at 12 passes, two to 4.9 %, four back to 5.2 %: the rounds
+ * are a fixed-point iteration that starts to feed the noise of the gradients back). */
+#define BOUNDARY_ROUNDS 2
+
+/* The kernel's weighted cell coordinates and weights, smoothed as the sums are. */
+typedef struct Centroids {
+    float *moment; /* [cell][axis]: Σ K·occupied·x_axis */
+    float *weight; /* [cell]: Σ K·occupied */
+} Centroids;
+
+static void centroids_free(Centroids *c)
+{
+    free(c->moment);
+    free(c->weight);
+    c->moment = c->weight = NULL;
+}
+
+/* Unsmoothed (0 passes); false when out of memory (nothing held). */
+static bool centroids_init(Centroids *c, const unsigned *occupied, const int cells[3])
+{
+    size_t n = (size_t)cells[0] * (size_t)cells[1] * (size_t)cells[2];
+    c->moment = malloc(n * 3 * sizeof *c->moment);
+    c->weight = malloc(n * sizeof *c->weight);
+    if (!c->moment || !c->weight) {
+        centroids_free(c);
+        return false;
+    }
+    for (size_t cell = 0; cell < n; cell++) {
+        size_t x = cell % (size_t)cells[0], y = cell / (size_t)cells[0] % (size_t)cells[1];
+        size_t z = cell / ((size_t)cells[0] * (size_t)cells[1]);
+        float w = (float)occupied[cell];
+        c->weight[cell] = w;
+        c->moment[3 * cell] = w * (float)x;
+        c->moment[3 * cell + 1] = w * (float)y;
+        c->moment[3 * cell + 2] = w * (float)z;
+    }
+    return true;
+}
+
+/* Corrects channels [first, first + count) of `value` (stride floats a cell: means, the
+ * normalised convolution's result) in place, with the centroids smoothed as they were;
+ * clamped at 0 when `nonnegative` (a field of light; spherical-harmonic coefficients may
+ * be negative). False when out of memory (value untouched). */
+static bool correct_boundary(float *value, size_t stride, size_t first, size_t count, const Centroids *centroids,
+                             const unsigned *occupied, const int cells[3], int nonnegative)
+{
+    const size_t n = (size_t)cells[0] * (size_t)cells[1] * (size_t)cells[2];
+    const size_t step[3] = {1, (size_t)cells[0], (size_t)cells[0] * (size_t)cells[1]};
+    float *mean = malloc(n * count * sizeof *mean), *field = malloc(n * count * sizeof *field);
+    if (!mean || !field) {
+        free(mean);
+        free(field);
+        return false;
+    }
+    for (size_t cell = 0; cell < n; cell++)
+        for (size_t k = 0; k < count; k++)
+            mean[cell * count + k] = field[cell * count + k] = value[cell * stride + first + k];
+    for (int round = 0; round < BOUNDARY_ROUNDS; round++) {
+        if (round > 0)
+            for (size_t cell = 0; cell < n; cell++)
+                for (size_t k = 0; k < count; k++)
+                    field[cell * count + k] = value[cell * stride + first + k];
+#pragma omp parallel for schedule(static)
+        for (int z = 0; z < cells[2]; z++)
+            for (int y = 0; y < cells[1]; y++)
+                for (int x = 0; x < cells[0]; x++) {
+                    const int at[3] = {x, y, z};
+                    size_t cell = (size_t)x + step[1] * (size_t)y + step[2] * (size_t)z;
+                    float w = centroids->weight[cell];
+                    if (!occupied[cell] || !(w > 0.0f))
+                        continue;
+                    float shift[3];
+                    int below[3], above[3];
+                    for (int a = 0; a < 3; a++) {
+                        shift[a] = centroids->moment[3 * cell + (size_t)a] / w - (float)at[a];
+                        below[a] = at[a] > 0 && occupied[cell - step[a]];
+                        above[a] = at[a] + 1 < cells[a] && occupied[cell + step[a]];
+                    }
+                    for (size_t k = 0; k < count; k++) {
+                        float moved = 0.0f;
+                        for (int a = 0; a < 3; a++) {
+                            /* central where both neighbours are in the cloud, else one-sided */
+                            float hi = above[a] ? field[(cell + step[a]) * count + k] : field[cell * count + k];
+                            float lo = below[a] ? field[(cell - step[a]) * count + k] : field[cell * count + k];
+                            int span = above[a] + below[a];
+                            if (span > 0)
+                                moved += (hi - lo) / (float)span * shift[a];
+                        }
+                        float v = mean[cell * count + k] - moved;
+                        value[cell * stride + first + k] = nonnegative && !(v > 0.0f) ? 0.0f : v;
+                    }
+                }
+    }
+    free(mean);
+    free(field);
+    return true;
+}
+
+int light_smooth_means(float *means, const unsigned *occupied, const int cells[3], int passes, int corrected)
+{
+    size_t n = (size_t)cells[0] * (size_t)cells[1] * (size_t)cells[2];
+    float *weight = malloc(n * sizeof *weight);
+    if (!weight)
+        return -1;
+    for (size_t c = 0; c < n; c++) {
+        weight[c] = (float)occupied[c];
+        means[c] *= weight[c];
+    }
+    int status = smooth_cells(means, 1, 0, 1, weight, cells, passes);
+    for (size_t c = 0; c < n; c++)
+        means[c] = occupied[c] && weight[c] > 0.0f ? means[c] / weight[c] : 0.0f;
+    free(weight);
+    if (status == 0 && corrected && passes > 0) {
+        Centroids centroids;
+        status = centroids_init(&centroids, occupied, cells) &&
+                         smooth_cells(centroids.moment, 3, 0, 3, centroids.weight, cells, passes) == 0 &&
+                         correct_boundary(means, 1, 0, 1, &centroids, occupied, cells, 0)
+                     ? 0
+                     : -1;
+        centroids_free(&centroids);
+    }
+    return status;
+}
+
 /* How much smoothing one eye's estimate wants (its channels [first, first + count) of
  * `stride`), by cross-validation of two independent halves A and B (sums per cell): the
- * half-estimate F_A smoothed l passes is compared with the raw F_B over the occupied
- * cells. B's noise is independent of A, so E‖S_l F_A − F_B‖² = E‖S_l F_A − F‖² +
+ * half-estimate F_A smoothed l passes, then corrected at the boundary as the whole will be
+ * (correct_boundary), is compared with the raw F_B over the occupied cells. B's noise is independent of A, so E‖S_l F_A − F_B‖² = E‖S_l F_A − F‖² +
  * E‖F_B − F‖², and the l that minimises the first (measured) minimises the true error of
  * the smoothed half. The whole estimate has half a half's variance, so it wants less:
  * with a squared bias growing as v² and a variance falling as v^{−3/2} in the kernel's
@@ -442,10 +577,13 @@ static int choose_passes(const float *a, const float *b, size_t stride, size_t f
     size_t n = (size_t)cells[0] * (size_t)cells[1] * (size_t)cells[2];
     float *smooth = malloc(n * count * sizeof *smooth);
     float *weight = malloc(n * sizeof *weight);
+    float *field = malloc(n * count * sizeof *field);
     double *slab_error = malloc((size_t)cells[2] * sizeof *slab_error);
-    if (!smooth || !weight || !slab_error) {
+    Centroids centroids = {NULL, NULL};
+    if (!smooth || !weight || !field || !slab_error || !centroids_init(&centroids, occupied, cells)) {
         free(smooth);
         free(weight);
+        free(field);
         free(slab_error);
         return -1;
     }
@@ -456,7 +594,16 @@ static int choose_passes(const float *a, const float *b, size_t stride, size_t f
     int best = 0, rising = 0;
     double best_error = HUGE_VAL;
     for (int l = 0; l <= LIGHT_SMOOTH_MAX_PASSES; l++) {
-        if (l > 0 && smooth_cells(smooth, count, 0, count, weight, cells, 1) != 0) {
+        if (l > 0 && (smooth_cells(smooth, count, 0, count, weight, cells, 1) != 0 ||
+                      smooth_cells(centroids.moment, 3, 0, 3, centroids.weight, cells, 1) != 0)) {
+            best = -1;
+            break;
+        }
+        /* the half as the whole will be: normalised, then corrected at the boundary */
+        for (size_t c = 0; c < n; c++)
+            for (size_t k = 0; k < count; k++)
+                field[c * count + k] = weight[c] > 0.0f ? smooth[c * count + k] / weight[c] : 0.0f;
+        if (l > 0 && !correct_boundary(field, count, 0, count, &centroids, occupied, cells, 1)) {
             best = -1;
             break;
         }
@@ -471,7 +618,7 @@ static int choose_passes(const float *a, const float *b, size_t stride, size_t f
                     continue;
                 double occ = (double)occupied[c];
                 for (size_t k = 0; k < count; k++) {
-                    double diff = (double)smooth[c * count + k] / weight[c] - (double)b[c * stride + first + k] / occ;
+                    double diff = (double)field[c * count + k] - (double)b[c * stride + first + k] / occ;
                     part += occ * diff * diff;
                 }
             }
@@ -490,7 +637,9 @@ static int choose_passes(const float *a, const float *b, size_t stride, size_t f
     }
     free(smooth);
     free(weight);
+    free(field);
     free(slab_error);
+    centroids_free(&centroids);
     return best < 0 ? -1 : (int)lround(SMOOTHING_OF_THE_WHOLE * best);
 }
 
@@ -616,7 +765,8 @@ static float *trace_lanes(const Tracer *t, size_t floats, long long *events_out)
 }
 
 /* Per eye: its smoothing chosen from the two halves, then applied to their sum, which is
- * divided by the smoothed occupancy (a mean over occupied voxels). Each eye on its own,
+ * divided by the smoothed occupancy (a mean over occupied voxels) and corrected at the
+ * boundary (correct_boundary). Each eye on its own,
  * so a view's field does not depend on which other views share the tracing. Sets
  * out->smoothing_passes; false when out of memory. */
 static bool smooth_halves(ScatteredLight *out, const float *other_half, size_t eye_stride, size_t floats)
@@ -643,6 +793,14 @@ static bool smooth_halves(ScatteredLight *out, const float *other_half, size_t e
             float inv = out->occupied[cell] && weight[cell] > 0.0f ? 1.0f / weight[cell] : 0.0f;
             for (size_t k = 0; k < channels; k++)
                 slot[k] *= inv;
+        }
+        if (ok && passes[e] > 0) {
+            Centroids centroids;
+            ok = centroids_init(&centroids, out->occupied, out->cells);
+            ok = ok && smooth_cells(centroids.moment, 3, 0, 3, centroids.weight, out->cells, passes[e]) == 0 &&
+                 correct_boundary(out->value, eye_stride, (size_t)e * channels, channels, &centroids, out->occupied,
+                                  out->cells, 1);
+            centroids_free(&centroids);
         }
     }
     free(weight);
@@ -779,6 +937,23 @@ static bool smooth_halves_sh(ScatteredLight *out, const Medium *volume, const fl
         }
         for (int e = 0; e < out->eye_count; e++)
             passes[e] = median;
+    }
+    if (ok && median > 0) {
+        /* the boundary's correction, coefficient by coefficient (it is linear, so it is
+         * each eye's field's correction), four at a time as the smoothing was */
+        Centroids centroids;
+        ok = centroids_init(&centroids, out->occupied, out->cells) &&
+             smooth_cells(centroids.moment, 3, 0, 3, centroids.weight, out->cells, median) == 0;
+        const long long groups = (long long)((stride + 3) / 4);
+#pragma omp parallel for schedule(dynamic, 1) reduction(| : failed)
+        for (long long g = 0; g < groups; g++) {
+            if (!ok)
+                continue;
+            size_t group = (size_t)g * 4, count = stride - group < 4 ? stride - group : 4;
+            failed |= !correct_boundary(out->value, stride, group, count, &centroids, out->occupied, out->cells, 0);
+        }
+        ok = ok && !failed;
+        centroids_free(&centroids);
     }
     free(a);
     free(b);

@@ -42,8 +42,16 @@
 /* The sums are smoothed (lighttrace.c, smooth_cells: binomial passes, each adding half a
  * cell² of variance) as much as cross-validation between the two halves says lowers the
  * error (choose_passes): much where photons are few and the light varies slowly, little
- * where they are many or it varies fast. At most this many passes. */
+ * where they are many or it varies fast. At the cloud's skin, where the kernel is
+ * one-sided, the smoothed value is moved back along the field's gradient to where it
+ * belongs (correct_boundary). At most this many passes. */
 #define LIGHT_SMOOTH_MAX_PASSES 16
+
+/* One channel of per-cell means smoothed `passes` as the traced light is (a normalised
+ * convolution over the occupied cells), then, when `corrected`, corrected at the boundary;
+ * in place, unoccupied cells set to 0. The smoothing's own path, for its tests. 0, or −1
+ * when out of memory. */
+int light_smooth_means(float *means, const unsigned *occupied, const int cells[3], int passes, int corrected);
 
 typedef struct LightTraceInput {
     const Medium *volume;

@@ -14,6 +14,7 @@
 
 #include "check.h"
 #include "full.h"
+#include "lighttrace.h"
 #include "pathtrace.h"
 #include "nishita.h"
 #include "raycast.h"
@@ -373,6 +374,58 @@ static void test_pixel_samples(void)
 /* `test_full harmonics` runs the tests of the many-eye scoring and of pixel samples, plain
  * `test_full` the rest: two CTest entries, so that neither runs past its timeout under the
  * sanitizers (each traces millions of photons). */
+/* The boundary's correction (lighttrace.c, correct_boundary): a field that changes
+ * linearly across a ball's skin, smoothed 10 passes. The plain normalised convolution
+ * gives the skin the value of the kernel's centroid, inwards; corrected, the skin keeps
+ * most of its own value (a linear field is what the first-order correction is exact for,
+ * but the gradient it moves along is itself taken from the smoothed field, flattened at
+ * the skin), and inside, where the kernel is whole, both are the field itself. */
+static void test_boundary_correction(void)
+{
+    const int cells[3] = {40, 40, 40};
+    const size_t n = 40 * 40 * 40;
+    unsigned *occupied = calloc(n, sizeof *occupied);
+    float *plain = calloc(n, sizeof *plain), *corrected = calloc(n, sizeof *corrected);
+    CHECK(occupied && plain && corrected);
+    if (!occupied || !plain || !corrected)
+        return;
+    for (int z = 0; z < 40; z++)
+        for (int y = 0; y < 40; y++)
+            for (int x = 0; x < 40; x++) {
+                size_t c = (size_t)x + 40 * ((size_t)y + 40 * (size_t)z);
+                double dx = x - 19.5, dy = y - 19.5, dz = z - 19.5;
+                occupied[c] = dx * dx + dy * dy + dz * dz <= 18.0 * 18.0;
+                plain[c] = corrected[c] = occupied[c] ? (float)(1.0 + 0.05 * x) : 0.0f;
+            }
+    CHECK(light_smooth_means(plain, occupied, cells, 10, 0) == 0);
+    CHECK(light_smooth_means(corrected, occupied, cells, 10, 1) == 0);
+    double worst_plain = 0.0, worst_corrected = 0.0, worst_inside = 0.0, sum_plain = 0.0, sum_corrected = 0.0;
+    for (int z = 0; z < 40; z++)
+        for (int y = 0; y < 40; y++)
+            for (int x = 0; x < 40; x++) {
+                size_t c = (size_t)x + 40 * ((size_t)y + 40 * (size_t)z);
+                if (!occupied[c])
+                    continue;
+                double truth = 1.0 + 0.05 * x, dx = x - 19.5, dy = y - 19.5, dz = z - 19.5;
+                double a = fabs(plain[c] - truth), b = fabs(corrected[c] - truth);
+                worst_plain = fmax(worst_plain, a);
+                sum_plain += a;
+                sum_corrected += b;
+                worst_corrected = fmax(worst_corrected, b);
+                if (dx * dx + dy * dy + dz * dz <= 4.0 * 4.0)
+                    worst_inside = fmax(worst_inside, b);
+            }
+    printf("boundary correction: error summed over the ball %.2f plain, %.2f corrected; worst %.4f plain, "
+           "%.4f corrected, %.2g inside\n", sum_plain, sum_corrected, worst_plain, worst_corrected, worst_inside);
+    CHECK(worst_plain > 0.05);                    /* the bias the correction is for */
+    CHECK(sum_corrected < 0.4 * sum_plain);       /* two thirds of it gone (measured: 0.33) */
+    CHECK(worst_corrected < 0.5 * worst_plain);   /* and of the worst, more than half (0.42) */
+    CHECK(worst_inside < 1e-4);                   /* and nothing changed where the kernel is whole */
+    free(occupied);
+    free(plain);
+    free(corrected);
+}
+
 int main(int argc, char **argv)
 {
     if (argc > 1 && strcmp(argv[1], "harmonics") == 0) {
@@ -385,6 +438,7 @@ int main(int argc, char **argv)
     test_uniform_sky_all_round();
     test_seed_and_threads();
     test_bad_input();
+    test_boundary_correction();
     test_agrees_with_pathtrace();
     test_converges();
     CHECK_DONE();
