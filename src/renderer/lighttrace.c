@@ -345,6 +345,22 @@ static long long trace_batch(const Tracer *t, long long batch, Tally *tally)
     return events;
 }
 
+/* One cell of a binomial pass: its `count` channels and its weight, from the previous
+ * cell's old values (kept, updated to this cell's) and the next cell's (after, or none at
+ * the line's end). */
+static inline void binomial_cell(float *v, const float *after, float *weight, const float *weight_after,
+                                 float *kept, size_t count, int has_next)
+{
+    for (size_t q = 0; q < count; q++) {
+        float here = v[q], later = has_next ? after[q] : 0.0f;
+        v[q] = 0.25f * (kept[q] + later) + 0.5f * here;
+        kept[q] = here;
+    }
+    float here = *weight, later = has_next ? *weight_after : 0.0f;
+    *weight = 0.25f * (kept[count] + later) + 0.5f * here;
+    kept[count] = here;
+}
+
 /* `passes` times, along each axis, the binomial filter (1, 2, 1)/4 over the channels
  * [first, first + count) of the cells' sums (`stride` floats a cell) and their weights
  * alike, cells beyond the grid counting as empty: a normalised convolution, so dividing
@@ -375,16 +391,8 @@ static int smooth_cells(float *sums, size_t stride, size_t first, size_t count, 
                         float previous[5] = {0.0f, 0.0f, 0.0f, 0.0f, 0.0f};
                         for (int i = 0; i < n; i++) {
                             size_t cell = base + (size_t)i, next = cell + 1;
-                            float *v = sums + cell * stride + first;
-                            const float *after = sums + next * stride + first;
-                            for (size_t q = 0; q < count; q++) {
-                                float here = v[q], later = i + 1 < n ? after[q] : 0.0f;
-                                v[q] = 0.25f * (previous[q] + later) + 0.5f * here;
-                                previous[q] = here;
-                            }
-                            float here = weight[cell], later = i + 1 < n ? weight[next] : 0.0f;
-                            weight[cell] = 0.25f * (previous[4] + later) + 0.5f * here;
-                            previous[4] = here;
+                            binomial_cell(sums + cell * stride + first, sums + next * stride + first,
+                                          weight + cell, weight + next, previous, count, i + 1 < n);
                         }
                     }
                 continue;
@@ -392,7 +400,7 @@ static int smooth_cells(float *sums, size_t stride, size_t first, size_t count, 
             /* Along y or z a line's cells lie a row or a plane apart, so a line at a time
              * reads a cache line per cell; instead whole rows of x step along the axis
              * together, each row's old values kept aside (the same arithmetic per cell, so
-             * the same bits: 3-4x faster on the 192^3 ball). */
+             * the same bits: by perf's shares about 3x faster on the 192^3 ball). */
             const int other = a == 1 ? 2 : 1;
 #pragma omp parallel for schedule(static) reduction(| : failed)
             for (int o = 0; o < cells[other]; o++) {
@@ -405,16 +413,8 @@ static int smooth_cells(float *sums, size_t stride, size_t first, size_t count, 
                     const size_t base = (size_t)o * step[other] + (size_t)i * step[a];
                     for (size_t x = 0; x < row; x++) {
                         size_t cell = base + x, next = cell + step[a];
-                        float *v = sums + cell * stride + first, *kept = previous + x * (count + 1);
-                        const float *after = sums + next * stride + first;
-                        for (size_t q = 0; q < count; q++) {
-                            float here = v[q], later = i + 1 < n ? after[q] : 0.0f;
-                            v[q] = 0.25f * (kept[q] + later) + 0.5f * here;
-                            kept[q] = here;
-                        }
-                        float here = weight[cell], later = i + 1 < n ? weight[next] : 0.0f;
-                        weight[cell] = 0.25f * (kept[count] + later) + 0.5f * here;
-                        kept[count] = here;
+                        binomial_cell(sums + cell * stride + first, sums + next * stride + first, weight + cell,
+                                      weight + next, previous + x * (count + 1), count, i + 1 < n);
                     }
                 }
                 free(previous);
@@ -434,7 +434,7 @@ static int smooth_cells(float *sums, size_t stride, size_t first, size_t count, 
  * local-linear fit's first-order term, Knutsson & Westin's 1993 "normalised differential
  * convolution" reduced to a shift), with ∇f taken from the corrected field itself: two
  * rounds of f ← f̄ − ∇f·(c̄ − x) from f = f̄ (BOUNDARY_ROUNDS; one took deep100_side from
- * 6.6 % to 5.3 % relative RMSE at 12 passes, two to 4.9 %, four back to 5.2 %: the rounds
+ * 7.1 % to 5.3 % relative RMSE at 12 passes, two to 4.9 %, four back to 5.2 %: the rounds
  * are a fixed-point iteration that starts to feed the noise of the gradients back). */
 #define BOUNDARY_ROUNDS 2
 
