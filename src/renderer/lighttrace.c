@@ -9,6 +9,7 @@
 #include "big_alloc.h"
 #include "random.h"
 #include "sh.h"
+#include "viewset_manifest.h"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -18,8 +19,22 @@
 enum {
     BATCH = 512,            /* photons per random stream */
     MAX_EVENTS = 1000000,   /* a guard; albedo-1 photons end by leaving the grid */
-    BRICK_SHIFT = 2         /* bricks of 4³ voxels for the flights' empty-space test */
+    BRICK_SHIFT = 2,        /* bricks of 4³ voxels for the flights' empty-space test */
+    SKY_BINS = 16,          /* sky photons' directions binned in SKY_BINS² cells of the
+                               octahedral map, each with its own entry mask */
+    SKY_LAYERS = 8,         /* a mask's bricks in slabs by distance from its plane, each
+                               slab widened by its own reach */
+    SKY_MAX_SIDE = 255,     /* squares a side of a mask at most (an index fits 16 bits) */
+    SKY_POWER_SAMPLES = 4096 /* directions that estimate the sky's power through the masks */
 };
+
+/* The sky photons of one bin of directions: they start on the plane through the centre
+ * across the bin's middle direction, over the squares of its mask. */
+typedef struct SkyBin {
+    vec3s normal, a, b;     /* the bin's middle direction (of travel), and the plane's axes */
+    float cos_max;          /* cos of the widest angle between normal and a direction of the bin */
+    long long first, count; /* its covered squares: Emitter.sky_square[first, first + count) */
+} SkyBin;
 
 typedef struct Emitter {
     vec3s centre;           /* of the occupied box */
@@ -32,6 +47,11 @@ typedef struct Emitter {
                                lies: photons start their walk there; owned */
     long long covered_count;
     long long sun_photons, sky_photons;
+    SkyBin *sky_bin;        /* SKY_BINS², by the octahedral cell of the direction; owned */
+    uint16_t *sky_square;   /* the bins' covered squares, x + sky_side·y; owned */
+    int sky_side;           /* squares a side of every mask */
+    float sky_lo, sky_size; /* a mask's corner in its plane's coordinates (both axes), and a
+                               square's width, in voxels */
 } Emitter;
 
 /* One lane's sums, and its scratch for the flight under way. */
@@ -121,17 +141,285 @@ static bool sun_mask_build(Emitter *e, const Medium *vol, vec3s light)
     return true;
 }
 
+/* The bin of a direction of travel d: its cell of the octahedral map. */
+static int sky_bin_of(vec3s d)
+{
+    double dir[3] = {d.raw[0], d.raw[1], d.raw[2]}, u, v;
+    viewset_octahedral_point(dir, &u, &v);
+    int i = (int)(u * SKY_BINS), j = (int)(v * SKY_BINS);
+    i = i < 0 ? 0 : (i >= SKY_BINS ? SKY_BINS - 1 : i);
+    j = j < 0 ? 0 : (j >= SKY_BINS ? SKY_BINS - 1 : j);
+    return j * SKY_BINS + i;
+}
+
+/* Bin (i, j)'s middle direction and the cos of the widest angle from it to a direction of
+ * the cell. The angle from a point has no maximum inside a region that does not hold its
+ * antipode, so the cell's edges bound it; they are sampled every 1/64 of the cell, and the
+ * angle widened by 2 % and 0.1° for what lies between the samples. */
+static void sky_bin_shape(int i, int j, SkyBin *bin)
+{
+    double c[3];
+    viewset_octahedral_direction((i + 0.5) / SKY_BINS, (j + 0.5) / SKY_BINS, c);
+    bin->normal = (vec3s){{(float)c[0], (float)c[1], (float)c[2]}};
+    basis_across(bin->normal, &bin->a, &bin->b);
+    enum { EDGE_SAMPLES = 64 };
+    double widest = 0.0;
+    for (int k = 0; k <= EDGE_SAMPLES; k++)
+        for (int edge = 0; edge < 4; edge++) {
+            double f = (double)k / EDGE_SAMPLES;
+            double u = edge < 2 ? i + f : i + (edge == 2 ? 0.0 : 1.0);
+            double v = edge < 2 ? j + (edge == 0 ? 0.0 : 1.0) : j + f;
+            double d[3];
+            viewset_octahedral_direction(u / SKY_BINS, v / SKY_BINS, d);
+            double dot = d[0] * c[0] + d[1] * c[1] + d[2] * c[2];
+            double angle = acos(dot > 1.0 ? 1.0 : (dot < -1.0 ? -1.0 : dot));
+            widest = angle > widest ? angle : widest;
+        }
+    bin->cos_max = (float)cos(fmin(1.5, 1.02 * widest + 0.1 * CLOUD_PI / 180.0));
+}
+
+/* Marks in `out` every square within `reach` squares (a box) of a marked square of `in`,
+ * both side × side; `run` is scratch of side + 1 ints. */
+static void mask_widen(const unsigned char *in, unsigned char *out, int side, int reach, int *run)
+{
+    unsigned char *rows = out; /* first along x into out, then along y in place */
+    for (int y = 0; y < side; y++) {
+        const unsigned char *row = in + (size_t)y * (size_t)side;
+        run[0] = 0;
+        for (int x = 0; x < side; x++)
+            run[x + 1] = run[x] + row[x];
+        for (int x = 0; x < side; x++) {
+            int lo = x - reach < 0 ? 0 : x - reach, hi = x + reach + 1 > side ? side : x + reach + 1;
+            rows[(size_t)y * (size_t)side + (size_t)x] = run[hi] > run[lo];
+        }
+    }
+    unsigned char *column = malloc((size_t)side);
+    for (int x = 0; x < side && column; x++) {
+        run[0] = 0;
+        for (int y = 0; y < side; y++) {
+            column[y] = rows[(size_t)y * (size_t)side + (size_t)x];
+            run[y + 1] = run[y] + column[y];
+        }
+        for (int y = 0; y < side; y++) {
+            int lo = y - reach < 0 ? 0 : y - reach, hi = y + reach + 1 > side ? side : y + reach + 1;
+            out[(size_t)y * (size_t)side + (size_t)x] = run[hi] > run[lo];
+        }
+    }
+    free(column);
+}
+
+/* The sky photons' entry masks. A sky photon travelling along d is put on a line through a
+ * point q of the plane through the centre across its bin's middle direction c; the line
+ * can meet the cloud only if it passes through an occupied brick. For a brick centred at
+ * p, at height h = (p − centre)·c over the plane, the lines along d through its points cross
+ * the plane within |h|·tan θ + ρ/cos θ of p's foot on it (θ the angle between d and c,
+ * ρ the brick's half diagonal). So per bin the bricks' feet go into SKY_LAYERS masks by
+ * |h|, each widened by its slab's largest reach, and their union is the bin's mask: every
+ * line along a direction of the bin that meets the cloud crosses a covered square, and
+ * photons start uniformly over those squares only. (Through the bounding sphere's disc,
+ * as before, 77 % of the sky photons of the turreted cumulus_mediocris missed it.) */
+static bool sky_masks_build(Emitter *e, const Medium *vol)
+{
+    /* Grains of g³ voxels, g the smallest power of two that keeps the occupied box to
+     * 2^18 grains: a small cloud's masks as fine as its voxels, a big one's as coarse as
+     * its bricks, the cost bounded either way. */
+    size_t box = 1;
+    int g = 1, grains[3];
+    for (int a = 0; a < 3; a++)
+        box *= (size_t)(vol->hi[a] - vol->lo[a]);
+    while (box / ((size_t)g * (size_t)g * (size_t)g) > ((size_t)1 << 18))
+        g *= 2;
+    for (int a = 0; a < 3; a++)
+        grains[a] = (vol->hi[a] - vol->lo[a] + g - 1) / g;
+    const float grain = (float)g, rho = 0.8661f * grain;
+    const int bins = SKY_BINS * SKY_BINS;
+    e->sky_bin = calloc((size_t)bins, sizeof *e->sky_bin);
+    if (!e->sky_bin)
+        return false;
+    float cos_all = 1.0f;
+    for (int b = 0; b < bins; b++) {
+        sky_bin_shape(b % SKY_BINS, b / SKY_BINS, &e->sky_bin[b]);
+        cos_all = fminf(cos_all, e->sky_bin[b].cos_max);
+    }
+    /* A grain's centre lies within rho of the occupied box, so within radius + rho of the
+     * centre, and so does its foot; the lines through it cross within the reach beyond. */
+    float tan_all = sqrtf(1.0f - cos_all * cos_all) / cos_all;
+    float half = (e->radius + rho) * (1.0f + tan_all) + rho / cos_all + 1.0f;
+    float size = grain;
+    if (2.0f * half / size > (float)SKY_MAX_SIDE)
+        size = 2.0f * half / (float)SKY_MAX_SIDE;
+    e->sky_size = size;
+    e->sky_lo = -half;
+    e->sky_side = (int)ceilf(2.0f * half / size);
+    const int side = e->sky_side;
+    const size_t squares = (size_t)side * (size_t)side;
+    /* the occupied grains' centres, relative to the emitter's centre */
+    size_t grain_count = (size_t)grains[0] * (size_t)grains[1] * (size_t)grains[2], occupied = 0;
+    unsigned char *full = calloc(grain_count ? grain_count : 1, 1);
+    if (!full)
+        return false;
+    const VoxelGrid *grid = vol->grid;
+    for (int k = vol->lo[2]; k < vol->hi[2]; k++)
+        for (int j = vol->lo[1]; j < vol->hi[1]; j++)
+            for (int i = vol->lo[0]; i < vol->hi[0]; i++)
+                if (vol->density[grid_index(grid, i, j, k)] > 0.0f)
+                    full[(size_t)((i - vol->lo[0]) / g) +
+                         (size_t)grains[0] * ((size_t)((j - vol->lo[1]) / g) +
+                                              (size_t)grains[1] * (size_t)((k - vol->lo[2]) / g))] = 1;
+    for (size_t q = 0; q < grain_count; q++)
+        occupied += full[q];
+    vec3s *centre = malloc((occupied ? occupied : 1) * sizeof *centre);
+    unsigned char *mask = malloc((size_t)bins * squares);
+    if (!centre || !mask) {
+        free(full);
+        free(centre);
+        free(mask);
+        return false;
+    }
+    occupied = 0;
+    for (int k = 0; k < grains[2]; k++)
+        for (int j = 0; j < grains[1]; j++)
+            for (int i = 0; i < grains[0]; i++)
+                if (full[(size_t)i + (size_t)grains[0] * ((size_t)j + (size_t)grains[1] * (size_t)k)]) {
+                    vec3s p = {{vol->origin.raw[0] + (float)vol->lo[0] + ((float)i + 0.5f) * grain,
+                                vol->origin.raw[1] + (float)vol->lo[1] + ((float)j + 0.5f) * grain,
+                                vol->origin.raw[2] + (float)vol->lo[2] + ((float)k + 0.5f) * grain}};
+                    centre[occupied++] = glms_vec3_sub(p, e->centre);
+                }
+    free(full);
+    bool ok = true;
+#pragma omp parallel for schedule(dynamic) reduction(&& : ok)
+    for (int b = 0; b < bins; b++) {
+        const SkyBin *bin = &e->sky_bin[b];
+        unsigned char *out = mask + (size_t)b * squares;
+        unsigned char *layer = calloc((size_t)SKY_LAYERS * squares, 1), *widened = malloc(squares);
+        int *run = malloc(((size_t)side + 1) * sizeof *run);
+        memset(out, 0, squares);
+        if (!layer || !widened || !run) {
+            ok = false;
+        } else {
+            float tan_b = sqrtf(1.0f - bin->cos_max * bin->cos_max) / bin->cos_max;
+            int used[SKY_LAYERS] = {0};
+            for (size_t q = 0; q < occupied; q++) {
+                float h = fabsf(glms_vec3_dot(centre[q], bin->normal));
+                int l = (int)(h / e->radius * SKY_LAYERS);
+                l = l >= SKY_LAYERS ? SKY_LAYERS - 1 : l;
+                int x = (int)floorf((glms_vec3_dot(centre[q], bin->a) - e->sky_lo) / size);
+                int y = (int)floorf((glms_vec3_dot(centre[q], bin->b) - e->sky_lo) / size);
+                x = x < 0 ? 0 : (x >= side ? side - 1 : x);
+                y = y < 0 ? 0 : (y >= side ? side - 1 : y);
+                layer[(size_t)l * squares + (size_t)y * (size_t)side + (size_t)x] = 1;
+                used[l] = 1;
+            }
+            for (int l = 0; l < SKY_LAYERS; l++) {
+                if (!used[l])
+                    continue;
+                /* the slab's largest |h|: the last slab holds whatever lies beyond the radius */
+                float h_max = l == SKY_LAYERS - 1 ? e->radius + rho : e->radius * (float)(l + 1) / SKY_LAYERS;
+                int reach = (int)ceilf((h_max * tan_b + rho / bin->cos_max) / size);
+                mask_widen(layer + (size_t)l * squares, widened, side, reach, run);
+                for (size_t q = 0; q < squares; q++)
+                    out[q] |= widened[q];
+            }
+            /* and no wider than the bounding sphere: a line along d that meets it crosses
+             * the plane within radius/cos θ of the centre */
+            float disc = e->radius / bin->cos_max;
+            for (int y = 0; y < side; y++)
+                for (int x = 0; x < side; x++) {
+                    float x0 = e->sky_lo + (float)x * size, y0 = e->sky_lo + (float)y * size;
+                    float nx = fmaxf(0.0f, fmaxf(x0, -(x0 + size))), ny = fmaxf(0.0f, fmaxf(y0, -(y0 + size)));
+                    if (nx * nx + ny * ny > disc * disc)
+                        out[(size_t)y * (size_t)side + (size_t)x] = 0;
+                }
+        }
+        free(layer);
+        free(widened);
+        free(run);
+    }
+    free(centre);
+    long long total = 0;
+    for (int b = 0; b < bins && ok; b++) {
+        e->sky_bin[b].first = total;
+        long long count = 0;
+        for (size_t q = 0; q < squares; q++)
+            count += mask[(size_t)b * squares + q];
+        e->sky_bin[b].count = count;
+        total += count;
+    }
+    e->sky_square = ok ? malloc((size_t)(total ? total : 1) * sizeof *e->sky_square) : NULL;
+    if (e->sky_square)
+        for (int b = 0; b < bins; b++) {
+            size_t at = (size_t)e->sky_bin[b].first;
+            for (size_t q = 0; q < squares; q++)
+                if (mask[(size_t)b * squares + q])
+                    e->sky_square[at++] = (uint16_t)q;
+        }
+    free(mask);
+    return e->sky_square != NULL;
+}
+
+/* A sky photon's line: from direction sample d, three uniform numbers pick a covered
+ * square of d's bin and a point in it. Its start, before every occupied point of the line,
+ * into *start; the returned area·cos of the mask its weight carries (the power along d
+ * through the mask is L·area·(d·c)); 0 when no line along d meets the cloud. */
+static double sky_line(const Emitter *e, vec3s d, const double u[3], vec3s *start)
+{
+    const SkyBin *bin = &e->sky_bin[sky_bin_of(d)];
+    if (bin->count == 0)
+        return 0.0;
+    long long pick = (long long)(u[0] * (double)bin->count);
+    pick = pick >= bin->count ? bin->count - 1 : pick;
+    int square = e->sky_square[bin->first + pick];
+    float qa = e->sky_lo + e->sky_size * ((float)(square % e->sky_side) + (float)u[1]);
+    float qb = e->sky_lo + e->sky_size * ((float)(square / e->sky_side) + (float)u[2]);
+    vec3s q = glms_vec3_add(e->centre, glms_vec3_add(glms_vec3_scale(bin->a, qa), glms_vec3_scale(bin->b, qb)));
+    /* an occupied point of the line lies within radius of the centre, so at most
+     * radius/cos θ before or after q */
+    *start = glms_vec3_sub(q, glms_vec3_scale(d, e->radius / bin->cos_max + 1.0f));
+    double cosine = glms_vec3_dot(d, bin->normal);
+    return (double)bin->count * (double)e->sky_size * (double)e->sky_size * (cosine > 0.0 ? cosine : 0.0);
+}
+
+/* Mean over R, G and B of the sky's power through its masks (what its photons carry),
+ * estimated from SKY_POWER_SAMPLES directions of a stream of their own. */
+static double sky_mask_power(const Emitter *e, const Light *sky, uint64_t seed)
+{
+    Random rng;
+    random_seed(&rng, seed, UINT64_MAX);
+    double sum = 0.0;
+    for (int k = 0; k < SKY_POWER_SAMPLES; k++) {
+        double u[3], rgb[3];
+        for (int a = 0; a < 3; a++)
+            u[a] = random_uniform(&rng);
+        vec3s from;
+        double pdf = light_sample(sky, u, &from, rgb);
+        if (!(pdf > 0.0))
+            continue;
+        vec3s d = glms_vec3_negate(from);
+        const SkyBin *bin = &e->sky_bin[sky_bin_of(d)];
+        double area = (double)bin->count * (double)e->sky_size * (double)e->sky_size;
+        sum += (rgb[0] + rgb[1] + rgb[2]) / 3.0 * area * fmax(0.0, glms_vec3_dot(d, bin->normal)) / pdf;
+    }
+    return sum / SKY_POWER_SAMPLES;
+}
+
+/* The occupied box's corners, and its centre and bounding sphere (plus a voxel) into e. */
+static void emitter_bounds(Emitter *e, const Medium *vol, vec3s *lo, vec3s *hi)
+{
+    for (int a = 0; a < 3; a++) {
+        lo->raw[a] = vol->origin.raw[a] + (float)vol->lo[a];
+        hi->raw[a] = vol->origin.raw[a] + (float)vol->hi[a];
+    }
+    e->centre = glms_vec3_scale(glms_vec3_add(*lo, *hi), 0.5f);
+    e->radius = 0.5f * glms_vec3_norm(glms_vec3_sub(*hi, *lo)) + 1.0f;
+}
+
 static bool emitter_init(Emitter *e, const LightTraceInput *in)
 {
     memset(e, 0, sizeof *e);
     const Medium *vol = in->volume;
     vec3s lo, hi;
-    for (int a = 0; a < 3; a++) {
-        lo.raw[a] = vol->origin.raw[a] + (float)vol->lo[a];
-        hi.raw[a] = vol->origin.raw[a] + (float)vol->hi[a];
-    }
-    e->centre = glms_vec3_scale(glms_vec3_add(lo, hi), 0.5f);
-    e->radius = 0.5f * glms_vec3_norm(glms_vec3_sub(hi, lo)) + 1.0f;
+    emitter_bounds(e, vol, &lo, &hi);
     basis_across(in->sun->travel, &e->sun_a, &e->sun_b);
     float amin = FLT_MAX, amax = -FLT_MAX, bmin = FLT_MAX, bmax = -FLT_MAX;
     for (int corner = 0; corner < 8; corner++) {
@@ -150,20 +438,89 @@ static bool emitter_init(Emitter *e, const LightTraceInput *in)
     e->sun_size[1] = bmax - bmin;
     if (!sun_mask_build(e, in->volume, in->sun->travel))
         return false;
-    /* the sun's power through the covered squares at irradiance 1: its channel is traced
-     * without the sun's colour, which the ray caster applies */
-    double sun_power = (double)e->covered_count;
-    double sky_total = in->sky ? light_power(in->sky, (double)e->radius) : 0.0;
-    /* Photons shared in proportion to the light each source brings, but neither gets less
-     * than a fifth: the sky's first order is traced too, so it needs its share. */
+    /* the sun's power through the covered squares (mean over R, G, B; its channel is
+     * traced without the colour, which the ray caster applies) */
+    const double *colour = in->sun->colour;
+    double sun_power = (double)e->covered_count * (colour[0] + colour[1] + colour[2]) / 3.0;
+    if (in->sky && !sky_masks_build(e, in->volume))
+        return false;
+    double sky_total = in->sky ? sky_mask_power(e, in->sky, in->seed) : 0.0;
+    /* Photons shared in proportion to the light each source sends at the cloud (the sun's
+     * through its covered squares, the sky's through its masks), but neither gets less
+     * than a fifth where both bring light: the sky's first order is traced too, so it
+     * needs its share. A black sun's photons would carry nothing: the sky gets them all. */
     double sky_share = sky_total > 0.0 ? sky_total / (sky_total + sun_power) : 0.0;
-    if (sky_total > 0.0)
+    if (sky_total > 0.0 && sun_power > 0.0)
         sky_share = fmin(0.8, fmax(0.2, sky_share));
     e->sky_photons = (long long)llround(sky_share * (double)in->photons);
     if (sky_total > 0.0 && e->sky_photons < 1)
         e->sky_photons = 1;
     e->sun_photons = in->photons - e->sky_photons;
     return true;
+}
+
+static int compare_squares(const void *a, const void *b)
+{
+    uint16_t x = *(const uint16_t *)a, y = *(const uint16_t *)b;
+    return (x > y) - (x < y);
+}
+
+long long light_sky_mask_misses(const Medium *volume, int trials, uint64_t seed, double *area_ratio)
+{
+    Emitter e;
+    memset(&e, 0, sizeof e);
+    vec3s lo, hi;
+    emitter_bounds(&e, volume, &lo, &hi);
+    if (volume->hi[0] <= volume->lo[0] || !sky_masks_build(&e, volume)) {
+        free(e.sky_bin);
+        free(e.sky_square);
+        return -1;
+    }
+    double area = 0.0;
+    for (int b = 0; b < SKY_BINS * SKY_BINS; b++)
+        area += (double)e.sky_bin[b].count * (double)e.sky_size * (double)e.sky_size;
+    *area_ratio = area / (SKY_BINS * SKY_BINS) / (CLOUD_PI * (double)e.radius * (double)e.radius);
+    Random rng;
+    random_seed(&rng, seed, 0);
+    long long misses = 0;
+    for (int trial = 0; trial < trials; trial++) {
+        /* a point of an occupied voxel (drawn over the occupied box until one is hit) */
+        int v[3] = {0, 0, 0}, found = 0;
+        for (int attempt = 0; attempt < 100000 && !found; attempt++) {
+            for (int a = 0; a < 3; a++) {
+                v[a] = volume->lo[a] + (int)(random_uniform(&rng) * (double)(volume->hi[a] - volume->lo[a]));
+                v[a] = v[a] >= volume->hi[a] ? volume->hi[a] - 1 : v[a];
+            }
+            found = volume->density[grid_index(volume->grid, v[0], v[1], v[2])] > 0.0f;
+        }
+        if (!found)
+            break;
+        vec3s p;
+        for (int a = 0; a < 3; a++)
+            p.raw[a] = volume->origin.raw[a] + (float)v[a] + (float)random_uniform(&rng);
+        /* a direction uniform over the sphere */
+        double z = 2.0 * random_uniform(&rng) - 1.0, phi = 2.0 * CLOUD_PI * random_uniform(&rng);
+        double r = sqrt(fmax(0.0, 1.0 - z * z));
+        vec3s d = {{(float)(r * cos(phi)), (float)z, (float)(r * sin(phi))}};
+        const SkyBin *bin = &e.sky_bin[sky_bin_of(d)];
+        /* where the line through p along d crosses the bin's plane, and its square */
+        vec3s rel = glms_vec3_sub(p, e.centre);
+        float cosine = glms_vec3_dot(d, bin->normal);
+        float t = glms_vec3_dot(rel, bin->normal) / cosine;
+        vec3s q = glms_vec3_sub(rel, glms_vec3_scale(d, t));
+        int x = (int)floorf((glms_vec3_dot(q, bin->a) - e.sky_lo) / e.sky_size);
+        int y = (int)floorf((glms_vec3_dot(q, bin->b) - e.sky_lo) / e.sky_size);
+        int covered = 0;
+        if (cosine >= bin->cos_max && x >= 0 && y >= 0 && x < e.sky_side && y < e.sky_side &&
+            t > -(e.radius / bin->cos_max + 1.0f)) { /* and p after the photon's start */
+            uint16_t key = (uint16_t)(x + e.sky_side * y);
+            covered = bsearch(&key, e.sky_square + bin->first, (size_t)bin->count, sizeof key, compare_squares) != NULL;
+        }
+        misses += !covered;
+    }
+    free(e.sky_bin);
+    free(e.sky_square);
+    return misses;
 }
 
 /* A photon's flight from x along d: where it scatters next is drawn (an exponential free
@@ -327,15 +684,13 @@ static long long trace_batch(const Tracer *t, long long batch, Tally *tally)
             double rgb[3];
             double pdf = light_sample(in->sky, u, &from, rgb);
             vec3s d = glms_vec3_negate(from);
-            vec3s a, b;
-            basis_across(d, &a, &b);
-            double r = e->radius * sqrt(random_uniform(&rng)), angle = 2.0 * CLOUD_PI * random_uniform(&rng);
-            vec3s start = glms_vec3_add(e->centre, glms_vec3_add(glms_vec3_scale(a, (float)(r * cos(angle))),
-                                                                 glms_vec3_scale(b, (float)(r * sin(angle)))));
-            start = glms_vec3_add(start, glms_vec3_scale(from, e->radius));
-            double scale = CLOUD_PI * (double)e->radius * e->radius / (pdf * (double)e->sky_photons);
+            for (int k = 0; k < 3; k++)
+                u[k] = random_uniform(&rng);
+            vec3s start;
+            double area = sky_line(e, d, u, &start);
+            double scale = area / (pdf * (double)e->sky_photons);
             float weight[3] = {(float)(rgb[0] * scale), (float)(rgb[1] * scale), (float)(rgb[2] * scale)};
-            if (!(pdf > 0.0) || (weight[0] == 0.0f && weight[1] == 0.0f && weight[2] == 0.0f))
+            if (!(pdf > 0.0) || !(area > 0.0) || (weight[0] == 0.0f && weight[1] == 0.0f && weight[2] == 0.0f))
                 continue;
             /* the sky's own light, scored: its order 1 */
             if (fly(t, &rng, tally, false, start, d, weight, 1, 3, 1, &x))
@@ -1016,7 +1371,7 @@ CloudStatus light_trace(const LightTraceInput *in, ScatteredLight *out, Diagnost
     if (!cells_init(&t, out, in))
         failure = "out of memory";
     else if (!emitter_init(&t.emit, in))
-        failure = "out of memory for the sun's entry mask";
+        failure = "out of memory for the light's entry masks";
     if (!failure) {
         out->photons_sun = t.emit.sun_photons;
         out->photons_sky = t.emit.sky_photons;
@@ -1028,6 +1383,8 @@ CloudStatus light_trace(const LightTraceInput *in, ScatteredLight *out, Diagnost
     free(other_half);
     free(t.emit.covered);
     free(t.emit.covered_depth);
+    free(t.emit.sky_bin);
+    free(t.emit.sky_square);
     free_axes(&t);
     if (failure) {
         scattered_light_free(out);

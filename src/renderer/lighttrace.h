@@ -4,7 +4,10 @@
  * across L that some occupied voxel's shadow touches (stratified over them, none wasted
  * on rays that miss the cloud), each at the depth where its square's cloud begins; sky
  * photons, when there is a sky, come from a hemisphere chosen by its power, a uniform
- * direction in it, through a disc as wide as the occupied box's bounding sphere. Each
+ * direction in it, on a line through the squares of its direction bin's entry mask (256
+ * bins of the octahedral map; a mask holds every line of the bin's directions that meets
+ * an occupied voxel, so again none is wasted on lines that miss: through the bounding
+ * sphere's cross-section, as before, three in four missed the turreted mediocris). Each
  * walks exactly as the path tracer's paths do (regular tracking through the voxels, the
  * tabulated phase function, albedo as a weight, no Russian roulette) until it leaves the
  * grid. The light on a flight after the photon's n-th event is what an (n+1)-th
@@ -52,6 +55,15 @@
  * in place, unoccupied cells set to 0. The smoothing's own path, for its tests. 0, or −1
  * when out of memory. */
 int light_smooth_means(float *means, const unsigned *occupied, const int cells[3], int passes, int corrected);
+
+/* The sky photons' entry masks for `volume` (lighttrace.c, sky_masks_build), checked: of
+ * `trials` lines through random points of occupied voxels along directions uniform over
+ * the sphere, how many cross their direction's bin's plane outside its mask, or are not
+ * within its widest angle, or have the point before the photons' start (none should: no
+ * photon could bring their light). Into *area_ratio, the masks' mean area over the
+ * bounding sphere's cross-section, through which sky photons entered before the masks.
+ * −1 when out of memory or the volume is empty. For its tests. */
+long long light_sky_mask_misses(const Medium *volume, int trials, uint64_t seed, double *area_ratio);
 
 typedef struct LightTraceInput {
     const Medium *volume;

@@ -426,6 +426,46 @@ static void test_boundary_correction(void)
     free(corrected);
 }
 
+/* The sky photons' entry masks (lighttrace.c, sky_masks_build) hold every line that
+ * meets the cloud: none of 20 000 lines through random points of the cloud, in random
+ * directions, crosses its bin's plane outside the mask (a miss would be light no photon
+ * brings, a darker cloud); and they are tighter than the bounding sphere's cross-section
+ * the sky photons entered through before, most of all for a cloud that fills little of
+ * its box. On the dense cloud of the other tests, on two small balls at opposite corners
+ * of a 64³ box, and on a sheet one voxel thick. */
+static void test_sky_masks(void)
+{
+    VoxelGrid round = small_round_cloud(), balls, sheet;
+    CHECK(grid_init(&balls, 64, 64, 64, NULL) == CLOUD_OK);
+    CHECK(grid_init(&sheet, 80, 1, 48, NULL) == CLOUD_OK);
+    for (int k = 0; k < 64; k++)
+        for (int j = 0; j < 64; j++)
+            for (int i = 0; i < 64; i++) {
+                double a = (i - 8.0) * (i - 8.0) + (j - 8.0) * (j - 8.0) + (k - 8.0) * (k - 8.0);
+                double b = (i - 55.0) * (i - 55.0) + (j - 55.0) * (j - 55.0) + (k - 55.0) * (k - 55.0);
+                balls.density[grid_index(&balls, i, j, k)] = a < 36.0 || b < 36.0 ? 1.0f : 0.0f;
+            }
+    for (size_t q = 0; q < (size_t)80 * 48; q++)
+        sheet.density[q] = 0.5f;
+    const VoxelGrid *grids[3] = {&round, &balls, &sheet};
+    const char *names[3] = {"dense cloud", "two balls", "sheet"};
+    const double most[3] = {0.9, 0.25, 0.6}; /* the area ratio each must stay under */
+    for (int c = 0; c < 3; c++) {
+        Medium m;
+        const double position[3] = {3.25, -1.5, 0.75};
+        medium_init(&m, grids[c], position, 100.0, 10.0);
+        double ratio = 0.0;
+        long long misses = light_sky_mask_misses(&m, 20000, 7, &ratio);
+        printf("sky masks, %s: %lld of 20000 lines outside, mean area %.3f of the bounding sphere's disc\n", names[c],
+               misses, ratio);
+        CHECK(misses == 0);
+        CHECK(ratio > 0.0 && ratio < most[c]);
+    }
+    grid_free(&round);
+    grid_free(&balls);
+    grid_free(&sheet);
+}
+
 int main(int argc, char **argv)
 {
     if (argc > 1 && strcmp(argv[1], "harmonics") == 0) {
@@ -439,6 +479,7 @@ int main(int argc, char **argv)
     test_seed_and_threads();
     test_bad_input();
     test_boundary_correction();
+    test_sky_masks();
     test_agrees_with_pathtrace();
     test_converges();
     CHECK_DONE();
