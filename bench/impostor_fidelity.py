@@ -45,6 +45,10 @@ def main():
     ap.add_argument("build"); ap.add_argument("work"); ap.add_argument("render")
     ap.add_argument("sets", nargs="+"); ap.add_argument("--labels", nargs="+")
     ap.add_argument("--position", default="0,1000,0")
+    ap.add_argument("--ref-photons", type=int, default=0,
+                    help="method full's photons for the exact pictures (default: the file's or full's default)")
+    ap.add_argument("--ref-pixel-samples", type=int, default=1,
+                    help="rays per pixel of the exact pictures (default 1, SPEC 5's pixel centre)")
     o = ap.parse_args()
     cloudscene = os.path.join(o.build, "src/scene/cloudscene")
     cloudrender = os.path.join(o.build, "src/renderer/cloudrender")
@@ -75,7 +79,10 @@ def main():
         rpath = os.path.join(o.work, "ref%02d.render" % k)
         open(rpath, "w").write(body)
         ref_exr = os.path.join(o.work, "ref%02d.exr" % k)
-        subprocess.run([cloudrender, "--quiet", rpath, "-o", ref_exr], check=True)
+        extra = ["--pixel-samples", str(o.ref_pixel_samples)]
+        if o.ref_photons > 0:
+            extra += ["--photons", str(o.ref_photons)]
+        subprocess.run([cloudrender, "--quiet", rpath, "-o", ref_exr] + extra, check=True)
         ref = read_exr(ref_exr)
         ref_png = tonemap(ref[..., :3]).astype(np.float32)
         mask = ref[..., 3] >= 0.05

@@ -6,6 +6,10 @@
 # for the ring (--views 8) and the octahedral set (--views oct:16 --view-size 128).
 # Targets: octahedral mean <= 0.06, worst <= 0.10. A measuring instrument, not a test.
 # Usage: bench/impostor_fidelity.sh BUILD_DIR [CLOUD]   (CLOUD: an example's name, cumulus)
+# REF_PHOTONS=N and REF_PIXEL_SAMPLES=N make the exact pictures with more photons and rays
+# per pixel: with full's default photons and one ray per pixel two exact pictures of the
+# turreted mediocris that differ only in their seed are 0.06-0.08 apart by this measure,
+# and one at 8x the photons and 16 rays a pixel is 0.056-0.067 from them.
 set -eu
 build=$(cd "${1:-build/release}" && pwd)
 name=${2:-cumulus}
@@ -20,4 +24,5 @@ cd "$work"
 "$build/src/renderer/cloudrender" --quiet "$name.render" --views 8 --out-dir ring
 "$build/src/renderer/cloudrender" --quiet "$name.render" --views oct:16 --view-size 128 --out-dir oct
 "$PY" "$src/bench/impostor_fidelity.py" "$build" "$work" "$work/$name.render" \
-    "ring/$name.views" "oct/$name.views" --labels ring oct
+    "ring/$name.views" "oct/$name.views" --labels ring oct \
+    --ref-photons "${REF_PHOTONS:-0}" --ref-pixel-samples "${REF_PIXEL_SAMPLES:-1}"
