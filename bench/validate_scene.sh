@@ -71,13 +71,17 @@ for entry in "${views[@]}"; do
     echo "| $name ($what, \`--camera $camera\`) | $flip | ${clouds:-—} | $ratio |" >>"$table"
     echo "| ![](images/scene_${name}.png) | ![](images/scene_${name}_ref.png) | ![](images/scene_${name}_flip.png) |" >>"$work/gallery.md"
 done
+# the world as valley.scene says it, for the page's header
+sky_line=$(awk 'tolower($1) == "sky" { $1 = ""; sub(/^ /, ""); sub(/ *#.*/, ""); print "the sky " $0; exit }' "$work/valley.scene")
+sun_line=$(awk 'tolower($1) == "sun" && $2 ~ /^</ { sub(/^[^<]*/, ""); sub(/>.*/, ">"); print; exit }' "$work/valley.scene")
+cloud_count=$(grep -c '^[[:space:]]*cloud ' "$work/valley.scene")
 {
     echo "# Validation: cloudscene's frames of one world"
     echo
     echo "Made by \`bench/validate_scene.sh\` ($(date -u +%Y-%m-%d), $size, world_ref.py at $spp samples per"
-    echo "pixel, cloudscene headless on llvmpipe). \`examples/valley.scene\`: the terrain, a Preetham sky of"
-    echo "turbidity 3, the sun <1,-2,1>, four clouds whose view sets were baked by \`method full\` under"
-    echo "that sky and sun. FLIP: NVIDIA's perceptual error (0 = identical; two path-traced renders of"
+    echo "pixel, cloudscene headless on llvmpipe). \`examples/valley.scene\`: the terrain, $sky_line,"
+    echo "the sun $sun_line, $cloud_count clouds whose view sets (\`${VIEWS:---views oct:16 --view-size 128}\`) were baked by"
+    echo "\`method full\` under that sky and sun. FLIP: NVIDIA's perceptual error (0 = identical; two path-traced renders of"
     echo "the same world differ by 0.013–0.018). Target: ≤ 0.05 over the whole frame, ≤ 0.10 over cloud"
     echo "pixels (those whose ray crosses an optical depth ≥ 0.05 of cloud in the reference)."
     echo
