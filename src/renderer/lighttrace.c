@@ -179,8 +179,9 @@ static void sky_bin_shape(int i, int j, SkyBin *bin)
 }
 
 /* Marks in `out` every square within `reach` squares (a box) of a marked square of `in`,
- * both side × side; `run` is scratch of side + 1 ints. */
-static void mask_widen(const unsigned char *in, unsigned char *out, int side, int reach, int *run)
+ * both side × side; `run` is scratch of side + 1 ints, `column` of side bytes. */
+static void mask_widen(const unsigned char *in, unsigned char *out, int side, int reach, int *run,
+                       unsigned char *column)
 {
     unsigned char *rows = out; /* first along x into out, then along y in place */
     for (int y = 0; y < side; y++) {
@@ -193,8 +194,7 @@ static void mask_widen(const unsigned char *in, unsigned char *out, int side, in
             rows[(size_t)y * (size_t)side + (size_t)x] = run[hi] > run[lo];
         }
     }
-    unsigned char *column = malloc((size_t)side);
-    for (int x = 0; x < side && column; x++) {
+    for (int x = 0; x < side; x++) {
         run[0] = 0;
         for (int y = 0; y < side; y++) {
             column[y] = rows[(size_t)y * (size_t)side + (size_t)x];
@@ -205,7 +205,6 @@ static void mask_widen(const unsigned char *in, unsigned char *out, int side, in
             out[(size_t)y * (size_t)side + (size_t)x] = run[hi] > run[lo];
         }
     }
-    free(column);
 }
 
 /* The sky photons' entry masks. A sky photon travelling along d is put on a line through a
@@ -294,8 +293,9 @@ static bool sky_masks_build(Emitter *e, const Medium *vol)
         unsigned char *out = mask + (size_t)b * squares;
         unsigned char *layer = calloc((size_t)SKY_LAYERS * squares, 1), *widened = malloc(squares);
         int *run = malloc(((size_t)side + 1) * sizeof *run);
+        unsigned char *column = malloc((size_t)side);
         memset(out, 0, squares);
-        if (!layer || !widened || !run) {
+        if (!layer || !widened || !run || !column) {
             ok = false;
         } else {
             float tan_b = sqrtf(1.0f - bin->cos_max * bin->cos_max) / bin->cos_max;
@@ -317,7 +317,7 @@ static bool sky_masks_build(Emitter *e, const Medium *vol)
                 /* the slab's largest |h|: the last slab holds whatever lies beyond the radius */
                 float h_max = l == SKY_LAYERS - 1 ? e->radius + rho : e->radius * (float)(l + 1) / SKY_LAYERS;
                 int reach = (int)ceilf((h_max * tan_b + rho / bin->cos_max) / size);
-                mask_widen(layer + (size_t)l * squares, widened, side, reach, run);
+                mask_widen(layer + (size_t)l * squares, widened, side, reach, run, column);
                 for (size_t q = 0; q < squares; q++)
                     out[q] |= widened[q];
             }
@@ -335,6 +335,7 @@ static bool sky_masks_build(Emitter *e, const Medium *vol)
         free(layer);
         free(widened);
         free(run);
+        free(column);
     }
     free(centre);
     long long total = 0;
