@@ -52,27 +52,6 @@ void light_radiance(const Light *light, vec3s towards, double rgb[3])
     rgb[0] = rgb[1] = rgb[2] = 0.0;
 }
 
-/* The power of each hemisphere of the sky through a disc of radius r: radiance L from
- * every direction of a hemisphere crosses a disc facing any way with πr²·2π·L̄ in all
- * (the disc's cosine averages out against its projected area over a sphere's worth of
- * orientations — the photons start on a disc across their own direction). */
-static void sky_hemisphere_power(const Light *light, double radius, double power[2])
-{
-    double disc = CLOUD_PI * radius * radius;
-    power[0] = disc * 2.0 * CLOUD_PI * light->hemisphere_mean[0];
-    power[1] = disc * 2.0 * CLOUD_PI * light->hemisphere_mean[1];
-}
-
-double light_power(const Light *light, double radius)
-{
-    if (light->kind == LIGHT_SKY) {
-        double power[2];
-        sky_hemisphere_power(light, radius, power);
-        return power[0] + power[1];
-    }
-    return CLOUD_PI * radius * radius * (light->colour[0] + light->colour[1] + light->colour[2]) / 3.0;
-}
-
 double light_sample(const Light *light, const double u[3], vec3s *towards, double rgb[3])
 {
     if (light->kind == LIGHT_SUN) {
@@ -81,9 +60,9 @@ double light_sample(const Light *light, const double u[3], vec3s *towards, doubl
             rgb[c] = light->colour[c];
         return 1.0;
     }
-    double power[2];
-    sky_hemisphere_power(light, 1.0, power);
-    double up_share = power[0] / (power[0] + power[1]);
+    /* a hemisphere in proportion to its power, 2π·L̄ per unit of cross-section */
+    const double *mean = light->hemisphere_mean;
+    double up_share = mean[0] / (mean[0] + mean[1]);
     int up = u[0] < up_share;
     double c = u[1], s = sqrt(fmax(0.0, 1.0 - c * c));
     double phi = 2.0 * CLOUD_PI * u[2];

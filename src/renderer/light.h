@@ -47,11 +47,6 @@ static inline bool light_is_delta(const Light *light)
 /* RGB radiance arriving from direction `towards` (unit); 0 for a delta light. */
 void light_radiance(const Light *light, vec3s towards, double rgb[3]);
 
-/* Mean over R, G and B of the power the light sends through a disc of radius r that faces
- * it (the sun) or through a sphere's cross-section from every direction (the sky), in the
- * units of SPEC §2 — what photons are shared out by. */
-double light_power(const Light *light, double radius);
-
 /* A direction light arrives from, drawn with three uniform numbers u in [0,1): *towards,
  * the light's RGB radiance from there into rgb (a delta light: its irradiance), and the
  * probability density per steradian (a delta light: 1, meaning "the only direction").

@@ -22,7 +22,7 @@ enum {
     BRICK_SHIFT = 2,        /* bricks of 4³ voxels for the flights' empty-space test */
     SKY_BINS = 16,          /* sky photons' directions binned in SKY_BINS² cells of the
                                octahedral map, each with its own entry mask */
-    SKY_LAYERS = 8,         /* a mask's bricks in slabs by distance from its plane, each
+    SKY_LAYERS = 8,         /* a mask's grains in slabs by distance from its plane, each
                                slab widened by its own reach */
     SKY_MAX_SIDE = 255,     /* squares a side of a mask at most (an index fits 16 bits) */
     SKY_POWER_SAMPLES = 4096 /* directions that estimate the sky's power through the masks */
