@@ -63,10 +63,10 @@ static void cast_ray(const CastContext *cx, vec3s dir, float *pixel)
              * ray from a point on a face it runs along would see two columns of voxels. */
             float inset = 1e-3f * length;
             /* Sunlight arriving through τ_sun reaches the eye as T·e^{−τ_sun}: beyond τ_sun =
-             * SUN_TAU_MAX + ln T it is below e^{−SUN_TAU_MAX} of the sun, and the trace stops
-             * there (in a dense cloud most sun rays from the shaded side would otherwise walk
-             * to τ = 16). */
-            float limit = SUN_TAU_MAX + logf(transmittance);
+             * RAYCAST_SUN_TAU + ln T it is below e^{−RAYCAST_SUN_TAU} of the sun, and the
+             * trace stops there (in a dense cloud most sun rays from the shaded side would
+             * otherwise walk to SUN_TAU_MAX). */
+            float limit = RAYCAST_SUN_TAU + logf(transmittance);
             float ts[5];
             int pieces = 2, shadowed = in->sun_depth && in->sun_depth->value[index] > limit + RAYCAST_DARK_MARGIN;
             if (shadowed) {

@@ -41,7 +41,7 @@ typedef struct RaycastInput {
     const void *multiple_source;
     int multiple_rgb_at;
     /* Optional: τ_sun at the centre of every occupied voxel, traced to at least
-     * SUN_TAU_MAX + RAYCAST_DARK_MARGIN (sun_field_compute_to). A piece of ray in a voxel
+     * RAYCAST_SUN_TAU + RAYCAST_DARK_MARGIN (sun_field_compute_to). A piece of ray in a voxel
      * whose centre lies deeper in shadow than the piece's limit by the margin is taken as
      * dark without tracing it, where the walks towards the sun are longest. */
     const VoxelField *sun_depth;
@@ -51,6 +51,11 @@ typedef struct RaycastInput {
  * plus what the parallel sun rays from its other points meet upstream: 2 leaves room for
  * ten voxels' worth of a thin cloud's density (σ ≈ 0.2 a voxel) missed by one of them. */
 #define RAYCAST_DARK_MARGIN 2.0f
+
+/* Sunlight reaches the eye from a point as T·e^{−τ_sun}, T the transmittance from the eye:
+ * below e^{−RAYCAST_SUN_TAU} ≈ 1e−5 of the sun it is taken as none, as light from behind a
+ * ray whose transmittance fell below 1e−5 is, and the walk towards the sun stops there. */
+#define RAYCAST_SUN_TAU 11.5f
 
 /* The image of `view`'s camera into *out (free with image_free). */
 CloudStatus raycast_image(const RaycastInput *in, const CameraSpec *view, const RenderOptions *options,
