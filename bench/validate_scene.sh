@@ -12,6 +12,9 @@
 # These tools are measuring instruments, not test dependencies: nothing in CTest runs this.
 #
 # Usage: bench/validate_scene.sh BUILD_DIR [SPP] [WxH]   (defaults 1024 and 320x180)
+# VIEWPOINTS="NAME ..." runs only those of the viewpoints below and puts their rows and
+# images into the page as it stands (replacing theirs, or after the others), so that one
+# viewpoint can be measured again, or added, without hours of the others' references.
 set -u
 export LC_ALL=C
 build=$(cd "${1:-build}" && pwd) || { echo "validate_scene: no build folder ${1:-build}" >&2; exit 2; }
@@ -51,8 +54,10 @@ views=(
 images=$src/docs/images
 mkdir -p "$images"
 table=$work/table.md
+only=" ${VIEWPOINTS:-} "
 for entry in "${views[@]}"; do
     IFS='|' read -r name camera what <<<"$entry"
+    [ "$only" = "  " ] || [[ $only == *" $name "* ]] || continue
     (cd "$work" && "$build/src/scene/cloudscene" valley.scene --headless --size "$size" --camera "$camera" \
         -o "$work/$name.png" 2>"$work/$name.err") || { echo "cloudscene $name failed: $(cat "$work/$name.err")" >&2; exit 1; }
     t0=$(date +%s)
@@ -71,6 +76,33 @@ for entry in "${views[@]}"; do
     echo "| $name ($what, \`--camera $camera\`) | $flip | ${clouds:-—} | $ratio |" >>"$table"
     echo "| ![](images/scene_${name}.png) | ![](images/scene_${name}_ref.png) | ![](images/scene_${name}_flip.png) |" >>"$work/gallery.md"
 done
+page=$src/docs/validation_scene.md
+if [ "$only" != "  " ]; then
+    [ -s "$table" ] || { echo "validate_scene: no viewpoint named${only% }" >&2; exit 2; }
+    [ -f "$page" ] || { echo "validate_scene: no $page to put the rows into" >&2; exit 1; }
+    # each new row replaces the page's row of its viewpoint, or follows the table's last row
+    "$py" - "$page" "$table" "$work/gallery.md" <<'PY' || { echo "validate_scene: cannot update $page" >&2; exit 1; }
+import re, sys
+page, table, gallery = sys.argv[1:4]
+lines = open(page).read().split("\n")
+def merge(rows, key, kind):
+    for row in rows:
+        name = key(row)
+        at = [i for i, l in enumerate(lines) if l.startswith("| ") and key(l) == name]
+        if at:
+            lines[at[0]] = row
+            continue
+        last = max(i for i, l in enumerate(lines) if kind(l))
+        lines.insert(last + 1, row)
+table_key = lambda l: (re.match(r"\| (\w+) \(", l) or [None, None])[1]
+gallery_key = lambda l: (re.match(r"\| !\[\]\(images/scene_(\w+)\.png\)", l) or [None, None])[1]
+merge(open(table).read().splitlines(), table_key, lambda l: table_key(l) is not None)
+merge(open(gallery).read().splitlines(), gallery_key, lambda l: gallery_key(l) is not None)
+open(page, "w").write("\n".join(lines))
+PY
+    echo "updated$only rows of $page ($(date -u +%Y-%m-%d), $size, $spp samples per pixel)"
+    exit 0
+fi
 # the world as valley.scene says it, for the page's header
 sky_line=$(awk 'tolower($1) == "sky" { $1 = ""; sub(/^ /, ""); sub(/ *#.*/, ""); print "the sky " $0; exit }' "$work/valley.scene")
 sun_line=$(awk 'tolower($1) == "sun" && $2 ~ /^</ { sub(/^[^<]*/, ""); sub(/>.*/, ">"); print; exit }' "$work/valley.scene")
@@ -94,5 +126,5 @@ cloud_count=$(grep -c '^[[:space:]]*cloud ' "$work/valley.scene")
     cat "$work/gallery.md"
     echo
     cat "$src/bench/validation_scene_notes.md" 2>/dev/null
-} >"$src/docs/validation_scene.md"
-echo "wrote $src/docs/validation_scene.md"
+} >"$page"
+echo "wrote $page"
