@@ -6,7 +6,7 @@ vertical) and resolution, FLIP over the cloud's pixels (the exact picture's alph
 Usage: impostor_fidelity.py BUILD_DIR WORK CLOUD.render SET.views... --label NAME...
 Prints one line per viewpoint and set, then mean and worst per set. Needs numpy,
 flip_evaluator and mitsuba (for reading EXR) — ../shared/tools/setup_reference.sh's venv."""
-import math, os, subprocess, sys, argparse
+import math, os, shutil, subprocess, sys, argparse
 import numpy as np
 
 sys.path.insert(0, "/work/shared/tools")
@@ -49,6 +49,9 @@ def main():
                     help="method full's photons for the exact pictures (default: the file's or full's default)")
     ap.add_argument("--ref-pixel-samples", type=int, default=1,
                     help="rays per pixel of the exact pictures (default 1, SPEC 5's pixel centre)")
+    ap.add_argument("--ref-cache", default="",
+                    help="a folder keeping the exact pictures: one made from the same parameter file "
+                         "and options is read from there instead of rendered again")
     o = ap.parse_args()
     cloudscene = os.path.join(o.build, "src/scene/cloudscene")
     cloudrender = os.path.join(o.build, "src/renderer/cloudrender")
@@ -82,7 +85,17 @@ def main():
         extra = ["--pixel-samples", str(o.ref_pixel_samples)]
         if o.ref_photons > 0:
             extra += ["--photons", str(o.ref_photons)]
-        subprocess.run([cloudrender, "--quiet", rpath, "-o", ref_exr] + extra, check=True)
+        key = body.replace(folder, "WORK") + "\n# " + " ".join(extra) + "\n"  # the work folder is new each run
+        cached = os.path.join(o.ref_cache, "ref%02d" % k) if o.ref_cache else ""
+        if cached and os.path.exists(cached + ".exr") and os.path.exists(cached + ".key") \
+                and open(cached + ".key").read() == key:
+            shutil.copyfile(cached + ".exr", ref_exr)
+        else:
+            subprocess.run([cloudrender, "--quiet", rpath, "-o", ref_exr] + extra, check=True)
+            if cached:
+                os.makedirs(o.ref_cache, exist_ok=True)
+                shutil.copyfile(ref_exr, cached + ".exr")
+                open(cached + ".key", "w").write(key)
         ref = read_exr(ref_exr)
         ref_png = tonemap(ref[..., :3]).astype(np.float32)
         mask = ref[..., 3] >= 0.05

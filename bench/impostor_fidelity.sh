@@ -10,6 +10,9 @@
 # per pixel: with full's default photons and one ray per pixel two exact pictures of the
 # turreted mediocris that differ only in their seed are 0.06-0.08 apart by this measure,
 # and one at 8x the photons and 16 rays a pixel is 0.056-0.067 from them.
+# REF_CACHE=DIR keeps the exact pictures there and reuses those made with the same
+# parameters (the cloud's grid is not compared: clear DIR when the cloud changes).
+# OCT_VIEWS overrides the octahedral set's options (default "oct:16 --view-size 128").
 set -eu
 build=$(cd "${1:-build/release}" && pwd)
 name=${2:-cumulus}
@@ -22,7 +25,8 @@ cd "$work"
 # the grid the .render names (.txt or .vdb)
 "$build/src/generator/cloudgen" "$name.cloud" -o "$(awk 'tolower($1) == "cloud" { print $2; exit }' "$name.render")"
 "$build/src/renderer/cloudrender" --quiet "$name.render" --views 8 --out-dir ring
-"$build/src/renderer/cloudrender" --quiet "$name.render" --views oct:16 --view-size 128 --out-dir oct
+"$build/src/renderer/cloudrender" --quiet "$name.render" --views ${OCT_VIEWS:-oct:16 --view-size 128} --out-dir oct
 "$PY" "$src/bench/impostor_fidelity.py" "$build" "$work" "$work/$name.render" \
     "ring/$name.views" "oct/$name.views" --labels ring oct \
-    --ref-photons "${REF_PHOTONS:-0}" --ref-pixel-samples "${REF_PIXEL_SAMPLES:-1}"
+    --ref-photons "${REF_PHOTONS:-0}" --ref-pixel-samples "${REF_PIXEL_SAMPLES:-1}" \
+    ${REF_CACHE:+--ref-cache "$(mkdir -p "$REF_CACHE" && cd "$REF_CACHE" && pwd)"}
