@@ -85,19 +85,17 @@ if [ "$only" != "  " ]; then
 import re, sys
 page, table, gallery = sys.argv[1:4]
 lines = open(page).read().split("\n")
-def merge(rows, key, kind):
+def merge(rows, key):
     for row in rows:
-        name = key(row)
-        at = [i for i, l in enumerate(lines) if l.startswith("| ") and key(l) == name]
+        at = [i for i, l in enumerate(lines) if key(l) == key(row)]
         if at:
             lines[at[0]] = row
-            continue
-        last = max(i for i, l in enumerate(lines) if kind(l))
-        lines.insert(last + 1, row)
+        else:
+            lines.insert(max(i for i, l in enumerate(lines) if key(l) is not None) + 1, row)
 table_key = lambda l: (re.match(r"\| (\w+) \(", l) or [None, None])[1]
 gallery_key = lambda l: (re.match(r"\| !\[\]\(images/scene_(\w+)\.png\)", l) or [None, None])[1]
-merge(open(table).read().splitlines(), table_key, lambda l: table_key(l) is not None)
-merge(open(gallery).read().splitlines(), gallery_key, lambda l: gallery_key(l) is not None)
+merge(open(table).read().splitlines(), table_key)
+merge(open(gallery).read().splitlines(), gallery_key)
 open(page, "w").write("\n".join(lines))
 PY
     echo "updated$only rows of $page ($(date -u +%Y-%m-%d), $size, $spp samples per pixel)"

@@ -69,8 +69,8 @@ CloudStatus full_scene_create_band(const CloudPhysics *physics, const CameraSpec
 
     CloudStatus status = sun_tracer_init(&scene->sun_tracer, volume, physics_sun(physics)->travel, d);
     /* A large set's views see the cloud from every side, many from its shadowed side,
-     * where each voxel's walk towards the sun goes on to RAYCAST_SUN_TAU: τ_sun at every voxel's
-     * centre (one walk each) tells the ray caster which need none. It costs about what a
+     * where each voxel's walk towards the sun goes on to RAYCAST_SUN_TAU: τ_sun at every
+     * voxel's centre (one walk each) tells the ray caster which need none. It costs about what a
      * few views save, so single pictures and small sets go without (0.8 s of CPU for
      * cumulus_mediocris, against 0.3-0.5 s saved on its 512^2 side view). */
     if (status == CLOUD_OK && view_count > FULL_EXACT_EYES)

@@ -7,7 +7,7 @@
 /* How far τ_sun at the middle of a voxel's piece of ray may stray from the straight line
  * through its ends before the piece is traced at its quarter points too. */
 #define BEND 0.005f
-#define TRANSMITTANCE_CUTOFF 1e-5f
+#define TRANSMITTANCE_CUTOFF 1e-5f /* e^−RAYCAST_SUN_TAU: the same cutoff for the sun's light */
 
 typedef struct CastContext {
     const RaycastInput *in;

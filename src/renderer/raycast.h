@@ -54,7 +54,8 @@ typedef struct RaycastInput {
 
 /* Sunlight reaches the eye from a point as T·e^{−τ_sun}, T the transmittance from the eye:
  * below e^{−RAYCAST_SUN_TAU} ≈ 1e−5 of the sun it is taken as none, as light from behind a
- * ray whose transmittance fell below 1e−5 is, and the walk towards the sun stops there. */
+ * ray whose transmittance fell below 1e−5 is (raycast.c's TRANSMITTANCE_CUTOFF), and the
+ * walk towards the sun stops there. */
 #define RAYCAST_SUN_TAU 11.5f
 
 /* The image of `view`'s camera into *out (free with image_free). */

@@ -43,7 +43,7 @@ float sun_tracer_depth(const SunTracer *tracer, vec3s point);
 /* The same, but the walk stops once τ exceeds `limit` (≤ SUN_TAU_MAX): the result is then
  * some value above it. For callers to whom e^−limit of the sun is nothing: the ray caster
  * deep in a cloud, where the light from there reaches the eye through T, asks only to
- * SUN_TAU_MAX + ln T. */
+ * RAYCAST_SUN_TAU + ln T (raycast.h). */
 float sun_tracer_depth_to(const SunTracer *tracer, vec3s point, float limit);
 
 /* τ_sun at the centre of every voxel with density > 0 (0 elsewhere): a field of one
