@@ -19,11 +19,13 @@
 # noisy reference can tell it. "brightness" is mean(full) / mean(pathtrace) over the covered pixels.
 # Times are wall clock on this machine, all threads.
 #
-# Usage: bench/validate_full.sh [--size W] [--spp N] [--photons P] [--out DIR] [CASE...]
+# Usage: bench/validate_full.sh [--size W] [--spp N] [--photons P] [--seed S] [--out DIR] [CASE...]
 #   --size W     picture width of the bundled examples (default 64; the made-up cases are
 #                64 x 64 as written)
 #   --spp N      reference paths per pixel (default 16384)
 #   --photons P  method full's photons (default: its own default)
+#   --seed S     method full's seed (default: its own default, 1); the reference keeps its
+#                own, so a sweep over S shows how much of full's error is its photons' noise
 #   --out DIR    work folder (default build/validate-full)
 #   CASE         example or bench/validation names (default: all)
 # Binaries from build/release; CLOUDGEN, CLOUDRENDER and CLOUDCOMPARE override them.
@@ -35,10 +37,11 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 width=64
 spp=16384
 photons=""
+seed=""
 out=$root/build/validate-full
 
 usage() {
-    echo "Usage: bench/validate_full.sh [--size W] [--spp N] [--photons P] [--out DIR] [CASE...]" >&2
+    echo "Usage: bench/validate_full.sh [--size W] [--spp N] [--photons P] [--seed S] [--out DIR] [CASE...]" >&2
     exit 2
 }
 me=validate_full.sh
@@ -51,6 +54,7 @@ while [ $# -gt 0 ]; do
         --size) [ $# -ge 2 ] || usage; positive_int --size "$2"; width=$((10#$2)); shift 2 ;;
         --spp) [ $# -ge 2 ] || usage; positive_int --spp "$2"; spp=$((10#$2)); shift 2 ;;
         --photons) [ $# -ge 2 ] || usage; positive_int --photons "$2"; photons=$((10#$2)); shift 2 ;;
+        --seed) [ $# -ge 2 ] || usage; positive_int --seed "$2"; seed=$((10#$2)); shift 2 ;;
         --out) [ $# -ge 2 ] || usage; out=$2; shift 2 ;;
         -h|--help) sed -n '2,/^set -eu/p' "$0" | sed '$d; s/^# \{0,1\}//'; exit 0 ;;
         --) shift; names+=("$@"); break ;;
@@ -116,6 +120,7 @@ for name in "${names[@]}"; do
     noise=$(sed -n 's/.*relative standard error \([0-9.]*\) %.*/\1 %/p' "$ref.noise")
     full_args=(--method full --order 0 -q)
     [ -n "$photons" ] && full_args+=(--photons "$photons")
+    [ -n "$seed" ] && full_args+=(--seed "$seed")
     t_full=$(seconds "$cloudrender" "$work/$name.render" "${full_args[@]}" -o "$work/$name.full.exr")
     cmp=$("$cloudcompare" "$work/$name.full.exr" "$ref")
     rel=$(field "$cmp" "relative RMSE RGB")
