@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # bench_scene.sh — cloudscene's headless frame rate at 1280x720 (issue 6's figure):
 #   1. examples/valley.scene with its 4 clouds;
-#   2. the same terrain under 20 clouds (the 4 view sets placed 5 times each).
+#   2. the same terrain under 20 clouds (the 4 view sets placed 5 times each);
+#   and the floor under them: the valley without clouds, and that with a one-quad terrain.
 # The view sets are baked into a temporary copy of examples/ (cloudgen each NAME.cloud,
 # then `cloudrender NAME.render $VIEWS`, VIEWS by default `--views oct:16 --view-size 128`,
 # the example's layout; VIEWS='--views 8' for the ring), so the checkout is left as it is.
@@ -43,11 +44,20 @@ done
 fps() { # fps SCENE : the frames per second cloudscene reports
     "$cloudscene" "$1" --headless --size 1280x720 --benchmark 120 | sed -n 's/.*: \([0-9.]*\) frames per second/\1/p'
 }
+# The floor under the targets: the valley without its clouds, and the same with the
+# terrain cut to one quad of the same extent (sky, one quad, read-back and tone map: what
+# any frame costs before its terrain and clouds).
+grep -v '^[[:space:]]*cloud ' "$work/valley.scene" >"$work/cloudless.scene"
+awk '$1 == "terrain" && $2 == "size" && $4 == "spacing" { $5 = ($3 - 1) * $5; $3 = 2 } { print }' \
+    "$work/cloudless.scene" >"$work/flat.scene"
 valley=$(cd "$work" && fps valley.scene)
 twenty=$(cd "$work" && fps twenty.scene)
+cloudless=$(cd "$work" && fps cloudless.scene)
+flat=$(cd "$work" && fps flat.scene)
 echo "cloudscene --headless 1280x720 (GALLIUM_DRIVER=$GALLIUM_DRIVER, $(nproc) CPUs):"
 echo "  valley.scene, 4 clouds:  ${valley:-?} frames per second"
 echo "  20 clouds:               ${twenty:-?} frames per second"
 echo "  targets:                 >= 100 (4 clouds) and >= 60 (20 clouds) frames per second"
+echo "  floor: no clouds ${cloudless:-?}, no clouds and a one-quad terrain ${flat:-?} frames per second"
 [ -n "$valley" ] && [ -n "$twenty" ] || exit 1
 awk -v a="$valley" -v b="$twenty" 'BEGIN { exit !(a >= 100 && b >= 60) }' || { echo "below the target"; exit 1; }
