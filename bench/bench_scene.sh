@@ -53,7 +53,8 @@ awk '$1 == "terrain" && $2 == "size" && $4 == "spacing" { $5 = ($3 - 1) * $5; $3
 valley=$(cd "$work" && fps valley.scene)
 twenty=$(cd "$work" && fps twenty.scene)
 cloudless=$(cd "$work" && fps cloudless.scene)
-flat=$(cd "$work" && fps flat.scene)
+# (a terrain line the awk does not know leaves flat.scene the cloudless one: no figure then)
+cmp -s "$work/cloudless.scene" "$work/flat.scene" || flat=$(cd "$work" && fps flat.scene)
 echo "cloudscene --headless 1280x720 (GALLIUM_DRIVER=$GALLIUM_DRIVER, $(nproc) CPUs):"
 echo "  valley.scene, 4 clouds:  ${valley:-?} frames per second"
 echo "  20 clouds:               ${twenty:-?} frames per second"
