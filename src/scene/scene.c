@@ -645,7 +645,9 @@ static CloudStatus upload_picture_mip(const GLApi *gl, Picture *p, int limit, in
 struct SceneWorld {
     SkyDome sky;
     ToneTable tone;
-    float *terrain_sun, *terrain_sky; /* A/π·E_sun·max(0,n·s) and A/π·E_sky(n), RGB per point */
+    float *terrain_position;          /* the terrain's points twice, for flat shading */
+    float *terrain_sun, *terrain_sky; /* A/π·E_sun·max(0,n·s) and A/π·E_sky(n), RGB per vertex of
+                                         terrain_position, each triangle's own (world_terrain_light) */
     unsigned sky_face[6];             /* the sky's radiance, a cube map's faces as 2D textures */
     unsigned fbo, colour, depth;      /* the linear frame */
     int width, height;                /* its size; 0: none yet */
@@ -675,11 +677,14 @@ static CloudStatus world_alloc(Scene *s, Diagnostic *d)
     world_sky(&s->desc, &w->sky);
     world_tone_table(s->desc.exposure_ev, &w->tone);
     size_t n = (size_t)s->terrain.size * (size_t)s->terrain.size;
-    w->terrain_sun = malloc(3 * n * sizeof *w->terrain_sun);
-    w->terrain_sky = malloc(3 * n * sizeof *w->terrain_sky);
-    if (!w->terrain_sun || !w->terrain_sky)
+    w->terrain_position = malloc(6 * n * sizeof *w->terrain_position);
+    w->terrain_sun = malloc(6 * n * sizeof *w->terrain_sun);
+    w->terrain_sky = malloc(6 * n * sizeof *w->terrain_sky);
+    if (!w->terrain_position || !w->terrain_sun || !w->terrain_sky ||
+        world_terrain_light(&s->desc, &w->sky, &s->terrain, w->terrain_sun, w->terrain_sky) != 0)
         return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
-    world_terrain_light(&s->desc, &w->sky, &s->terrain, w->terrain_sun, w->terrain_sky);
+    memcpy(w->terrain_position, s->terrain.position, 3 * n * sizeof *w->terrain_position);
+    memcpy(w->terrain_position + 3 * n, s->terrain.position, 3 * n * sizeof *w->terrain_position);
     return CLOUD_OK;
 }
 
@@ -708,6 +713,7 @@ static void world_free(const GLApi *gl, SceneWorld *w)
     world_release_frame(gl, w);
     if (gl && w->sky_face[0])
         gl->DeleteTextures(6, w->sky_face);
+    free(w->terrain_position);
     free(w->terrain_sun);
     free(w->terrain_sky);
     free(w);
@@ -852,6 +858,15 @@ const unsigned char *scene_frame_pixels(const Scene *s, int *width, int *height)
 
 /* ---- the terrain's blocks -------------------------------------------------------- */
 
+/* The terrain's vertices as drawn: its points, or in one world its points twice
+ * (world_terrain_light), each triangle flat-shaded with its own light. */
+static const float *terrain_vertices(const Scene *s, size_t *count)
+{
+    size_t n = (size_t)s->terrain.size * (size_t)s->terrain.size;
+    *count = s->world ? 2 * n : n;
+    return s->world ? s->world->terrain_position : s->terrain.position;
+}
+
 /* A square piece of the terrain's triangles: terrain_index[first, first + count) and
  * their bounding box. A frame draws only the blocks in the view frustum: at 1280 × 720
  * llvmpipe spends about 0.2 µs a triangle on setup, most of the terrain's time, and a
@@ -896,8 +911,11 @@ static CloudStatus terrain_blocks_build(Scene *s)
             for (int j = j0; j < j1; j++)
                 for (int i = i0; i < i1; i++) {
                     unsigned a = (unsigned)(j * n + i), bb = a + 1, c = a + (unsigned)n, e = c + 1;
-                    unsigned tri[6] = {a, bb, c, e, c, bb};
-                    memcpy(s->terrain_index + k, tri, sizeof tri);
+                    unsigned smooth[6] = {a, bb, c, e, c, bb};
+                    /* one world: the same triangles, turned so that each ends (provokes) at
+                     * the vertex that carries its light: a, and e's second copy */
+                    unsigned flat[6] = {bb, c, a, c, bb, e + (unsigned)n * (unsigned)n};
+                    memcpy(s->terrain_index + k, s->world ? flat : smooth, sizeof smooth);
                     k += 6;
                 }
             b->count = k - b->first;
@@ -1009,7 +1027,9 @@ CloudStatus scene_gl_init(Scene *s, const GLApi *gl, int max_texture, Diagnostic
     int n = s->terrain.size;
     size_t index_count = (size_t)(n - 1) * (size_t)(n - 1) * 6; /* two triangles a cell */
     s->terrain_index = malloc(index_count * sizeof *s->terrain_index);
-    s->terrain_fog = malloc((size_t)n * (size_t)n * sizeof *s->terrain_fog);
+    size_t vertices;
+    (void)terrain_vertices(s, &vertices);
+    s->terrain_fog = malloc(vertices * sizeof *s->terrain_fog);
     if (!s->shadow || !s->terrain_index || !s->terrain_fog)
         return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
     if (terrain_blocks_build(s) != CLOUD_OK)
@@ -1206,9 +1226,10 @@ static void fog_terrain_begin(Scene *s, const FogState *fog)
 {
     float eye[3];
     scene_eye(s, eye);
-    size_t n = (size_t)s->terrain.size * (size_t)s->terrain.size;
+    size_t n;
+    const float *vertices = terrain_vertices(s, &n);
     for (size_t k = 0; k < n; k++) {
-        const float *x = s->terrain.position + 3 * k;
+        const float *x = vertices + 3 * k;
         s->terrain_fog[k] = fog_tau(fog, x[0] - eye[0], x[1] - eye[1], x[2] - eye[2]);
     }
     fog_begin(s, fog);
@@ -1793,7 +1814,7 @@ static void draw_world_sky(Scene *s, const FogState *fog, const float eye[3], fl
     gl->Disable(GL_TEXTURE_2D);
 }
 
-/* One world's terrain: (sun part)·T + (sky part), per vertex, T the shadow texture. */
+/* One world's terrain: (sun part)·T + (sky part), flat per triangle, T the shadow texture. */
 static void draw_world_terrain(Scene *s, const FogState *fog, mat4 clip, const float eye[3])
 {
     const GLApi *gl = s->gl;
@@ -1801,13 +1822,13 @@ static void draw_world_terrain(Scene *s, const FogState *fog, mat4 clip, const f
     if (s->shadow_dirty)
         upload_shadow(s);
     gl->Disable(GL_LIGHTING);
-    gl->ShadeModel(GL_SMOOTH);
+    gl->ShadeModel(GL_FLAT); /* primary and secondary colour both the provoking vertex's */
     bind_shadow_texture(s, extent);
     gl->Enable(GL_COLOR_SUM);
     gl->EnableClientState(GL_VERTEX_ARRAY);
     gl->EnableClientState(GL_COLOR_ARRAY);
     gl->EnableClientState(GL_SECONDARY_COLOR_ARRAY);
-    gl->VertexPointer(3, GL_FLOAT, 0, s->terrain.position);
+    gl->VertexPointer(3, GL_FLOAT, 0, s->world->terrain_position);
     gl->ColorPointer(3, GL_FLOAT, 0, s->world->terrain_sun);
     gl->SecondaryColorPointer(3, GL_FLOAT, 0, s->world->terrain_sky);
     if (fog->active)
@@ -1822,6 +1843,7 @@ static void draw_world_terrain(Scene *s, const FogState *fog, mat4 clip, const f
     gl->Disable(GL_TEXTURE_GEN_S);
     gl->Disable(GL_TEXTURE_GEN_T);
     gl->Disable(GL_TEXTURE_2D);
+    gl->ShadeModel(GL_SMOOTH);
     gl->Color4f(1.0f, 1.0f, 1.0f, 1.0f);
 }
 

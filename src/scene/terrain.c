@@ -70,6 +70,19 @@ CloudStatus terrain_build(Terrain *t, int size, double spacing, double height_sc
     return CLOUD_OK;
 }
 
+void terrain_face_normals(const Terrain *t, float *normals)
+{
+    const int n = t->size;
+    for (int j = 0; j + 1 < n; j++)
+        for (int i = 0; i + 1 < n; i++) {
+            const float *a = t->position + 3 * ((size_t)j * (size_t)n + (size_t)i), *b = a + 3, *c = a + 3 * n,
+                        *e = c + 3;
+            float *out = normals + 6 * ((size_t)j * (size_t)(n - 1) + (size_t)i);
+            triangle_normal(a, b, c, out);
+            triangle_normal(e, c, b, out + 3);
+        }
+}
+
 void terrain_free(Terrain *t)
 {
     if (!t)

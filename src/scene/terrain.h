@@ -27,6 +27,10 @@ CloudStatus terrain_build(Terrain *t, int size, double spacing, double height_sc
                           Diagnostic *d);
 void terrain_free(Terrain *t);
 
+/* The triangles' own normals (y > 0), per cell (i, j) at normals[6·(j·(size − 1) + i)]: its
+ * first triangle (i,j)(i+1,j)(i,j+1), then its second (i+1,j+1)(i,j+1)(i+1,j). */
+void terrain_face_normals(const Terrain *t, float *normals);
+
 /* The ground's height under (x, z), interpolated on the triangles; clamped to the grid. */
 float terrain_height_at(const Terrain *t, float x, float z);
 

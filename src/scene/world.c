@@ -99,26 +99,48 @@ void world_irradiance(const IrradianceTable *table, const float n[3], float rgb[
                          fu * ((1.0 - fv) * table->rgb[i + 1][k][c] + fv * table->rgb[i + 1][k1][c]));
 }
 
-void world_terrain_light(const SceneDesc *desc, const SkyDome *sky, const Terrain *terrain, float *sun,
-                         float *sky_part)
+/* A/π·E_sun·max(0, n·s) and A/π·E_sky(n) for one normal. */
+static void lambert(const SceneDesc *desc, const IrradianceTable *t, const double to_sun[3], const float *n,
+                    float *sun, float *sky_part)
 {
+    double cosine = n[0] * to_sun[0] + n[1] * to_sun[1] + n[2] * to_sun[2];
+    float e[3];
+    world_irradiance(t, n, e);
+    for (int c = 0; c < 3; c++) {
+        double a = desc->ground_albedo[c] / CLOUD_PI;
+        sun[c] = (float)(a * desc->sun_colour[c] * (cosine > 0.0 ? cosine : 0.0));
+        sky_part[c] = (float)(a * e[c]);
+    }
+}
+
+int world_terrain_light(const SceneDesc *desc, const SkyDome *sky, const Terrain *terrain, float *sun,
+                        float *sky_part)
+{
+    const int size = terrain->size;
+    const size_t points = (size_t)size * (size_t)size;
+    float *faces = malloc(6 * (size_t)(size - 1) * (size_t)(size - 1) * sizeof *faces);
+    if (!faces)
+        return -1;
+    terrain_face_normals(terrain, faces);
     IrradianceTable local; /* 29 KB */
     IrradianceTable *t = &local;
     world_irradiance_table(sky, t);
     double to_sun[3];
     world_to_sun(desc, to_sun);
-    size_t n = (size_t)terrain->size * (size_t)terrain->size;
-    for (size_t i = 0; i < n; i++) {
-        const float *nv = terrain->normal + 3 * i;
-        double cosine = nv[0] * to_sun[0] + nv[1] * to_sun[1] + nv[2] * to_sun[2];
-        float e[3];
-        world_irradiance(t, nv, e);
-        for (int c = 0; c < 3; c++) {
-            double a = desc->ground_albedo[c] / CLOUD_PI;
-            sun[3 * i + (size_t)c] = (float)(a * desc->sun_colour[c] * (cosine > 0.0 ? cosine : 0.0));
-            sky_part[3 * i + (size_t)c] = (float)(a * e[c]);
+    for (int j = 0; j < size; j++)
+        for (int i = 0; i < size; i++) {
+            size_t k = (size_t)j * (size_t)size + (size_t)i;
+            const float *weighted = terrain->normal + 3 * k;
+            const float *first = i + 1 < size && j + 1 < size
+                                     ? faces + 6 * ((size_t)j * (size_t)(size - 1) + (size_t)i) : weighted;
+            const float *second = i > 0 && j > 0
+                                      ? faces + 6 * ((size_t)(j - 1) * (size_t)(size - 1) + (size_t)(i - 1)) + 3
+                                      : weighted;
+            lambert(desc, t, to_sun, first, sun + 3 * k, sky_part + 3 * k);
+            lambert(desc, t, to_sun, second, sun + 3 * (points + k), sky_part + 3 * (points + k));
         }
-    }
+    free(faces);
+    return 0;
 }
 
 void world_cube_coords(int face, const double dir[3], double *s, double *t)

@@ -40,9 +40,18 @@ void world_sky(const SceneDesc *desc, SkyDome *sky);
 /* Unit vector towards the sun: −light vector, normalised. */
 void world_to_sun(const SceneDesc *desc, double to_sun[3]);
 
-/* Per terrain point, RGB: sun[3·i] = A/π · E_sun · max(0, n·s), sky[3·i] = A/π · E_sky(n). */
-void world_terrain_light(const SceneDesc *desc, const SkyDome *sky, const Terrain *terrain, float *sun,
-                         float *sky_part);
+/* The terrain's light per triangle, for drawing it flat-shaded: the surface the path tracer
+ * of the same world sees is the triangles themselves, each with its own normal n (terrain.h).
+ * RGB, sun[3·v] = A/π · E_sun · max(0, n·s) and sky[3·v] = A/π · E_sky(n), for 2·size²
+ * vertices: the terrain's points twice, point k = j·size + i as vertex k carrying the light
+ * of cell (i, j)'s first triangle, and as vertex size² + k the light of the second triangle
+ * of the cell whose far corner it is, cell (i − 1, j − 1). So that each triangle has a vertex
+ * of its own to carry its light (its provoking vertex, the last one GL_TRIANGLES lists);
+ * the vertices no triangle of theirs has (the last row and column of the first copy, the
+ * first of the second) carry the light of their point's weighted normal. 0, or −1 when out
+ * of memory. */
+int world_terrain_light(const SceneDesc *desc, const SkyDome *sky, const Terrain *terrain, float *sun,
+                        float *sky_part);
 
 /* E_sky(n) by the table (see above); `table` from world_irradiance_table. */
 typedef struct IrradianceTable {

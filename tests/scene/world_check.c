@@ -5,6 +5,13 @@
  *       from the sun is the renderer's sky radiance in that direction (sky.h, as
  *       cloudrender evaluates it), tone-mapped, to within one code (8-bit rounding);
  *   world_check flat FRAME R G B             every pixel is the tone map of radiance R,G,B;
+ *   world_check faces FRAME SCENE X Z EYE HEADING PITCH SR SG SB AR AG AB
+ *       the scene's hilly terrain of albedo A under a uniform sky S and no sun, seen from the
+ *       eye EYE above the ground at (X, Z) along HEADING and PITCH: each terrain pixel is the
+ *       tone map of A·S·(1 + n_y)/2, n the normal of the triangle its centre's ray meets (the
+ *       irradiance of a sky of uniform radiance above the horizon on a plane tilted by θ is
+ *       π·S·(1 + cos θ)/2): 99 % of the channels within one code, none off by more than 3
+ *       (pixels whose ray passes within a hundredth of a cell of an edge are not counted);
  *   world_check picture FRAME PICTURE.exr    the frame shows the picture (premultiplied, over
  *       black) tone-mapped: 99 % of the channels within one code, none off by more than 8
  *       (the billboard's texels are filtered at the frame's pixel centres);
@@ -25,6 +32,7 @@
 
 #include "image.h"
 #include "inside.h"
+#include "scene.h"
 #include "sky.h"
 #include "viewset_manifest.h"
 
@@ -38,6 +46,27 @@ static int load(const char *path, int *w, int *h, unsigned char **rgba)
         return 0;
     }
     return 1;
+}
+
+/* cloudscene's camera (scene.c: glm_lookat, glm_perspective with a 60° vertical field of
+ * view) looking along heading and pitch: the unit ray through the centre of pixel (x, y)
+ * of a w × h frame, row 0 at the top. */
+static void camera_ray(double heading_deg, double pitch_deg, int w, int h, int x, int y, double d[3])
+{
+    double hd = heading_deg * PI / 180.0, pt = pitch_deg * PI / 180.0;
+    double f[3] = {sin(hd) * cos(pt), sin(pt), cos(hd) * cos(pt)};
+    double r[3] = {-f[2], 0.0, f[0]}; /* f × y */
+    double rl = sqrt(r[0] * r[0] + r[2] * r[2]);
+    r[0] /= rl;
+    r[2] /= rl;
+    double u[3] = {r[1] * f[2] - r[2] * f[1], r[2] * f[0] - r[0] * f[2], r[0] * f[1] - r[1] * f[0]};
+    double t = tan(PI / 6.0), aspect = (double)w / h;
+    double nx = (2.0 * (x + 0.5) / w - 1.0) * t * aspect, ny = (1.0 - 2.0 * (y + 0.5) / h) * t;
+    for (int a = 0; a < 3; a++)
+        d[a] = f[a] + nx * r[a] + ny * u[a];
+    double dl = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    for (int a = 0; a < 3; a++)
+        d[a] /= dl;
 }
 
 static int check_sky(const char *frame, double heading_deg, double pitch_deg)
@@ -54,24 +83,11 @@ static int check_sky(const char *frame, double heading_deg, double pitch_deg)
     vec3s to_sun = {{(float)(-1.0 / l), (float)(2.0 / l), (float)(-1.0 / l)}};
     SkyModel sky;
     sky_model_init(&sky, &p, to_sun);
-    /* cloudscene's camera: 60° vertical field of view, looking along heading and pitch */
-    double hd = heading_deg * PI / 180.0, pt = pitch_deg * PI / 180.0;
-    double f[3] = {sin(hd) * cos(pt), sin(pt), cos(hd) * cos(pt)};
-    double r[3] = {f[1] * 0.0 - f[2] * 1.0, f[2] * 0.0 - f[0] * 0.0, f[0] * 1.0 - f[1] * 0.0}; /* f × y */
-    double rl = sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
-    for (int a = 0; a < 3; a++)
-        r[a] /= rl;
-    double u[3] = {r[1] * f[2] - r[2] * f[1], r[2] * f[0] - r[0] * f[2], r[0] * f[1] - r[1] * f[0]};
-    double t = tan(PI / 6.0), aspect = (double)w / h;
     int checked = 0, worst = 0, wx = 0, wy = 0;
     for (int y = 0; y < h; y++)
         for (int x = 0; x < w; x++) {
-            double nx = (2.0 * (x + 0.5) / w - 1.0) * t * aspect, ny = (1.0 - 2.0 * (y + 0.5) / h) * t, d[3];
-            for (int a = 0; a < 3; a++)
-                d[a] = f[a] + nx * r[a] + ny * u[a];
-            double dl = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-            for (int a = 0; a < 3; a++)
-                d[a] /= dl;
+            double d[3];
+            camera_ray(heading_deg, pitch_deg, w, h, x, y, d);
             double cos_sun = d[0] * to_sun.raw[0] + d[1] * to_sun.raw[1] + d[2] * to_sun.raw[2];
             if (d[1] < sin(2.0 * PI / 180.0) || cos_sun > cos(10.0 * PI / 180.0))
                 continue;
@@ -110,6 +126,93 @@ static int check_flat(const char *frame, const double radiance[3])
     free(px);
     printf("flat: every pixel against <%d, %d, %d>: largest difference %d codes\n", want[0], want[1], want[2], worst);
     return worst <= 1 ? 0 : 1;
+}
+
+/* The ray o + t·d against the triangle (a, b, c): t > 0 and the barycentric coordinates'
+ * smallest into *edge, or 0 when it misses. */
+static double ray_triangle(const double o[3], const double d[3], const float *a, const float *b, const float *c,
+                           double *edge)
+{
+    double e1[3], e2[3], s[3];
+    for (int k = 0; k < 3; k++) {
+        e1[k] = b[k] - a[k];
+        e2[k] = c[k] - a[k];
+        s[k] = o[k] - a[k];
+    }
+    double p[3] = {d[1] * e2[2] - d[2] * e2[1], d[2] * e2[0] - d[0] * e2[2], d[0] * e2[1] - d[1] * e2[0]};
+    double det = e1[0] * p[0] + e1[1] * p[1] + e1[2] * p[2];
+    if (fabs(det) < 1e-12)
+        return 0.0;
+    double u = (s[0] * p[0] + s[1] * p[1] + s[2] * p[2]) / det;
+    double q[3] = {s[1] * e1[2] - s[2] * e1[1], s[2] * e1[0] - s[0] * e1[2], s[0] * e1[1] - s[1] * e1[0]};
+    double v = (d[0] * q[0] + d[1] * q[1] + d[2] * q[2]) / det;
+    double t = (e2[0] * q[0] + e2[1] * q[1] + e2[2] * q[2]) / det;
+    if (u < 0.0 || v < 0.0 || u + v > 1.0 || t <= 0.0)
+        return 0.0;
+    *edge = fmin(fmin(u, v), 1.0 - u - v);
+    return t;
+}
+
+static int check_faces(const char *frame, const char *scene_path, const double *camera, const double sky[3],
+                       const double albedo[3])
+{
+    int w, h;
+    unsigned char *px;
+    if (!load(frame, &w, &h, &px))
+        return 2;
+    Scene scene;
+    Diagnostic d;
+    if (scene_load(&scene, scene_path, &d) != CLOUD_OK) {
+        diag_write(stderr, &d);
+        free(px);
+        return 2;
+    }
+    const Terrain *terrain = &scene.terrain;
+    const int n = terrain->size;
+    double o[3] = {camera[0], terrain_height_at(terrain, (float)camera[0], (float)camera[1]) + camera[2], camera[1]};
+    size_t within = 0, total = 0;
+    int worst = 0;
+    for (int y = 0; y < h; y++)
+        for (int x = 0; x < w; x++) {
+            double dir[3];
+            camera_ray(camera[3], camera[4], w, h, x, y, dir);
+            double nearest = 0.0, edge = 0.0, normal_y = 0.0;
+            for (int j = 0; j + 1 < n; j++)
+                for (int i = 0; i + 1 < n; i++) {
+                    const float *a = terrain->position + 3 * ((size_t)j * (size_t)n + (size_t)i), *b = a + 3,
+                                *c = a + 3 * n, *e = c + 3;
+                    const float *tri[2][3] = {{a, b, c}, {e, c, b}};
+                    for (int k = 0; k < 2; k++) {
+                        double at_edge, hit = ray_triangle(o, dir, tri[k][0], tri[k][1], tri[k][2], &at_edge);
+                        if (hit > 0.0 && (nearest == 0.0 || hit < nearest)) {
+                            nearest = hit;
+                            edge = at_edge;
+                            double e1[3], e2[3];
+                            for (int q = 0; q < 3; q++) {
+                                e1[q] = tri[k][1][q] - tri[k][0][q];
+                                e2[q] = tri[k][2][q] - tri[k][0][q];
+                            }
+                            double cr[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+                                            e1[0] * e2[1] - e1[1] * e2[0]};
+                            normal_y = fabs(cr[1]) / sqrt(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]);
+                        }
+                    }
+                }
+            if (nearest == 0.0 || edge < 0.01)
+                continue;
+            for (int c = 0; c < 3; c++) {
+                int want = image_tonemap_byte(albedo[c] * sky[c] * (1.0 + normal_y) / 2.0, 0.0);
+                int diff = abs(want - (int)px[4 * ((size_t)y * (size_t)w + (size_t)x) + (size_t)c]);
+                worst = diff > worst ? diff : worst;
+                within += diff <= 1;
+                total++;
+            }
+        }
+    free(px);
+    scene_free(&scene);
+    printf("faces: %zu terrain channels, %.2f %% within one code of A·S·(1 + n_y)/2, largest difference %d codes\n",
+           total / 3, total ? 100.0 * (double)within / (double)total : 0.0, worst);
+    return total > (size_t)w * (size_t)h && (double)within >= 0.99 * (double)total && worst <= 3 ? 0 : 1;
 }
 
 static int check_picture(const char *frame, const char *picture)
@@ -220,9 +323,20 @@ int main(int argc, char **argv)
         double r[3] = {atof(argv[3]), atof(argv[4]), atof(argv[5])};
         return check_flat(argv[2], r);
     }
+    if (argc == 15 && strcmp(argv[1], "faces") == 0) {
+        double camera[5], sky[3], albedo[3];
+        for (int k = 0; k < 5; k++)
+            camera[k] = atof(argv[4 + k]);
+        for (int k = 0; k < 3; k++) {
+            sky[k] = atof(argv[9 + k]);
+            albedo[k] = atof(argv[12 + k]);
+        }
+        return check_faces(argv[2], argv[3], camera, sky, albedo);
+    }
     if (argc == 4 && strcmp(argv[1], "picture") == 0)
         return check_picture(argv[2], argv[3]);
     fputs("Usage: world_check sky FRAME HEADING PITCH | flat FRAME R G B | picture FRAME PICTURE.exr\n"
+          "       | faces FRAME SCENE X Z EYE HEADING PITCH SR SG SB AR AG AB\n"
           "       | inside FRAME MANIFEST X Y Z DX DY DZ\n", stderr);
     return 2;
 }
