@@ -116,30 +116,53 @@ static void lambert(const SceneDesc *desc, const IrradianceTable *t, const doubl
 int world_terrain_light(const SceneDesc *desc, const SkyDome *sky, const Terrain *terrain, float *sun,
                         float *sky_part)
 {
-    const int size = terrain->size;
-    const size_t points = (size_t)size * (size_t)size;
-    float *faces = malloc(6 * (size_t)(size - 1) * (size_t)(size - 1) * sizeof *faces);
-    if (!faces)
+    const int size = terrain->size, cells = size - 1;
+    const size_t points = (size_t)size * (size_t)size, faces = 2 * (size_t)cells * (size_t)cells;
+    float *normal = malloc(3 * faces * sizeof *normal), *face_sun = malloc(3 * faces * sizeof *face_sun),
+          *face_sky = malloc(3 * faces * sizeof *face_sky);
+    if (!normal || !face_sun || !face_sky) {
+        free(normal);
+        free(face_sun);
+        free(face_sky);
         return -1;
-    terrain_face_normals(terrain, faces);
+    }
+    terrain_face_normals(terrain, normal);
     IrradianceTable local; /* 29 KB */
     IrradianceTable *t = &local;
     world_irradiance_table(sky, t);
     double to_sun[3];
     world_to_sun(desc, to_sun);
-    for (int j = 0; j < size; j++)
-        for (int i = 0; i < size; i++) {
-            size_t k = (size_t)j * (size_t)size + (size_t)i;
-            const float *weighted = terrain->normal + 3 * k;
-            const float *first = i + 1 < size && j + 1 < size
-                                     ? faces + 6 * ((size_t)j * (size_t)(size - 1) + (size_t)i) : weighted;
-            const float *second = i > 0 && j > 0
-                                      ? faces + 6 * ((size_t)(j - 1) * (size_t)(size - 1) + (size_t)(i - 1)) + 3
-                                      : weighted;
-            lambert(desc, t, to_sun, first, sun + 3 * k, sky_part + 3 * k);
-            lambert(desc, t, to_sun, second, sun + 3 * (points + k), sky_part + 3 * (points + k));
+    /* The ground's own light: a face tilted by θ sees the ground below the horizon over
+     * (1 − cos θ)/2 of its irradiance's cosine-weighted hemisphere, and there the terrain
+     * is, on average, as bright as the terrain: L̄ = mean over the faces of their light,
+     * which includes this term again (L̄ = L̄₀ / (1 − A·mean (1 − n_y)/2), every bounce). */
+    double mean[3] = {0.0, 0.0, 0.0}, tilt = 0.0;
+    for (size_t f = 0; f < faces; f++) {
+        lambert(desc, t, to_sun, normal + 3 * f, face_sun + 3 * f, face_sky + 3 * f);
+        for (int c = 0; c < 3; c++)
+            mean[c] += (double)face_sun[3 * f + (size_t)c] + (double)face_sky[3 * f + (size_t)c];
+        tilt += 0.5 * (1.0 - (double)normal[3 * f + 1]);
+    }
+    tilt /= (double)faces;
+    for (int c = 0; c < 3; c++)
+        mean[c] = mean[c] / (double)faces / (1.0 - desc->ground_albedo[c] * tilt);
+    for (size_t f = 0; f < faces; f++)
+        for (int c = 0; c < 3; c++)
+            face_sky[3 * f + (size_t)c] += (float)(desc->ground_albedo[c] * mean[c] * 0.5 * (1.0 - normal[3 * f + 1]));
+    memset(sun, 0, 6 * points * sizeof *sun);
+    memset(sky_part, 0, 6 * points * sizeof *sky_part);
+    for (int j = 0; j < cells; j++)
+        for (int i = 0; i < cells; i++) {
+            size_t f = 2 * ((size_t)j * (size_t)cells + (size_t)i);
+            size_t first = (size_t)j * (size_t)size + (size_t)i, second = points + first + (size_t)size + 1;
+            memcpy(sun + 3 * first, face_sun + 3 * f, 3 * sizeof *sun);
+            memcpy(sky_part + 3 * first, face_sky + 3 * f, 3 * sizeof *sky_part);
+            memcpy(sun + 3 * second, face_sun + 3 * (f + 1), 3 * sizeof *sun);
+            memcpy(sky_part + 3 * second, face_sky + 3 * (f + 1), 3 * sizeof *sky_part);
         }
-    free(faces);
+    free(normal);
+    free(face_sun);
+    free(face_sky);
     return 0;
 }
 

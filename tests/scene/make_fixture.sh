@@ -113,7 +113,7 @@ sed -e 's/height 20 seed 1/height 0 seed 1/' \
     -e 's/^window 320x180/window 320x180\nsky uniform <0.3, 0.2, 0.1> sun colour <0, 0, 0> ground albedo <0.5, 0.25, 0.8>/' \
     "$dir/bare.scene" >"$dir/one_flat.scene"
 # one_hills.scene: the hilly terrain of albedo A under a uniform sky S, no sun: each
-# triangle A·S·(1 + n_y)/2 (world_check faces).
+# triangle A·S·(1 + n_y)/2 and the ground's light (world_check faces).
 sed -e 's/^window 320x180/window 320x180\nsky uniform <0.3, 0.2, 0.1> sun colour <0, 0, 0> ground albedo <0.5, 0.25, 0.8>/' \
     "$dir/bare.scene" >"$dir/one_hills.scene"
 # one_black.scene: the 60° blob over a black world (black sky, black ground).

@@ -8,10 +8,12 @@
  *   world_check faces FRAME SCENE X Z EYE HEADING PITCH SR SG SB AR AG AB
  *       the scene's hilly terrain of albedo A under a uniform sky S and no sun, seen from the
  *       eye EYE above the ground at (X, Z) along HEADING and PITCH: each terrain pixel is the
- *       tone map of A·S·(1 + n_y)/2, n the normal of the triangle its centre's ray meets (the
- *       irradiance of a sky of uniform radiance above the horizon on a plane tilted by θ is
- *       π·S·(1 + cos θ)/2): 99 % of the channels within one code, none off by more than 3
- *       (pixels whose ray passes within a hundredth of a cell of an edge are not counted);
+ *       tone map of A·S·(1 + n_y)/2 + A·L̄·(1 − n_y)/2, n the normal of the triangle its
+ *       centre's ray meets (a plane tilted by θ sees a uniform sky above the horizon with
+ *       irradiance π·S·(1 + cos θ)/2, and below it the ground, of mean radiance L̄ =
+ *       mean(A·S·(1 + n_y)/2) / (1 − A·mean (1 − n_y)/2) over the triangles): 99 % of the
+ *       channels within one code, none off by more than 3 (pixels whose ray passes within a
+ *       hundredth of a cell of an edge are not counted);
  *   world_check picture FRAME PICTURE.exr    the frame shows the picture (premultiplied, over
  *       black) tone-mapped: 99 % of the channels within one code, none off by more than 8
  *       (the billboard's texels are filtered at the frame's pixel centres);
@@ -170,6 +172,22 @@ static int check_faces(const char *frame, const char *scene_path, const double *
     const Terrain *terrain = &scene.terrain;
     const int n = terrain->size;
     double o[3] = {camera[0], terrain_height_at(terrain, (float)camera[0], (float)camera[1]) + camera[2], camera[1]};
+    /* the ground's mean radiance, every bounce */
+    size_t faces = 2 * (size_t)(n - 1) * (size_t)(n - 1);
+    float *normals = malloc(3 * faces * sizeof *normals);
+    if (!normals) {
+        free(px);
+        scene_free(&scene);
+        return 2;
+    }
+    terrain_face_normals(terrain, normals);
+    double up = 0.0, ground[3];
+    for (size_t f = 0; f < faces; f++)
+        up += normals[3 * f + 1];
+    up /= (double)faces; /* mean n_y */
+    free(normals);
+    for (int c = 0; c < 3; c++)
+        ground[c] = albedo[c] * sky[c] * (1.0 + up) / 2.0 / (1.0 - albedo[c] * (1.0 - up) / 2.0);
     size_t within = 0, total = 0;
     int worst = 0;
     for (int y = 0; y < h; y++)
@@ -201,7 +219,8 @@ static int check_faces(const char *frame, const char *scene_path, const double *
             if (nearest == 0.0 || edge < 0.01)
                 continue;
             for (int c = 0; c < 3; c++) {
-                int want = image_tonemap_byte(albedo[c] * sky[c] * (1.0 + normal_y) / 2.0, 0.0);
+                int want = image_tonemap_byte(
+                    albedo[c] * (sky[c] * (1.0 + normal_y) + ground[c] * (1.0 - normal_y)) / 2.0, 0.0);
                 int diff = abs(want - (int)px[4 * ((size_t)y * (size_t)w + (size_t)x) + (size_t)c]);
                 worst = diff > worst ? diff : worst;
                 within += diff <= 1;
@@ -210,7 +229,8 @@ static int check_faces(const char *frame, const char *scene_path, const double *
         }
     free(px);
     scene_free(&scene);
-    printf("faces: %zu terrain channels, %.2f %% within one code of A·S·(1 + n_y)/2, largest difference %d codes\n",
+    printf("faces: %zu terrain channels, %.2f %% within one code of A·(S·(1 + n_y) + L̄·(1 − n_y))/2, largest "
+           "difference %d codes\n",
            total / 3, total ? 100.0 * (double)within / (double)total : 0.0, worst);
     return total > (size_t)w * (size_t)h && (double)within >= 0.99 * (double)total && worst <= 3 ? 0 : 1;
 }

@@ -6,7 +6,8 @@
 #   flat     one_flat.scene straight down over flat ground of albedo A under a uniform sky S
 #            and no sun: every pixel is the tone map of A·S = <0.15, 0.05, 0.08>;
 #   faces    one_hills.scene looking down at the hills under that sky: each triangle is
-#            A·S·(1 + n_y)/2, n its own normal (the terrain drawn flat, as it is);
+#            A·S·(1 + n_y)/2 + A·L̄·(1 − n_y)/2, n its own normal (the terrain drawn flat, as it
+#            is), L̄ the ground's mean radiance (the light of the ground below its horizon);
 #   picture  one_black.scene from view 0's camera (64x64, the pictures' 60° field): a cloud
 #            over a black world is the tone map of its picture, pixel for pixel.
 # Usage: world_test.sh CLOUDSCENE WORLD_CHECK WORLD_DIR
@@ -31,7 +32,7 @@ frame one_flat.scene 160x90 256,256,100,0,-89 "$work/flat.png" &&
     { "$check" flat "$work/flat.png" 0.15 0.05 0.08 || fail "flat ground under a uniform sky is not A·S"; }
 frame one_hills.scene 160x90 256,256,100,30,-60 "$work/hills.png" &&
     { "$check" faces "$work/hills.png" "$world/one_hills.scene" 256 256 100 30 -60 0.3 0.2 0.1 0.5 0.25 0.8 ||
-        fail "hills under a uniform sky are not A·S·(1 + n_y)/2 per triangle"; }
+        fail "hills under a uniform sky are not A·(S·(1 + n_y) + L̄·(1 − n_y))/2 per triangle"; }
 frame one_black.scene 64x64 256,156,220,0,0 "$work/picture.png" &&
     { "$check" picture "$work/picture.png" "$world/tblob-views/tblob_view00.exr" || fail "a cloud over black is not its picture"; }
 [ "$failures" -eq 0 ] || { echo "$failures failure(s)" >&2; exit 1; }
