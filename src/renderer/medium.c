@@ -112,14 +112,15 @@ static void walk_setup(VoxelWalk *w, const Medium *volume, vec3s origin, vec3s d
         cell = cell < w->lo[a] ? w->lo[a] : (cell >= w->hi[a] ? w->hi[a] - 1 : cell);
         w->cell[a] = cell;
         float local0 = origin.raw[a] + dir.raw[a] * t0 - volume->origin.raw[a];
+        /* one division an axis: a walk begins at every event of a photon */
         if (dir.raw[a] > 0.0f) {
             w->step[a] = 1;
             w->t_delta[a] = 1.0f / dir.raw[a];
-            w->t_next[a] = t0 + ((float)(cell + 1) - local0) / dir.raw[a];
+            w->t_next[a] = t0 + ((float)(cell + 1) - local0) * w->t_delta[a];
         } else if (dir.raw[a] < 0.0f) {
             w->step[a] = -1;
             w->t_delta[a] = -1.0f / dir.raw[a];
-            w->t_next[a] = t0 + ((float)cell - local0) / dir.raw[a];
+            w->t_next[a] = t0 + (local0 - (float)cell) * w->t_delta[a];
         } else {
             w->step[a] = 0;
             w->t_delta[a] = FLT_MAX;

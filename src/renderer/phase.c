@@ -61,16 +61,27 @@ void phase_table_init(PhaseTable *table, double g, double mie_weight)
     for (int i = 1; i < n; i++)
         table->cdf[i] /= mass;
     table->cdf[n - 1] = 1.0;
-    for (int b = 0; b < PHASE_GUIDE_SIZE; b++) {
+    /* the buckets' bounds rise with b, so each search goes on from the last one's */
+    for (int b = 0, i = 0, j = 0; b < PHASE_GUIDE_SIZE; b++) {
         double lo = (double)b / PHASE_GUIDE_SIZE, hi = (double)(b + 1) / PHASE_GUIDE_SIZE;
-        int i = 0;
         while (i + 1 < n && table->cdf[i + 1] <= lo)
             i++;
         table->guide_lo[b] = i;
-        int j = i;
+        j = j > i ? j : i;
         while (j < n - 1 && table->cdf[j] <= hi)
             j++;
         table->guide_hi[b] = j;
+    }
+    /* What the sampler needs per node and interval, so that a sample costs neither a
+     * sine, a cosine nor a division (phase_sample). */
+    for (int i = 0; i < n; i++) {
+        table->node_cos[i] = cos(i * step);
+        table->node_sin[i] = sin(i * step);
+    }
+    for (int i = 0; i + 1 < n; i++) {
+        double interval_mass = table->cdf[i + 1] - table->cdf[i];
+        table->inverse_mass[i] = interval_mass > 0.0 ? 1.0 / interval_mass : 0.0;
+        table->weight_scale[i] = interval_mass > 0.0 ? 2.0 * CLOUD_PI * step / interval_mass : 0.0;
     }
 }
 
@@ -87,14 +98,18 @@ float phase_sample(const PhaseTable *table, double u, float *weight)
             hi = mid;
     }
     const double step = CLOUD_PI / (PHASE_TABLE_SIZE - 1);
-    double mass = table->cdf[hi] - table->cdf[lo];
-    double f = mass > 0.0 ? (u - table->cdf[lo]) / mass : 0.5;
-    double theta = (lo + f) * step;
-    /* pdf over the sphere: mass/step per radian of θ, spread over 2π sinθ */
-    double s = sin(theta);
-    double pdf = mass / step / (2.0 * CLOUD_PI * (s > 1e-12 ? s : 1e-12));
-    *weight = (float)((double)phase_lookup_angle(table, (float)theta) / pdf);
-    return (float)cos(theta);
+    double f = table->inverse_mass[lo] > 0.0 ? (u - table->cdf[lo]) * table->inverse_mass[lo] : 0.5;
+    /* θ = θ_lo + δ, δ < step = 0.05°: cos and sin of δ by their series (the next terms,
+     * δ⁴/24 and δ⁵/120, are below 1e-13), then the angle sum with the node's */
+    double delta = f * step, d2 = delta * delta;
+    double cos_delta = 1.0 - 0.5 * d2, sin_delta = delta * (1.0 - d2 / 6.0);
+    double c = table->node_cos[lo] * cos_delta - table->node_sin[lo] * sin_delta;
+    double s = table->node_sin[lo] * cos_delta + table->node_cos[lo] * sin_delta;
+    /* p(θ)/pdf(θ): the pdf over the sphere is mass/step per radian of θ spread over
+     * 2π sinθ; p(θ) the table's linear interpolation (phase_lookup_angle) at f */
+    double p = table->value[lo] + f * (table->value[lo + 1] - table->value[lo]);
+    *weight = (float)(p * table->weight_scale[lo] * (s > 1e-12 ? s : 1e-12));
+    return (float)c;
 }
 
 float phase_lookup_angle(const PhaseTable *table, float theta)
@@ -128,9 +143,12 @@ float phase_sample_pdf(const PhaseTable *table, float cos_theta)
 
 vec3s phase_turn(vec3s dir, float cos_theta, float phi)
 {
-    vec3s helper = fabsf(dir.raw[0]) < 0.9f ? (vec3s){{1.0f, 0.0f, 0.0f}} : (vec3s){{0.0f, 1.0f, 0.0f}};
-    vec3s t = glms_vec3_normalize(glms_vec3_cross(dir, helper));
-    vec3s b = glms_vec3_cross(dir, t);
+    /* An orthonormal basis (t, b) across dir without a square root or a branch (Duff et
+     * al., "Building an orthonormal basis, revisited", JCGT 2017); azimuth 0 is t. */
+    float x = dir.raw[0], y = dir.raw[1], z = dir.raw[2];
+    float sign = copysignf(1.0f, z), a = -1.0f / (sign + z), xy = x * y * a;
+    vec3s t = {{1.0f + sign * x * x * a, sign * xy, -sign * x}};
+    vec3s b = {{xy, sign + y * y * a, -y}};
     float sin_theta = sqrtf(fmaxf(0.0f, 1.0f - cos_theta * cos_theta));
     vec3s out = glms_vec3_add(glms_vec3_scale(dir, cos_theta),
                               glms_vec3_add(glms_vec3_scale(t, sin_theta * cosf(phi)),

@@ -16,7 +16,7 @@
 
 #define PHASE_TABLE_SIZE 3601 /* 0.05° steps */
 #define PHASE_COS_TABLE_SIZE 16385 /* steps of 1/8192 in cos θ */
-#define PHASE_GUIDE_SIZE 1024      /* buckets of u that narrow the sampler's search */
+#define PHASE_GUIDE_SIZE 4096      /* buckets of u that narrow the sampler's search */
 
 typedef struct PhaseTable {
     double g, mie_weight;
@@ -24,6 +24,9 @@ typedef struct PhaseTable {
     double cdf[PHASE_TABLE_SIZE];  /* for sampling: ∫₀^θ_i 2π p sinθ dθ, cdf[last] = 1 */
     int guide_lo[PHASE_GUIDE_SIZE];     /* for u in bucket b: the last i with cdf[i] ≤ b/size … */
     int guide_hi[PHASE_GUIDE_SIZE];     /* … and the first with cdf[i] > (b+1)/size (or the last) */
+    double node_cos[PHASE_TABLE_SIZE], node_sin[PHASE_TABLE_SIZE]; /* cos θ_i, sin θ_i */
+    double inverse_mass[PHASE_TABLE_SIZE - 1]; /* 1/(cdf[i+1] − cdf[i]), 0 for an empty interval */
+    double weight_scale[PHASE_TABLE_SIZE - 1]; /* 2π·step/(cdf[i+1] − cdf[i]), 0 for an empty one */
     float by_cos[PHASE_COS_TABLE_SIZE]; /* p at cos θ = −1 + 2i/(size − 1), for lookups without
                                            acos; also renormalised to integrate to 1 */
 } PhaseTable;
