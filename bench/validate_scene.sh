@@ -15,6 +15,10 @@
 # VIEWPOINTS="NAME ..." runs only those of the viewpoints below and puts their rows and
 # images into the page as it stands (replacing theirs, or after the others), so that one
 # viewpoint can be measured again, or added, without hours of the others' references.
+# REF_CACHE=DIR keeps each reference there and reuses it when nothing it depends on has
+# changed (world_ref.py, valley.scene, the examples' .render files and baked grids, the
+# viewpoint, samples and size: their SHA-256 is its name), so that a change to cloudscene
+# is measured again in minutes.
 set -u
 export LC_ALL=C
 build=$(cd "${1:-build}" && pwd) || { echo "validate_scene: no build folder ${1:-build}" >&2; exit 2; }
@@ -43,6 +47,14 @@ for name in cumulus_mediocris cumulus_congestus cumulus_humilis stratocumulus; d
         "$build/src/renderer/cloudrender" --quiet "$name.render" ${VIEWS:---views oct:16 --view-size 128}) ||
         { echo "validate_scene: cannot bake $name" >&2; exit 1; }
 done
+# what every reference depends on but its viewpoint (REF_CACHE)
+world_hash=$(cd "$work" && {
+    cat "$tools/world_ref.py" valley.scene ./*.render
+    for name in cumulus_mediocris cumulus_congestus cumulus_humilis stratocumulus; do
+        sha256sum "$(awk '$1 == "cloud" { print $2; exit }' "$name.render")"
+    done
+} | sha256sum | cut -c1-64)
+[ -z "${REF_CACHE:-}" ] || mkdir -p "$REF_CACHE" || { echo "validate_scene: cannot make $REF_CACHE" >&2; exit 1; }
 # name | camera X,Z,EYE,HEADING,PITCH | what it shows
 views=(
     "observer|700,20,90,10,12|the scene's observer"
@@ -61,8 +73,16 @@ for entry in "${views[@]}"; do
     (cd "$work" && "$build/src/scene/cloudscene" valley.scene --headless --size "$size" --camera "$camera" \
         -o "$work/$name.png" 2>"$work/$name.err") || { echo "cloudscene $name failed: $(cat "$work/$name.err")" >&2; exit 1; }
     t0=$(date +%s)
-    "$py" "$tools/world_ref.py" "$work/valley.scene" "$work/${name}_ref" --size "$size" --camera "$camera" \
-        --spp "$spp" >"$work/$name.ref.log" 2>&1 || { echo "world_ref $name failed: $(tail -5 "$work/$name.ref.log")" >&2; exit 1; }
+    key=$(echo "$world_hash $camera $spp $size" | sha256sum | cut -c1-16)
+    cached=${REF_CACHE:+$REF_CACHE/$name-$key}
+    if [ -n "$cached" ] && [ -s "$cached.npz" ] && [ -s "$cached.png" ]; then
+        cp "$cached.npz" "$work/${name}_ref.npz" && cp "$cached.png" "$work/${name}_ref.png" || exit 1
+        echo "$name: the reference from $cached"
+    else
+        "$py" "$tools/world_ref.py" "$work/valley.scene" "$work/${name}_ref" --size "$size" --camera "$camera" \
+            --spp "$spp" >"$work/$name.ref.log" 2>&1 || { echo "world_ref $name failed: $(tail -5 "$work/$name.ref.log")" >&2; exit 1; }
+        [ -z "$cached" ] || { cp "$work/${name}_ref.npz" "$cached.npz" && cp "$work/${name}_ref.png" "$cached.png"; } || exit 1
+    fi
     t1=$(date +%s)
     line=$("$py" "$tools/framecmp.py" "$work/$name.png" "$work/${name}_ref.png" --clouds "$work/${name}_ref.npz" \
         --map "$images/scene_${name}_flip.png")
