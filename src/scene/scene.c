@@ -1226,12 +1226,14 @@ static void fog_terrain_begin(Scene *s, const FogState *fog)
 {
     float eye[3];
     scene_eye(s, eye);
-    size_t n;
-    const float *vertices = terrain_vertices(s, &n);
+    size_t vertices, n = (size_t)s->terrain.size * (size_t)s->terrain.size;
+    (void)terrain_vertices(s, &vertices);
     for (size_t k = 0; k < n; k++) {
-        const float *x = vertices + 3 * k;
+        const float *x = s->terrain.position + 3 * k;
         s->terrain_fog[k] = fog_tau(fog, x[0] - eye[0], x[1] - eye[1], x[2] - eye[2]);
     }
+    if (vertices > n) /* one world draws the points twice: the same fog */
+        memcpy(s->terrain_fog + n, s->terrain_fog, n * sizeof *s->terrain_fog);
     fog_begin(s, fog);
     s->gl->EnableClientState(GL_FOG_COORDINATE_ARRAY);
     s->gl->FogCoordPointer(GL_FLOAT, 0, s->terrain_fog);
