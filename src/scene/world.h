@@ -42,14 +42,16 @@ void world_to_sun(const SceneDesc *desc, double to_sun[3]);
 
 /* The terrain's light per triangle, for drawing it flat-shaded: the surface the path tracer
  * of the same world sees is the triangles themselves, each with its own normal n (terrain.h).
- * RGB, sun[3·v] = A/π · E_sun · max(0, n·s) and sky[3·v] = A/π · E_sky(n), for 2·size²
- * vertices: the terrain's points twice, point k = j·size + i as vertex k carrying the light
- * of cell (i, j)'s first triangle, and as vertex size² + k the light of the second triangle
- * of the cell whose far corner it is, cell (i − 1, j − 1). So that each triangle has a vertex
- * of its own to carry its light (its provoking vertex, the last one GL_TRIANGLES lists);
- * the vertices no triangle of theirs has (the last row and column of the first copy, the
- * first of the second) carry the light of their point's weighted normal. 0, or −1 when out
- * of memory. */
+ * RGB, sun[3·v] = A/π · E_sun · max(0, n·s) and sky[3·v] = A/π · E_sky(n) + A · L̄ · (1 − n_y)/2,
+ * the second term the ground's own light (below a tilted face's horizon lies the ground, on
+ * average as bright as the terrain's mean light L̄, every bounce; not in SPEC §10's formula,
+ * see docs/internals.md), for 2·size² vertices: the terrain's points twice, point
+ * k = j·size + i as vertex k carrying the light of cell (i, j)'s first triangle, and as
+ * vertex size² + k the light of the second triangle of the cell whose far corner it is, cell
+ * (i − 1, j − 1). So that each triangle has a vertex of its own to carry its light (its
+ * provoking vertex, the last one GL_TRIANGLES lists); the vertices no triangle of theirs has
+ * (the last row and column of the first copy, the first of the second) are 0. 0, or −1 when
+ * out of memory. */
 int world_terrain_light(const SceneDesc *desc, const SkyDome *sky, const Terrain *terrain, float *sun,
                         float *sky_part);
 
