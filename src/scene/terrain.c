@@ -19,6 +19,16 @@ static void triangle_normal(const float *a, const float *b, const float *c, floa
         out[a_] = len > 0.0f ? sign * out[a_] / len : (a_ == 1 ? 1.0f : 0.0f);
 }
 
+/* The normals of cell (i, j)'s two triangles (terrain.h): A = (i,j)(i+1,j)(i,j+1), its right
+ * angle at (i,j), and B = (i+1,j+1)(i,j+1)(i+1,j), its right angle at (i+1,j+1). */
+static void cell_normals(const Terrain *t, int i, int j, float a[3], float b[3])
+{
+    const float *p = t->position + 3 * ((size_t)j * (size_t)t->size + (size_t)i), *right = p + 3,
+                *up = p + 3 * t->size, *far = up + 3;
+    triangle_normal(p, right, up, a);
+    triangle_normal(far, up, right, b);
+}
+
 CloudStatus terrain_build(Terrain *t, int size, double spacing, double height_scale, uint32_t seed,
                           Diagnostic *d)
 {
@@ -41,14 +51,11 @@ CloudStatus terrain_build(Terrain *t, int size, double spacing, double height_sc
             p[1] = (float)(height_scale * 0.5 * sin(i / 2.0) * cos(j / 2.0) * (z / 4.0 + 1.0));
             p[2] = (float)(j * spacing);
         }
-#define P(i, j) (t->position + 3 * ((size_t)(j) * (size_t)size + (size_t)(i)))
 #define N(i, j) (t->normal + 3 * ((size_t)(j) * (size_t)size + (size_t)(i)))
     for (int j = 0; j + 1 < size; j++)
         for (int i = 0; i + 1 < size; i++) {
             float na[3], nb[3];
-            /* A: right angle at (i,j); B: right angle at (i+1,j+1) */
-            triangle_normal(P(i, j), P(i + 1, j), P(i, j + 1), na);
-            triangle_normal(P(i + 1, j + 1), P(i, j + 1), P(i + 1, j), nb);
+            cell_normals(t, i, j, na, nb);
             for (int a = 0; a < 3; a++) {
                 N(i, j)[a] += 2.0f * na[a];
                 N(i + 1, j)[a] += na[a] + nb[a];
@@ -65,7 +72,6 @@ CloudStatus terrain_build(Terrain *t, int size, double spacing, double height_sc
         else
             n[1] = 1.0f;
     }
-#undef P
 #undef N
     return CLOUD_OK;
 }
@@ -75,11 +81,8 @@ void terrain_face_normals(const Terrain *t, float *normals)
     const int n = t->size;
     for (int j = 0; j + 1 < n; j++)
         for (int i = 0; i + 1 < n; i++) {
-            const float *a = t->position + 3 * ((size_t)j * (size_t)n + (size_t)i), *b = a + 3, *c = a + 3 * n,
-                        *e = c + 3;
             float *out = normals + 6 * ((size_t)j * (size_t)(n - 1) + (size_t)i);
-            triangle_normal(a, b, c, out);
-            triangle_normal(e, c, b, out + 3);
+            cell_normals(t, i, j, out, out + 3);
         }
 }
 

@@ -113,34 +113,40 @@ static void lambert(const SceneDesc *desc, const IrradianceTable *t, const doubl
     }
 }
 
+/* The vertex that carries face f's light (world.h): f = 2·(j·(size − 1) + i) + second, the
+ * point (i, j), or for a cell's second triangle the second copy of (i + 1, j + 1). */
+static size_t face_vertex(size_t f, int size)
+{
+    size_t cells = (size_t)size - 1, i = f / 2 % cells, j = f / 2 / cells;
+    return f % 2 == 0 ? j * (size_t)size + i : (size_t)size * (size_t)size + (j + 1) * (size_t)size + i + 1;
+}
+
 int world_terrain_light(const SceneDesc *desc, const SkyDome *sky, const Terrain *terrain, float *sun,
                         float *sky_part)
 {
     const int size = terrain->size, cells = size - 1;
     const size_t points = (size_t)size * (size_t)size, faces = 2 * (size_t)cells * (size_t)cells;
-    float *normal = malloc(3 * faces * sizeof *normal), *face_sun = malloc(3 * faces * sizeof *face_sun),
-          *face_sky = malloc(3 * faces * sizeof *face_sky);
-    if (!normal || !face_sun || !face_sky) {
-        free(normal);
-        free(face_sun);
-        free(face_sky);
+    float *normal = malloc(3 * faces * sizeof *normal);
+    if (!normal)
         return -1;
-    }
     terrain_face_normals(terrain, normal);
     IrradianceTable local; /* 29 KB */
     IrradianceTable *t = &local;
     world_irradiance_table(sky, t);
     double to_sun[3];
     world_to_sun(desc, to_sun);
+    memset(sun, 0, 6 * points * sizeof *sun);
+    memset(sky_part, 0, 6 * points * sizeof *sky_part);
     /* The ground's own light: a face tilted by θ sees the ground below the horizon over
      * (1 − cos θ)/2 of its irradiance's cosine-weighted hemisphere, and there the terrain
      * is, on average, as bright as the terrain: L̄ = mean over the faces of their light,
      * which includes this term again (L̄ = L̄₀ / (1 − A·mean (1 − n_y)/2), every bounce). */
     double mean[3] = {0.0, 0.0, 0.0}, tilt = 0.0;
     for (size_t f = 0; f < faces; f++) {
-        lambert(desc, t, to_sun, normal + 3 * f, face_sun + 3 * f, face_sky + 3 * f);
+        size_t v = face_vertex(f, size);
+        lambert(desc, t, to_sun, normal + 3 * f, sun + 3 * v, sky_part + 3 * v);
         for (int c = 0; c < 3; c++)
-            mean[c] += (double)face_sun[3 * f + (size_t)c] + (double)face_sky[3 * f + (size_t)c];
+            mean[c] += (double)sun[3 * v + (size_t)c] + (double)sky_part[3 * v + (size_t)c];
         tilt += 0.5 * (1.0 - (double)normal[3 * f + 1]);
     }
     tilt /= (double)faces;
@@ -148,21 +154,9 @@ int world_terrain_light(const SceneDesc *desc, const SkyDome *sky, const Terrain
         mean[c] = mean[c] / (double)faces / (1.0 - desc->ground_albedo[c] * tilt);
     for (size_t f = 0; f < faces; f++)
         for (int c = 0; c < 3; c++)
-            face_sky[3 * f + (size_t)c] += (float)(desc->ground_albedo[c] * mean[c] * 0.5 * (1.0 - normal[3 * f + 1]));
-    memset(sun, 0, 6 * points * sizeof *sun);
-    memset(sky_part, 0, 6 * points * sizeof *sky_part);
-    for (int j = 0; j < cells; j++)
-        for (int i = 0; i < cells; i++) {
-            size_t f = 2 * ((size_t)j * (size_t)cells + (size_t)i);
-            size_t first = (size_t)j * (size_t)size + (size_t)i, second = points + first + (size_t)size + 1;
-            memcpy(sun + 3 * first, face_sun + 3 * f, 3 * sizeof *sun);
-            memcpy(sky_part + 3 * first, face_sky + 3 * f, 3 * sizeof *sky_part);
-            memcpy(sun + 3 * second, face_sun + 3 * (f + 1), 3 * sizeof *sun);
-            memcpy(sky_part + 3 * second, face_sky + 3 * (f + 1), 3 * sizeof *sky_part);
-        }
+            sky_part[3 * face_vertex(f, size) + (size_t)c] +=
+                (float)(desc->ground_albedo[c] * mean[c] * 0.5 * (1.0 - normal[3 * f + 1]));
     free(normal);
-    free(face_sun);
-    free(face_sky);
     return 0;
 }
 
