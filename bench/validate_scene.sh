@@ -19,6 +19,12 @@
 # changed (world_ref.py, valley.scene, the examples' .render files and baked grids, the
 # viewpoint, samples and size: their SHA-256 is its name), so that a change to cloudscene
 # is measured again in minutes.
+# WORLD=DIR measures another world the same way: DIR/world.scene, a scene whose clouds are
+# the examples' view sets (`cloud NAME-views/NAME.views position ...`), and DIR/viewpoints,
+# one `NAME|X,Z,EYE,HEADING,PITCH|what it shows` a line. Each example it names is baked
+# under the scene's sun and sky (its .render's light vector, sky and sun colour replaced by
+# the scene's); the page is docs/validation_world_<DIR's name>.md, its images
+# docs/images/<DIR's name>_*.png. bench/validation/heldout/ is such a world.
 set -u
 export LC_ALL=C
 build=$(cd "${1:-build}" && pwd) || { echo "validate_scene: no build folder ${1:-build}" >&2; exit 2; }
@@ -32,7 +38,48 @@ export GALLIUM_DRIVER=${GALLIUM_DRIVER:-llvmpipe}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cp "$src"/examples/* "$work/"
-for name in cumulus_mediocris cumulus_congestus cumulus_humilis stratocumulus; do
+images=$src/docs/images
+if [ -n "${WORLD:-}" ]; then
+    world=$(cd "$WORLD" && pwd) || { echo "validate_scene: no world folder $WORLD" >&2; exit 2; }
+    [ -f "$world/world.scene" ] && [ -f "$world/viewpoints" ] ||
+        { echo "validate_scene: $world needs world.scene and viewpoints" >&2; exit 2; }
+    tag=$(basename "$world")
+    scene=world.scene
+    cp "$world/world.scene" "$work/$scene"
+    page=$src/docs/validation_world_$tag.md
+    prefix=${tag}_
+else
+    world=
+    scene=valley.scene
+    page=$src/docs/validation_scene.md
+    prefix=scene_
+fi
+# the examples the scene's clouds are the view sets of, in its order
+names=$(awk 'tolower($1) == "cloud" { n = $2; sub(/-views\/.*/, "", n); print n }' "$work/$scene")
+for name in $names; do
+    [ -f "$work/$name.render" ] || { echo "validate_scene: $scene names $name, which is not an example" >&2; exit 2; }
+    if [ -n "$world" ]; then
+        # baked under the world's sun and sky: its light vector, sky and sun colour
+        awk -v scene="$work/$scene" '
+            BEGIN {
+                while ((getline line < scene) > 0) {
+                    sub(/[ \t]*#.*/, "", line)
+                    split(line, w, " ")
+                    if (tolower(w[1]) == "sun") {
+                        is_colour = tolower(w[2]) ~ /^colou?r/
+                        sub(/^[^<]*/, "", line)
+                        if (is_colour) colour = line; else sun = line
+                    } else if (tolower(w[1]) == "sky") { sub(/^[ \t]*/, "", line); sky = line }
+                }
+                if (sun == "") { print "validate_scene: no sun in " scene > "/dev/stderr"; exit 1 }
+            }
+            tolower($1 " " $2) == "light vector" { print "light vector " sun; next }
+            tolower($1) == "sky" || tolower($1 " " $2) == "sun colour" { next }
+            { print }
+            END { if (sky != "") print sky; if (colour != "") print "sun colour " colour }
+        ' "$work/$name.render" >"$work/$name.render.new" && mv "$work/$name.render.new" "$work/$name.render" ||
+            { echo "validate_scene: cannot set $name.render's sun and sky" >&2; exit 1; }
+    fi
     # The reference reads text density files and an `extinction` item only: bake from the
     # same grid as text (the round trip is exact) with beta = 1500 W / R per km written out.
     awk '
@@ -49,28 +96,31 @@ for name in cumulus_mediocris cumulus_congestus cumulus_humilis stratocumulus; d
 done
 # what every reference depends on but its viewpoint (REF_CACHE)
 world_hash=$(cd "$work" && {
-    cat "$tools/world_ref.py" valley.scene ./*.render
-    for name in cumulus_mediocris cumulus_congestus cumulus_humilis stratocumulus; do
+    cat "$tools/world_ref.py" "$scene" ./*.render
+    for name in $names; do
         sha256sum "$(awk '$1 == "cloud" { print $2; exit }' "$name.render")"
     done
 } | sha256sum | cut -c1-64)
 [ -z "${REF_CACHE:-}" ] || mkdir -p "$REF_CACHE" || { echo "validate_scene: cannot make $REF_CACHE" >&2; exit 1; }
 # name | camera X,Z,EYE,HEADING,PITCH | what it shows
-views=(
-    "observer|700,20,90,10,12|the scene's observer"
-    "horizon|300,300,25,45,3|the horizon over the terrain"
-    "below|520,620,20,0,80|up at the mediocris from below"
-    "above|520,380,700,0,-55|down on the mediocris from above"
-    "beside|1150,600,450,0,2|beside the congestus"
-)
-images=$src/docs/images
+if [ -n "$world" ]; then
+    mapfile -t views < <(grep -v '^[[:space:]]*\(#\|$\)' "$world/viewpoints")
+else
+    views=(
+        "observer|700,20,90,10,12|the scene's observer"
+        "horizon|300,300,25,45,3|the horizon over the terrain"
+        "below|520,620,20,0,80|up at the mediocris from below"
+        "above|520,380,700,0,-55|down on the mediocris from above"
+        "beside|1150,600,450,0,2|beside the congestus"
+    )
+fi
 mkdir -p "$images"
 table=$work/table.md
 only=" ${VIEWPOINTS:-} "
 for entry in "${views[@]}"; do
     IFS='|' read -r name camera what <<<"$entry"
     [ "$only" = "  " ] || [[ $only == *" $name "* ]] || continue
-    (cd "$work" && "$build/src/scene/cloudscene" valley.scene --headless --size "$size" --camera "$camera" \
+    (cd "$work" && "$build/src/scene/cloudscene" "$scene" --headless --size "$size" --camera "$camera" \
         -o "$work/$name.png" 2>"$work/$name.err") || { echo "cloudscene $name failed: $(cat "$work/$name.err")" >&2; exit 1; }
     t0=$(date +%s)
     key=$(echo "$world_hash $camera $spp $size" | sha256sum | cut -c1-16)
@@ -79,31 +129,30 @@ for entry in "${views[@]}"; do
         cp "$cached.npz" "$work/${name}_ref.npz" && cp "$cached.png" "$work/${name}_ref.png" || exit 1
         echo "$name: the reference from $cached"
     else
-        "$py" "$tools/world_ref.py" "$work/valley.scene" "$work/${name}_ref" --size "$size" --camera "$camera" \
+        "$py" "$tools/world_ref.py" "$work/$scene" "$work/${name}_ref" --size "$size" --camera "$camera" \
             --spp "$spp" >"$work/$name.ref.log" 2>&1 || { echo "world_ref $name failed: $(tail -5 "$work/$name.ref.log")" >&2; exit 1; }
         [ -z "$cached" ] || { cp "$work/${name}_ref.npz" "$cached.npz" && cp "$work/${name}_ref.png" "$cached.png"; } || exit 1
     fi
     t1=$(date +%s)
     line=$("$py" "$tools/framecmp.py" "$work/$name.png" "$work/${name}_ref.png" --clouds "$work/${name}_ref.npz" \
-        --map "$images/scene_${name}_flip.png")
-    cp "$work/$name.png" "$images/scene_${name}.png"
-    cp "$work/${name}_ref.png" "$images/scene_${name}_ref.png"
+        --map "$images/${prefix}${name}_flip.png")
+    cp "$work/$name.png" "$images/${prefix}${name}.png"
+    cp "$work/${name}_ref.png" "$images/${prefix}${name}_ref.png"
     flip=$(echo "$line" | sed -n 's/.*flip \([0-9.]*\).*/\1/p')
     clouds=$(echo "$line" | sed -n 's/.*flip_clouds \([0-9.na]*\).*/\1/p')
     share=$(echo "$line" | sed -n 's/.*flip_clouds [0-9.na]* *(\{0,1\}\([0-9.]*\) *%\{0,1\}.*/\1/p')
     ratio=$(echo "$line" | sed -n 's/.*mean_ratio \([0-9.]*\).*/\1/p')
     echo "$name: $line (reference $((t1 - t0)) s)"
     echo "| $name ($what, \`--camera $camera\`) | $flip | ${clouds:-—} | $ratio |" >>"$table"
-    echo "| ![](images/scene_${name}.png) | ![](images/scene_${name}_ref.png) | ![](images/scene_${name}_flip.png) |" >>"$work/gallery.md"
+    echo "| ![](images/${prefix}${name}.png) | ![](images/${prefix}${name}_ref.png) | ![](images/${prefix}${name}_flip.png) |" >>"$work/gallery.md"
 done
-page=$src/docs/validation_scene.md
 if [ "$only" != "  " ]; then
     [ -s "$table" ] || { echo "validate_scene: no viewpoint named${only% }" >&2; exit 2; }
     [ -f "$page" ] || { echo "validate_scene: no $page to put the rows into" >&2; exit 1; }
     # each new row replaces the page's row of its viewpoint, or follows the table's last row
-    "$py" - "$page" "$table" "$work/gallery.md" <<'PY' || { echo "validate_scene: cannot update $page" >&2; exit 1; }
+    "$py" - "$page" "$table" "$work/gallery.md" "$prefix" <<'PY' || { echo "validate_scene: cannot update $page" >&2; exit 1; }
 import re, sys
-page, table, gallery = sys.argv[1:4]
+page, table, gallery, prefix = sys.argv[1:5]
 lines = open(page).read().split("\n")
 def merge(rows, key):
     for row in rows:
@@ -113,7 +162,7 @@ def merge(rows, key):
         else:
             lines.insert(max(i for i, l in enumerate(lines) if key(l) is not None) + 1, row)
 table_key = lambda l: (re.match(r"\| (\w+) \(", l) or [None, None])[1]
-gallery_key = lambda l: (re.match(r"\| !\[\]\(images/scene_(\w+)\.png\)", l) or [None, None])[1]
+gallery_key = lambda l: (re.match(r"\| !\[\]\(images/" + re.escape(prefix) + r"(\w+)\.png\)", l) or [None, None])[1]
 merge(open(table).read().splitlines(), table_key)
 merge(open(gallery).read().splitlines(), gallery_key)
 open(page, "w").write("\n".join(lines))
@@ -121,15 +170,26 @@ PY
     echo "updated$only rows of $page ($(date -u +%Y-%m-%d), $size, $spp samples per pixel)"
     exit 0
 fi
-# the world as valley.scene says it, for the page's header
-sky_line=$(awk 'tolower($1) == "sky" { $1 = ""; sub(/^ /, ""); sub(/ *#.*/, ""); print "the sky " $0; exit }' "$work/valley.scene")
-sun_line=$(awk 'tolower($1) == "sun" && $2 ~ /^</ { sub(/^[^<]*/, ""); sub(/>.*/, ">"); print; exit }' "$work/valley.scene")
-cloud_count=$(grep -c '^[[:space:]]*cloud ' "$work/valley.scene")
+# the world as its scene says it, for the page's header
+sky_line=$(awk 'tolower($1) == "sky" { $1 = ""; sub(/^ /, ""); sub(/ *#.*/, ""); print "the sky " $0; exit }' "$work/$scene")
+sun_line=$(awk 'tolower($1) == "sun" && $2 ~ /^</ { sub(/^[^<]*/, ""); sub(/>.*/, ">"); print; exit }' "$work/$scene")
+cloud_count=$(grep -c '^[[:space:]]*cloud ' "$work/$scene")
+if [ -n "$world" ]; then
+    title="a world the examples were not made for (bench/validation/$tag)"
+    made="WORLD=bench/validation/$tag bench/validate_scene.sh"
+    described="bench/validation/$tag/world.scene"
+    notes=$world/notes.md
+else
+    title="one world"
+    made="bench/validate_scene.sh"
+    described="examples/valley.scene"
+    notes=$src/bench/validation_scene_notes.md
+fi
 {
-    echo "# Validation: cloudscene's frames of one world"
+    echo "# Validation: cloudscene's frames of $title"
     echo
-    echo "Made by \`bench/validate_scene.sh\` ($(date -u +%Y-%m-%d), $size, world_ref.py at $spp samples per"
-    echo "pixel, cloudscene headless on llvmpipe). \`examples/valley.scene\`: the terrain, $sky_line,"
+    echo "Made by \`$made\` ($(date -u +%Y-%m-%d), $size, world_ref.py at $spp samples per"
+    echo "pixel, cloudscene headless on llvmpipe). \`$described\`: the terrain, $sky_line,"
     echo "the sun $sun_line, $cloud_count clouds whose view sets (\`${VIEWS:---views oct:16 --view-size 128}\`) were baked by"
     echo "\`method full\` under that sky and sun. FLIP: NVIDIA's perceptual error (0 = identical; two path-traced renders of"
     echo "the same world differ by 0.013–0.018). Target: ≤ 0.05 over the whole frame, ≤ 0.10 over cloud"
@@ -143,6 +203,6 @@ cloud_count=$(grep -c '^[[:space:]]*cloud ' "$work/valley.scene")
     echo "|---|---|---|"
     cat "$work/gallery.md"
     echo
-    cat "$src/bench/validation_scene_notes.md" 2>/dev/null
+    cat "$notes" 2>/dev/null
 } >"$page"
 echo "wrote $page"
