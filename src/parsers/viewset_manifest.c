@@ -191,7 +191,8 @@ static CloudStatus baked(Parser *p)
     return status;
 }
 
-/* Layout = "layout" ( "ring" | "octahedral" integer ) .  (optional: older manifests are rings) */
+/* Layout = "layout" ( "ring" | "octahedral" integer [ "axis" Triple ] ) .  (optional: older
+ * manifests are rings; an octahedral set without an axis has its map's +y straight up) */
 static CloudStatus layout(Parser *p)
 {
     int matched = 0;
@@ -211,6 +212,18 @@ static CloudStatus layout(Parser *p)
         return lexer_bad_value(&p->lx, &tok, "the views per side", "a whole number from 2 to 32");
     p->m.layout = VIEWSET_LAYOUT_OCTAHEDRAL;
     p->m.grid = (int)tok.number;
+    int has_axis = 0;
+    status = lexer_accept_word(&p->lx, "axis", &has_axis);
+    if (status != CLOUD_OK || !has_axis)
+        return status;
+    Triple t;
+    status = lexer_expect_triple(&p->lx, "after 'axis'", &t);
+    if (status != CLOUD_OK)
+        return status;
+    OctahedralFrame frame;
+    if (!viewset_octahedral_frame(t.v, &frame))
+        return lexer_error_at(&p->lx, CLOUD_ERR_VALUE, t.open.offset, "the octahedral map's axis must not be zero");
+    memcpy(p->m.axis, t.v, sizeof t.v); /* as written: the frame normalises it */
     return CLOUD_OK;
 }
 
@@ -290,11 +303,14 @@ static CloudStatus octahedral_rest(Parser *p, size_t expected)
                               "an octahedral set of %d per side has %zu views, not %zu", p->m.grid, expected,
                               p->m.view_count);
     int n = p->m.grid;
+    OctahedralFrame frame;
+    viewset_octahedral_frame(p->m.axis, &frame);
     for (size_t k = 0; k < p->m.view_count; k++) {
         const ViewPicture *v = &p->m.views[k];
         double want[3], got[3], az = v->azimuth_deg * 3.14159265358979323846 / 180.0,
                                 el = v->elevation_deg * 3.14159265358979323846 / 180.0;
-        viewset_octahedral_direction(((double)(k % (size_t)n) + 0.5) / n, ((double)(k / (size_t)n) + 0.5) / n, want);
+        viewset_octahedral_direction_in(&frame, ((double)(k % (size_t)n) + 0.5) / n,
+                                        ((double)(k / (size_t)n) + 0.5) / n, want);
         got[0] = cos(el) * sin(az);
         got[1] = sin(el);
         got[2] = cos(el) * cos(az);
@@ -447,6 +463,53 @@ void viewset_octahedral_point(const double d[3], double *s, double *t)
     *t = 0.5 * (z + 1.0);
 }
 
+bool viewset_octahedral_frame(const double axis[3], OctahedralFrame *out)
+{
+    if (!isfinite(axis[0]) || !isfinite(axis[1]) || !isfinite(axis[2]))
+        return false;
+    double big = fmax(fabs(axis[0]), fmax(fabs(axis[1]), fabs(axis[2]))); /* scaled first: no overflow */
+    if (!(big > 0.0))
+        return false;
+    double v[3] = {axis[0] / big, axis[1] / big, axis[2] / big};
+    double n = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    for (int a = 0; a < 3; a++)
+        out->y[a] = v[a] / n;
+    const double *y = out->y;
+    /* x = y × ẑ; when y is within 0.1° of ±ẑ, x̂ made normal to y */
+    double x[3] = {y[1], -y[0], 0.0};
+    double len = sqrt(x[0] * x[0] + x[1] * x[1]);
+    if (len < sin(0.1 * 3.14159265358979323846 / 180.0)) {
+        x[0] = 1.0 - y[0] * y[0];
+        x[1] = -y[0] * y[1];
+        x[2] = -y[0] * y[2];
+        len = sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+    }
+    for (int a = 0; a < 3; a++)
+        out->x[a] = x[a] / len;
+    x[0] = out->x[0], x[1] = out->x[1], x[2] = out->x[2];
+    out->z[0] = x[1] * y[2] - x[2] * y[1];
+    out->z[1] = x[2] * y[0] - x[0] * y[2];
+    out->z[2] = x[0] * y[1] - x[1] * y[0];
+    return true;
+}
+
+void viewset_octahedral_direction_in(const OctahedralFrame *frame, double s, double t, double out[3])
+{
+    double d[3];
+    viewset_octahedral_direction(s, t, d);
+    for (int a = 0; a < 3; a++)
+        out[a] = d[0] * frame->x[a] + d[1] * frame->y[a] + d[2] * frame->z[a];
+}
+
+void viewset_octahedral_point_in(const OctahedralFrame *frame, const double direction[3], double *s, double *t)
+{
+    const double *d = direction;
+    double local[3] = {d[0] * frame->x[0] + d[1] * frame->x[1] + d[2] * frame->x[2],
+                       d[0] * frame->y[0] + d[1] * frame->y[1] + d[2] * frame->y[2],
+                       d[0] * frame->z[0] + d[1] * frame->z[1] + d[2] * frame->z[2]};
+    viewset_octahedral_point(local, s, t);
+}
+
 void viewset_manifest_free(ViewSetManifest *m)
 {
     if (!m)
@@ -474,6 +537,7 @@ CloudStatus viewset_manifest_parse(const char *path, const char *text, size_t le
     p.folder = path_names_folder(path);
     if (!p.folder)
         return diag_set(d, CLOUD_ERR_NOMEM, shown, 0, 0, "out of memory");
+    p.m.axis[1] = 1.0; /* an octahedral map's +y straight up unless the manifest says */
     lexer_init(&p.lx, shown, text, length, d);
     CloudStatus status = view_set(&p);
     free(p.folder);
@@ -542,8 +606,12 @@ CloudStatus viewset_manifest_write(const ViewSetManifest *m, FILE *f, const char
             fputs("none", f);
         fprintf(f, " below <%.17g, %.17g, %.17g>\n", m->sky_below[0], m->sky_below[1], m->sky_below[2]);
     }
-    if (m->layout == VIEWSET_LAYOUT_OCTAHEDRAL)
-        fprintf(f, "layout octahedral %d\n", m->grid);
+    if (m->layout == VIEWSET_LAYOUT_OCTAHEDRAL) {
+        fprintf(f, "layout octahedral %d", m->grid);
+        if (m->axis[0] != 0.0 || m->axis[1] != 1.0 || m->axis[2] != 0.0)
+            fprintf(f, " axis <%.17g, %.17g, %.17g>", m->axis[0], m->axis[1], m->axis[2]);
+        fprintf(f, "\n");
+    }
     for (size_t i = 0; i < m->view_count; i++)
         write_placement(f, "view", &m->views[i]);
     if (m->layout != VIEWSET_LAYOUT_OCTAHEDRAL) {

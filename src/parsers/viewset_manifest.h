@@ -13,6 +13,7 @@
 #ifndef CLOUD_VIEWSET_MANIFEST_H
 #define CLOUD_VIEWSET_MANIFEST_H
 
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdio.h>
 
@@ -60,6 +61,8 @@ typedef struct ViewSetManifest {
     double sky_below[3];       /* radiance from below the horizon */
     ViewSetLayout layout;      /* a manifest without `layout` (older): the ring */
     int grid;                  /* octahedral: views per side n; view j·n + i is cell (i, j) */
+    double axis[3];            /* octahedral: the world direction of the map's +y, unit
+                                  ((0, 1, 0), straight up, when the manifest names none) */
     ViewPicture *views;        /* owned; at least one: the ring in azimuth order, or the
                                   octahedral grid row by row */
     size_t view_count;
@@ -97,6 +100,22 @@ enum {
  * the direction of its cell's centre ((i + ½)/n, (j + ½)/n). */
 void viewset_octahedral_direction(double s, double t, double out[3]);
 void viewset_octahedral_point(const double direction[3], double *s, double *t);
+
+/* The map turned so that its +y lies along a set's axis. Its cells are 3.4 times smaller
+ * in solid angle at the octahedron's six corners than at its faces' centres (in a 16² set
+ * about 9° across against 16°), so a set baked with its axis towards the sun has its views
+ * closest where a cloud's look changes fastest with the direction: around the sun's
+ * forward peak, and on its sunlit side. Rows: the map's x, y, z in world coordinates,
+ * right-handed; y = the unit axis, x = y × ẑ normalised (x̂ when the axis is within 0.1°
+ * of ẑ), z = x × y: the axis (0, 1, 0) gives the unturned map. */
+typedef struct OctahedralFrame {
+    double x[3], y[3], z[3];
+} OctahedralFrame;
+
+/* false when the axis is zero or not finite */
+bool viewset_octahedral_frame(const double axis[3], OctahedralFrame *out);
+void viewset_octahedral_direction_in(const OctahedralFrame *frame, double s, double t, double out[3]);
+void viewset_octahedral_point_in(const OctahedralFrame *frame, const double direction[3], double *s, double *t);
 
 CloudStatus viewset_manifest_parse(const char *path, const char *text, size_t length,
                                    ViewSetManifest *out, Diagnostic *d);

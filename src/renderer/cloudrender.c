@@ -73,9 +73,10 @@ static void print_usage(FILE *stream)
           "                          (full traces its light once for the whole set)\n"
           "                          N = oct:S (e.g. oct:16): an octahedral set instead,\n"
           "                          S x S views (S from 2 to 32) over the whole sphere\n"
-          "                          (the octahedral map of game impostors), each framing\n"
-          "                          the cloud tightly, each with a depth picture for the\n"
-          "                          fly-through's parallax\n",
+          "                          (the octahedral map of game impostors, turned so\n"
+          "                          that its closest views lie towards and away from\n"
+          "                          the sun), each framing the cloud tightly, each with\n"
+          "                          a depth picture for the fly-through's parallax\n",
           stream);
     fputs("      --pixel-samples=N   N rays per pixel at the centres of a grid of strata\n"
           "                          over it, averaged (a box filter: antialiased edges),\n"

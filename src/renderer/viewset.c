@@ -78,11 +78,12 @@ CameraSpec viewset_vertical_view(const RenderParams *base, int looking_up)
     return view;
 }
 
-CameraSpec viewset_octahedral_view(const RenderParams *base, int n, int i, int j, double radius, int size)
+CameraSpec viewset_octahedral_view(const RenderParams *base, const OctahedralFrame *frame, int n, int i, int j,
+                                   double radius, int size)
 {
     CameraSpec view = camera_spec_of(base);
     double dir[3];
-    viewset_octahedral_direction((i + 0.5) / n, (j + 0.5) / n, dir);
+    viewset_octahedral_direction_in(frame, (i + 0.5) / n, (j + 0.5) / n, dir);
     double distance = distance_to_cloud(base);
     for (int a = 0; a < 3; a++) {
         view.observer[a] = base->cloud_position[a] + distance * dir[a];
@@ -466,6 +467,14 @@ CloudStatus viewset_render(const VoxelGrid *grid, const RenderParams *params,
     m.views = calloc((size_t)view_count, sizeof *m.views);
     m.layout = options->layout;
     m.grid = octahedral ? options->grid : 0;
+    /* The octahedral map's +y towards the sun (viewset_manifest.h, OctahedralFrame): its
+     * views closest together around the sun's forward peak, seen through the cloud, and
+     * around its sunlit side. A sun straight overhead gives the unturned map. */
+    for (int a = 0; a < 3; a++)
+        m.axis[a] = -params->light_vector[a];
+    OctahedralFrame frame = {{1.0, 0.0, 0.0}, {0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}};
+    if (!viewset_octahedral_frame(m.axis, &frame))
+        status = diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "the light vector must not be zero");
     if (status == CLOUD_OK && (!m.cloud_file || !m.views))
         status = diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
     memcpy(m.position, params->cloud_position, sizeof m.position);
@@ -498,8 +507,8 @@ CloudStatus viewset_render(const VoxelGrid *grid, const RenderParams *params,
     }
     radius = sqrt(radius) + 1.0;
     for (int i = 0; cameras && i < camera_count; i++)
-        cameras[i] = octahedral ? viewset_octahedral_view(params, options->grid, i % options->grid, i / options->grid,
-                                                          radius, options->picture_size)
+        cameras[i] = octahedral ? viewset_octahedral_view(params, &frame, options->grid, i % options->grid,
+                                                          i / options->grid, radius, options->picture_size)
                      : i < view_count ? viewset_rotated_view(params, 360.0 * i / view_count)
                                       : viewset_vertical_view(params, i == view_count);
     double t = clock_seconds();

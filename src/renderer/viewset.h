@@ -62,11 +62,13 @@ CameraSpec viewset_rotated_view(const RenderParams *base, double rotation_deg);
 CameraSpec viewset_vertical_view(const RenderParams *base, int looking_up);
 
 /* The camera of view (i, j) of an n × n octahedral set: from the direction of the cell's
- * centre (viewset_octahedral_direction) at the file's observer distance, aimed at the
+ * centre in the set's frame (viewset_octahedral_direction_in; cloudrender turns the map's
+ * +y towards the sun) at the file's observer distance, aimed at the
  * cloud's position, `size` pixels square, the pixel distance chosen so that a sphere of
  * `radius` about the cloud's position just fills the picture (the cloud framed tightly,
  * every view at the same world size). */
-CameraSpec viewset_octahedral_view(const RenderParams *base, int n, int i, int j, double radius, int size);
+CameraSpec viewset_octahedral_view(const RenderParams *base, const OctahedralFrame *frame, int n, int i, int j,
+                                   double radius, int size);
 
 /* The depth picture of a camera: per pixel R = G = B = the mean, weighted by where the
  * ray's light can come from (σ·e^{−τ} along the ray), of the depth along the camera's

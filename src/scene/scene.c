@@ -1409,7 +1409,9 @@ void scene_cloud_octahedral_weights(const Scene *s, size_t cloud, int k[4], doub
     for (int a = 0; a < 3; a++)
         dir[a] /= len;
     double u, t;
-    viewset_octahedral_point(dir, &u, &t);
+    OctahedralFrame frame; /* the set's turned map (its axis was checked when it was read) */
+    viewset_octahedral_frame(c->m.axis, &frame);
+    viewset_octahedral_point_in(&frame, dir, &u, &t);
     int n = c->m.grid;
     double gx = u * n - 0.5, gy = t * n - 0.5;
     int i0 = (int)floor(gx), j0 = (int)floor(gy);

@@ -182,7 +182,9 @@ leftovers=$(find "$work" -name '*.tmp-*' -o -name '*.old-*')
     [ "$(listing .)" = "base.render tiny.txt " ] || fail "usage errors left files: $(listing .)"
     expect 0 "$cloudrender" base.render --views oct:3 --view-size 12 --out-dir oct --quiet
     [ "$(ls oct | wc -l)" = 31 ] || fail "an oct:3 set should hold 9 views (PNG, EXR, depth EXR), the shadow, the inside field and the manifest: $(listing oct)"
-    grep -q '^layout octahedral 3$' oct/base.views || fail "the octahedral manifest does not say its layout"
+    # its map turned towards the sun: the axis is the light vector <1, -2, 1> reversed
+    grep -q '^layout octahedral 3 axis <-1, 2, -1>$' oct/base.views ||
+        fail "the octahedral manifest does not say its layout and axis: $(grep '^layout' oct/base.views)"
     [ "$(grep -c '^view .* depth "base_view0[0-8]_depth.exr"$' oct/base.views)" = 9 ] || fail "the octahedral manifest names no depth pictures"
     grep -q '^below' oct/base.views && fail "an octahedral set has no picture from below"
     # a second run replaces it (the manifest names every file, the depths too)

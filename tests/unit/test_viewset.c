@@ -1407,6 +1407,128 @@ static void test_replace(void)
     free(tmp);
 }
 
+/* The octahedral map turned along an axis (viewset_manifest.h, OctahedralFrame): an
+ * orthonormal right-handed frame whose y is the axis, the unturned map for (0, 1, 0), the
+ * map and its inverse still each other's inverse, cells smallest around the axis;
+ * and a manifest that says its axis reads back with it, its views checked in its frame. */
+static void test_octahedral_frame(void)
+{
+    const double axes[][3] = {{0, 1, 0}, {-1, 2, -1}, {0, 0, 1}, {0, 0, -1}, {1e-300, -3, 2e-5},
+                              {0.0017, 0, 1}, {-0.6, 0.57, -0.56}, {1e300, 1e300, -1e300}};
+    for (size_t k = 0; k < sizeof axes / sizeof axes[0]; k++) {
+        OctahedralFrame f;
+        CHECK(viewset_octahedral_frame(axes[k], &f));
+        const double *x = f.x, *y = f.y, *z = f.z;
+        double big = fmax(fabs(axes[k][0]), fmax(fabs(axes[k][1]), fabs(axes[k][2])));
+        double n = sqrt(pow(axes[k][0] / big, 2) + pow(axes[k][1] / big, 2) + pow(axes[k][2] / big, 2));
+        for (int a = 0; a < 3; a++)
+            CHECK_NEAR(y[a], axes[k][a] / big / n, 1e-15);
+        CHECK_NEAR(x[0] * x[0] + x[1] * x[1] + x[2] * x[2], 1.0, 1e-14);
+        CHECK_NEAR(z[0] * z[0] + z[1] * z[1] + z[2] * z[2], 1.0, 1e-14);
+        CHECK_NEAR(x[0] * y[0] + x[1] * y[1] + x[2] * y[2], 0.0, 1e-14);
+        CHECK_NEAR(x[0] * z[0] + x[1] * z[1] + x[2] * z[2], 0.0, 1e-14);
+        CHECK_NEAR(y[0] * z[0] + y[1] * z[1] + y[2] * z[2], 0.0, 1e-14);
+        /* right-handed: x × y = z */
+        CHECK_NEAR(x[1] * y[2] - x[2] * y[1], z[0], 1e-14);
+        CHECK_NEAR(x[2] * y[0] - x[0] * y[2], z[1], 1e-14);
+        CHECK_NEAR(x[0] * y[1] - x[1] * y[0], z[2], 1e-14);
+        /* s, t → direction → s, t, and the turned map is the unturned one turned */
+        for (int i = 0; i < 40; i++) {
+            double s = (i % 7 + 0.37) / 7.2, t = (i / 7 + 0.61) / 6.3, d[3], u, v, plain[3];
+            viewset_octahedral_direction_in(&f, s, t, d);
+            viewset_octahedral_point_in(&f, d, &u, &v);
+            CHECK_NEAR(u, s, 1e-12);
+            CHECK_NEAR(v, t, 1e-12);
+            viewset_octahedral_direction(s, t, plain);
+            for (int a = 0; a < 3; a++)
+                CHECK_NEAR(d[a], plain[0] * x[a] + plain[1] * y[a] + plain[2] * z[a], 1e-15);
+        }
+    }
+    OctahedralFrame up;
+    CHECK(viewset_octahedral_frame((double[3]){0, 1, 0}, &up));
+    CHECK(up.x[0] == 1 && up.x[1] == 0 && up.x[2] == 0 && up.z[0] == 0 && up.z[1] == 0 && up.z[2] == 1);
+    CHECK(!viewset_octahedral_frame((double[3]){0, 0, 0}, &up));
+    CHECK(!viewset_octahedral_frame((double[3]){INFINITY, 0, 1}, &up));
+    CHECK(!viewset_octahedral_frame((double[3]){NAN, 0, 1}, &up));
+    /* Why the map is turned: in a 16² set a cell next to the map's +y covers about 3.4
+     * times less solid angle than one at a face's centre (s = t = 1/3), each summed from
+     * 8 × 8 small parallelograms on the sphere. */
+    const int n = 16, sub = 8;
+    double cell_area[2];
+    for (int at = 0; at < 2; at++) {
+        int i = at == 0 ? n / 2 - 1 : n / 3;
+        cell_area[at] = 0.0;
+        for (int a = 0; a < sub; a++)
+            for (int b = 0; b < sub; b++) {
+                double h = 1.0 / (n * sub), s0 = (double)i / n + a * h, t0 = (double)i / n + b * h, p[3], q[3], r[3];
+                viewset_octahedral_direction(s0, t0, p);
+                viewset_octahedral_direction(s0 + h, t0, q);
+                viewset_octahedral_direction(s0, t0 + h, r);
+                double u[3] = {q[0] - p[0], q[1] - p[1], q[2] - p[2]}, v[3] = {r[0] - p[0], r[1] - p[1], r[2] - p[2]};
+                double c[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+                cell_area[at] += sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+            }
+    }
+    CHECK(cell_area[1] > 3.0 * cell_area[0] && cell_area[1] < 3.8 * cell_area[0]);
+
+    /* A turned set's manifest: written with its axis, read back with it exactly; its views
+     * are checked in its frame, so the same views under the unturned map are refused. */
+    const double axis[3] = {-0.35, 0.866, -0.35};
+    OctahedralFrame f;
+    viewset_octahedral_frame(axis, &f);
+    char files[4][16] = {"v0.png", "v1.png", "v2.png", "v3.png"}, shadow[] = "s.png", cloud[] = "c.txt";
+    ViewPicture views[4];
+    memset(views, 0, sizeof views);
+    for (int k = 0; k < 4; k++) {
+        double d[3];
+        viewset_octahedral_direction_in(&f, (k % 2 + 0.5) / 2, (k / 2 + 0.5) / 2, d);
+        views[k].file = files[k];
+        views[k].azimuth_deg = fmod(atan2(d[0], d[2]) * 180.0 / PI + 360.0, 360.0);
+        views[k].elevation_deg = asin(d[1]) * 180.0 / PI;
+        views[k].distance = 100;
+        views[k].width = views[k].height = 50;
+    }
+    ViewSetManifest m;
+    memset(&m, 0, sizeof m);
+    m.cloud_file = cloud;
+    set3(m.light_vector, 0.35, -0.866, 0.35);
+    m.layout = VIEWSET_LAYOUT_OCTAHEDRAL;
+    m.grid = 2;
+    memcpy(m.axis, axis, sizeof m.axis);
+    m.views = views;
+    m.view_count = 4;
+    m.shadow_file = shadow;
+    m.shadow_x[1] = m.shadow_z[1] = 1;
+    for (int a = 0; a < 3; a++)
+        m.grid_size[a] = 8;
+    char *text = write_manifest(&m);
+    if (!text)
+        return;
+    CHECK(strstr(text, "layout octahedral 2 axis <-0.34999999999999998, 0.86599999999999999, -0.34999999999999998>\n"));
+    ViewSetManifest r;
+    Diagnostic d;
+    CHECK(viewset_manifest_parse("set.views", text, strlen(text), &r, &d) == CLOUD_OK);
+    CHECK(r.axis[0] == axis[0] && r.axis[1] == axis[1] && r.axis[2] == axis[2]);
+    viewset_manifest_free(&r);
+    /* without its axis: the views do not lie where the unturned map's cells do */
+    char *cut = strstr(text, " axis <");
+    if (cut) {
+        memmove(cut, strchr(cut, '>') + 1, strlen(strchr(cut, '>') + 1) + 1);
+        CHECK(viewset_manifest_parse("set.views", text, strlen(text), &r, &d) == CLOUD_ERR_VALUE);
+        char line[1024];
+        diag_format(&d, line, sizeof line);
+        CHECK(strstr(line, "view 0 of an octahedral set must look from its cell's direction") != NULL);
+    }
+    free(text);
+    /* an axis of zero: refused where it stands */
+    const char *zero = "view set cloud c.txt position <0,0,0> size <2,2,2> light vector <0,-1,0>\n"
+                       "layout octahedral 2 axis <0, 0, 0>\n";
+    CHECK(viewset_manifest_parse("z.views", zero, strlen(zero), &r, &d) == CLOUD_ERR_VALUE);
+    char line[1024];
+    diag_format(&d, line, sizeof line);
+    CHECK_STR(line, "z.views:2:26: error: the octahedral map's axis must not be zero");
+}
+
 int main(void)
 {
     test_manifest_light();
@@ -1421,6 +1543,7 @@ int main(void)
     test_sphere_shadow();
     test_cameras();
     test_manifest_round_trip();
+    test_octahedral_frame();
     test_bad_manifests();
     test_manifest_view_limit();
     test_manifest_without_data_file();
