@@ -1,6 +1,7 @@
 /* world.c — the light of one physical world, without GL (see world.h). */
 #include "world.h"
 
+#include <float.h>
 #include <math.h>
 #include <pthread.h>
 #include <stdint.h>
@@ -121,20 +122,126 @@ static size_t face_vertex(size_t f, int size)
     return f % 2 == 0 ? j * (size_t)size + i : (size_t)size * (size_t)size + (j + 1) * (size_t)size + i + 1;
 }
 
+const float world_sun_sample[WORLD_SUN_SAMPLES][2] = {
+    /* the six upright small triangles' centroids, then the three upside-down ones' */
+    {1.0f / 9, 1.0f / 9}, {4.0f / 9, 1.0f / 9}, {7.0f / 9, 1.0f / 9}, {1.0f / 9, 4.0f / 9}, {4.0f / 9, 4.0f / 9},
+    {1.0f / 9, 7.0f / 9}, {2.0f / 9, 2.0f / 9}, {5.0f / 9, 2.0f / 9}, {2.0f / 9, 5.0f / 9}};
+
+/* Möller–Trumbore: whether the ray o + t·d, t > 0, meets the triangle a b c. */
+static int ray_meets(const float o[3], const double d[3], const float *a, const float *b, const float *c)
+{
+    double e1[3], e2[3], s[3];
+    for (int k = 0; k < 3; k++) {
+        e1[k] = (double)b[k] - a[k];
+        e2[k] = (double)c[k] - a[k];
+        s[k] = (double)o[k] - a[k];
+    }
+    double p[3] = {d[1] * e2[2] - d[2] * e2[1], d[2] * e2[0] - d[0] * e2[2], d[0] * e2[1] - d[1] * e2[0]};
+    double det = e1[0] * p[0] + e1[1] * p[1] + e1[2] * p[2];
+    if (fabs(det) < 1e-12)
+        return 0;
+    double u = (s[0] * p[0] + s[1] * p[1] + s[2] * p[2]) / det;
+    double q[3] = {s[1] * e1[2] - s[2] * e1[1], s[2] * e1[0] - s[0] * e1[2], s[0] * e1[1] - s[1] * e1[0]};
+    double v = (d[0] * q[0] + d[1] * q[1] + d[2] * q[2]) / det;
+    double t = (e2[0] * q[0] + e2[1] * q[1] + e2[2] * q[2]) / det;
+    return u >= 0.0 && v >= 0.0 && u + v <= 1.0 && t > 0.0;
+}
+
+/* Whether the ray from p towards the sun s (rising, not vertical) leaves the terrain without
+ * meeting it: the grid's cells it passes over, walked in order (Amanatides & Woo), each
+ * cell's two triangles tested exactly, until it is off the grid or above the highest
+ * point. */
+static int sunlit_from(const Terrain *t, const float p[3], const double s[3], float top)
+{
+    const int size = t->size, cells = size - 1;
+    const double h = t->spacing;
+    int i = (int)floor(p[0] / h), j = (int)floor(p[2] / h);
+    i = i < 0 ? 0 : i >= cells ? cells - 1 : i;
+    j = j < 0 ? 0 : j >= cells ? cells - 1 : j;
+    int di = s[0] > 0.0 ? 1 : -1, dj = s[2] > 0.0 ? 1 : -1;
+    double next_x = s[0] != 0.0 ? ((i + (di > 0)) * h - p[0]) / s[0] : HUGE_VAL;
+    double next_z = s[2] != 0.0 ? ((j + (dj > 0)) * h - p[2]) / s[2] : HUGE_VAL;
+    double step_x = s[0] != 0.0 ? h / fabs(s[0]) : HUGE_VAL, step_z = s[2] != 0.0 ? h / fabs(s[2]) : HUGE_VAL;
+    for (;;) {
+        const float *a = t->position + 3 * ((size_t)j * (size_t)size + (size_t)i);
+        const float *b = a + 3, *c = a + 3 * size, *d = c + 3;
+        if (ray_meets(p, s, a, b, c) || ray_meets(p, s, d, c, b))
+            return 0;
+        double leave = fmin(next_x, next_z); /* where the ray leaves this cell */
+        if (p[1] + leave * s[1] > top)
+            return 1;
+        if (next_x < next_z) {
+            i += di;
+            next_x += step_x;
+        } else {
+            j += dj;
+            next_z += step_z;
+        }
+        if (i < 0 || i >= cells || j < 0 || j >= cells)
+            return 1;
+    }
+}
+
+void world_terrain_sunlit(const Terrain *terrain, const double to_sun[3], float *share)
+{
+    const int size = terrain->size, cells = size - 1;
+    const size_t faces = 2 * (size_t)cells * (size_t)cells, points = (size_t)size * (size_t)size;
+    const float *pos = terrain->position;
+    float top = -FLT_MAX;
+    for (size_t k = 0; k < points; k++)
+        top = pos[3 * k + 1] > top ? pos[3 * k + 1] : top;
+    double horizontal = sqrt(to_sun[0] * to_sun[0] + to_sun[2] * to_sun[2]);
+    for (size_t f = 0; f < faces; f++) {
+        if (!(to_sun[1] > 0.0)) { /* a sun at or below the horizon */
+            share[f] = 0.0f;
+            continue;
+        }
+        if (horizontal == 0.0) { /* straight overhead: nothing of a height field is above */
+            share[f] = 1.0f;
+            continue;
+        }
+        size_t cell = f / 2, i = cell % (size_t)cells, j = cell / (size_t)cells;
+        size_t a = j * (size_t)size + i, b = a + 1, c = a + (size_t)size, d = c + 1;
+        const float *p0 = pos + 3 * (f % 2 == 0 ? a : d), *p1 = pos + 3 * (f % 2 == 0 ? b : c),
+                    *p2 = pos + 3 * (f % 2 == 0 ? c : b);
+        float e1[3], e2[3], n[3];
+        for (int q = 0; q < 3; q++) {
+            e1[q] = p1[q] - p0[q];
+            e2[q] = p2[q] - p0[q];
+        }
+        n[0] = e1[1] * e2[2] - e1[2] * e2[1];
+        n[1] = e1[2] * e2[0] - e1[0] * e2[2];
+        n[2] = e1[0] * e2[1] - e1[1] * e2[0];
+        float len = sqrtf(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]), sign = n[1] < 0.0f ? -1.0f : 1.0f;
+        int lit = 0;
+        for (int k = 0; k < WORLD_SUN_SAMPLES; k++) {
+            float u = world_sun_sample[k][0], v = world_sun_sample[k][1], p[3];
+            for (int q = 0; q < 3; q++)
+                p[q] = p0[q] + u * e1[q] + v * e2[q] + 0.01f * terrain->spacing * sign * n[q] / len;
+            lit += sunlit_from(terrain, p, to_sun, top);
+        }
+        share[f] = (float)lit / WORLD_SUN_SAMPLES;
+    }
+}
+
 int world_terrain_light(const SceneDesc *desc, const SkyDome *sky, const Terrain *terrain, float *sun,
                         float *sky_part)
 {
     const int size = terrain->size, cells = size - 1;
     const size_t points = (size_t)size * (size_t)size, faces = 2 * (size_t)cells * (size_t)cells;
-    float *normal = malloc(3 * faces * sizeof *normal);
-    if (!normal)
+    float *normal = malloc(3 * faces * sizeof *normal), *sunlit = malloc(faces * sizeof *sunlit);
+    if (!normal || !sunlit) {
+        free(normal);
+        free(sunlit);
         return -1;
+    }
     terrain_face_normals(terrain, normal);
     IrradianceTable local; /* 29 KB */
     IrradianceTable *t = &local;
     world_irradiance_table(sky, t);
     double to_sun[3];
     world_to_sun(desc, to_sun);
+    world_terrain_sunlit(terrain, to_sun, sunlit);
     memset(sun, 0, 6 * points * sizeof *sun);
     memset(sky_part, 0, 6 * points * sizeof *sky_part);
     /* The ground's own light: a face tilted by θ sees the ground below the horizon over
@@ -145,6 +252,8 @@ int world_terrain_light(const SceneDesc *desc, const SkyDome *sky, const Terrain
     for (size_t f = 0; f < faces; f++) {
         size_t v = face_vertex(f, size);
         lambert(desc, t, to_sun, normal + 3 * f, sun + 3 * v, sky_part + 3 * v);
+        for (int c = 0; c < 3; c++)
+            sun[3 * v + (size_t)c] *= sunlit[f]; /* the terrain's own shadow */
         for (int c = 0; c < 3; c++)
             mean[c] += (double)sun[3 * v + (size_t)c] + (double)sky_part[3 * v + (size_t)c];
         tilt += 0.5 * (1.0 - (double)normal[3 * f + 1]);
@@ -157,6 +266,7 @@ int world_terrain_light(const SceneDesc *desc, const SkyDome *sky, const Terrain
             sky_part[3 * face_vertex(f, size) + (size_t)c] +=
                 (float)(desc->ground_albedo[c] * mean[c] * 0.5 * (1.0 - normal[3 * f + 1]));
     free(normal);
+    free(sunlit);
     return 0;
 }
 

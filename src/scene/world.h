@@ -42,7 +42,8 @@ void world_to_sun(const SceneDesc *desc, double to_sun[3]);
 
 /* The terrain's light per triangle, for drawing it flat-shaded: the surface the path tracer
  * of the same world sees is the triangles themselves, each with its own normal n (terrain.h).
- * RGB, sun[3·v] = A/π · E_sun · max(0, n·s) and sky[3·v] = A/π · E_sky(n) + A · L̄ · (1 − n_y)/2,
+ * RGB, sun[3·v] = A/π · E_sun · max(0, n·s) · V (V its share in sunlight, the terrain's own
+ * shadows: world_terrain_sunlit) and sky[3·v] = A/π · E_sky(n) + A · L̄ · (1 − n_y)/2,
  * the second term the ground's own light (below a tilted face's horizon lies the ground, on
  * average as bright as the terrain's mean light L̄, every bounce; not in SPEC §10's formula,
  * see docs/internals.md), for 2·size² vertices: the terrain's points twice, point
@@ -54,6 +55,19 @@ void world_to_sun(const SceneDesc *desc, double to_sun[3]);
  * out of memory. */
 int world_terrain_light(const SceneDesc *desc, const SkyDome *sky, const Terrain *terrain, float *sun,
                         float *sky_part);
+
+/* Where the terrain shades itself: per face f (terrain_face_normals' order), the share of it
+ * in sunlight, the mean over WORLD_SUN_SAMPLES points of the triangle of whether the ray
+ * towards the sun from there (lifted a hundredth of the spacing along the face's normal)
+ * leaves the terrain without passing below its surface. The points: the centroids of the
+ * triangle cut into 3 × 3, at p0 + u·(p1 − p0) + v·(p2 − p0) with (u, v) of
+ * world_sun_sample, p0 p1 p2 the triangle's corners in terrain_face_normals' order. The ray
+ * is walked over the grid's cells, each cell's two triangles tested exactly, until it is
+ * above the highest point or off the grid. A sun at or below the horizon lights nothing;
+ * one straight overhead lights every face. */
+enum { WORLD_SUN_SAMPLES = 9 };
+extern const float world_sun_sample[WORLD_SUN_SAMPLES][2];
+void world_terrain_sunlit(const Terrain *terrain, const double to_sun[3], float *share);
 
 /* E_sky(n) by the table (see above); `table` from world_irradiance_table. */
 typedef struct IrradianceTable {

@@ -25,6 +25,13 @@
  *       channel, and no pixel strays from the mean by more than 4 (fog of that light is
  *       all the eye sees; off the axis the optical depth to the edge differs a little).
  *       The source at the point itself is printed beside it.
+ *   world_check sunlit SIZE SPACING HEIGHT SEED ELEVATION AZIMUTH   the terrain's own
+ *       shadows (world_terrain_sunlit) for a sun at ELEVATION and AZIMUTH (degrees, from +z
+ *       towards +x): from each face's sample points a ray towards the sun tested exactly
+ *       against every triangle gives the face's share in sunlight; of the faces turned to
+ *       the sun (the others get none of its light whatever their share) 99.9 % must
+ *       agree with the walked share and none be off by more than 1 of its 9 points. The
+ *       share of faces in some shadow is printed, for the caller to check it is not none.
  * Exit 0 when it holds, 1 when not (with the worst pixel), 2 on a usage error.
  */
 #include <math.h>
@@ -36,7 +43,9 @@
 #include "inside.h"
 #include "scene.h"
 #include "sky.h"
+#include "terrain.h"
 #include "viewset_manifest.h"
+#include "world.h"
 
 #define PI 3.14159265358979323846
 
@@ -153,6 +162,81 @@ static double ray_triangle(const double o[3], const double d[3], const float *a,
         return 0.0;
     *edge = fmin(fmin(u, v), 1.0 - u - v);
     return t;
+}
+
+/* world_check sunlit: world_terrain_sunlit against the terrain's own triangles. From each
+ * of its sample points (world.h) a ray towards the sun is tested against every triangle
+ * exactly; the walked shares must agree. The intersection is this file's ray_triangle,
+ * kept apart from world.c's on purpose (duplicates reports the pair): the oracle must not
+ * share a fault with what it checks, and it tests every triangle where world.c walks. */
+static int check_sunlit(int size, double spacing, double height, unsigned seed, double elevation_deg,
+                        double azimuth_deg)
+{
+    Terrain t;
+    Diagnostic d;
+    if (terrain_build(&t, size, spacing, height, seed, &d) != CLOUD_OK)
+        return 2;
+    double el = elevation_deg * PI / 180.0, az = azimuth_deg * PI / 180.0;
+    double s[3] = {cos(el) * sin(az), sin(el), cos(el) * cos(az)};
+    if (elevation_deg >= 90.0)
+        s[0] = s[2] = 0.0, s[1] = 1.0;
+    const int cells = size - 1;
+    const size_t faces = 2 * (size_t)cells * (size_t)cells;
+    float *share = malloc(faces * sizeof *share);
+    if (!share) {
+        terrain_free(&t);
+        return 2;
+    }
+    world_terrain_sunlit(&t, s, share);
+    size_t same = 0, shaded = 0, worst_face = 0, facing = 0;
+    double worst = 0.0;
+    for (size_t f = 0; f < faces; f++) {
+        size_t cell = f / 2, i = cell % (size_t)cells, j = cell / (size_t)cells;
+        size_t a = j * (size_t)size + i, b = a + 1, c = a + (size_t)size, e = c + 1;
+        const float *p0 = t.position + 3 * (f % 2 == 0 ? a : e), *p1 = t.position + 3 * (f % 2 == 0 ? b : c),
+                    *p2 = t.position + 3 * (f % 2 == 0 ? c : b);
+        double e1[3], e2[3], n[3];
+        for (int q = 0; q < 3; q++) {
+            e1[q] = p1[q] - p0[q];
+            e2[q] = p2[q] - p0[q];
+        }
+        n[0] = e1[1] * e2[2] - e1[2] * e2[1];
+        n[1] = e1[2] * e2[0] - e1[0] * e2[2];
+        n[2] = e1[0] * e2[1] - e1[1] * e2[0];
+        double len = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]) * (n[1] < 0.0 ? -1.0 : 1.0);
+        int lit = 0;
+        for (int k = 0; k < WORLD_SUN_SAMPLES; k++) {
+            double o[3];
+            for (int q = 0; q < 3; q++)
+                o[q] = p0[q] + world_sun_sample[k][0] * e1[q] + world_sun_sample[k][1] * e2[q] +
+                       0.01 * spacing * n[q] / len;
+            int blocked = 0;
+            for (size_t g = 0; g < faces && !blocked && s[1] > 0.0; g++) {
+                size_t cg = g / 2, ig = cg % (size_t)cells, jg = cg / (size_t)cells;
+                size_t ga = jg * (size_t)size + ig, gb = ga + 1, gc = ga + (size_t)size, ge = gc + 1;
+                double edge;
+                blocked = ray_triangle(o, s, t.position + 3 * (g % 2 == 0 ? ga : ge),
+                                       t.position + 3 * (g % 2 == 0 ? gb : gc),
+                                       t.position + 3 * (g % 2 == 0 ? gc : gb), &edge) > 0.0;
+            }
+            lit += s[1] > 0.0 && !blocked;
+        }
+        /* a face turned from the sun gets none of its light whatever its share */
+        if (!((n[0] * s[0] + n[1] * s[1] + n[2] * s[2]) / len > 0.0))
+            continue;
+        facing++;
+        double want = (double)lit / WORLD_SUN_SAMPLES, diff = fabs(share[f] - want);
+        same += diff < 1e-6;
+        shaded += want < 1.0;
+        if (diff > worst)
+            worst = diff, worst_face = f;
+    }
+    double agree = facing ? (double)same / (double)facing : 1.0, dark = facing ? (double)shaded / (double)facing : 0.0;
+    printf("sunlit: %zu of %zu faces turned to the sun, %.1f %% agree, %.1f %% in some shadow of the terrain, "
+           "worst face %zu off by %.3f\n", facing, faces, 100.0 * agree, 100.0 * dark, worst_face, worst);
+    free(share);
+    terrain_free(&t);
+    return agree >= 0.999 && worst <= 1.0 / WORLD_SUN_SAMPLES + 1e-6 ? 0 : 1;
 }
 
 static int check_faces(const char *frame, const char *scene_path, const double *camera, const double sky[3],
@@ -355,8 +439,12 @@ int main(int argc, char **argv)
     }
     if (argc == 4 && strcmp(argv[1], "picture") == 0)
         return check_picture(argv[2], argv[3]);
+    if (argc == 8 && strcmp(argv[1], "sunlit") == 0)
+        return check_sunlit(atoi(argv[2]), atof(argv[3]), atof(argv[4]), (unsigned)atoi(argv[5]), atof(argv[6]),
+                            atof(argv[7]));
     fputs("Usage: world_check sky FRAME HEADING PITCH | flat FRAME R G B | picture FRAME PICTURE.exr\n"
           "       | faces FRAME SCENE X Z EYE HEADING PITCH SR SG SB AR AG AB\n"
-          "       | inside FRAME MANIFEST X Y Z DX DY DZ\n", stderr);
+          "       | inside FRAME MANIFEST X Y Z DX DY DZ\n"
+          "       | sunlit SIZE SPACING HEIGHT SEED ELEVATION AZIMUTH\n", stderr);
     return 2;
 }

@@ -9,7 +9,9 @@
 #            A·S·(1 + n_y)/2 + A·L̄·(1 − n_y)/2, n its own normal (the terrain drawn flat, as it
 #            is), L̄ the ground's mean radiance (the light of the ground below its horizon);
 #   picture  one_black.scene from view 0's camera (64x64, the pictures' 60° field): a cloud
-#            over a black world is the tone map of its picture, pixel for pixel.
+#            over a black world is the tone map of its picture, pixel for pixel;
+#   sunlit   the terrain's own shadows (world_terrain_sunlit) for suns 90°, 35°, 12° and 5°
+#            high against rays tested exactly against every triangle.
 # Usage: world_test.sh CLOUDSCENE WORLD_CHECK WORLD_DIR
 set -u
 export LC_ALL=C
@@ -35,4 +37,15 @@ frame one_hills.scene 160x90 256,256,100,30,-60 "$work/hills.png" &&
         fail "hills under a uniform sky are not A·(S·(1 + n_y) + L̄·(1 − n_y))/2 per triangle"; }
 frame one_black.scene 64x64 256,156,220,0,0 "$work/picture.png" &&
     { "$check" picture "$work/picture.png" "$world/tblob-views/tblob_view00.exr" || fail "a cloud over black is not its picture"; }
+# the terrain's own shadows against an exact test of every triangle: the sun overhead
+# shades nothing, a low one much of a hilly terrain
+for sun in "90 0 0" "35 135 0" "12 135 20" "5 20 20"; do
+    read -r elevation azimuth least <<<"$sun"
+    out=$("$check" sunlit 24 16 30 3 "$elevation" "$azimuth") ||
+        fail "the terrain's shadows for a sun $elevation° high: $out"
+    shaded=$(echo "$out" | sed -n 's/.* \([0-9.]*\) % in some shadow.*/\1/p')
+    awk -v s="$shaded" -v l="$least" 'BEGIN { exit !(s != "" && s + 0 >= l + 0) }' ||
+        fail "a sun $elevation° high should shade at least $least % of the faces: $out"
+    [ "$elevation" != 90 ] || [ "$shaded" = 0.0 ] || fail "a sun overhead shades $shaded % of the faces"
+done
 [ "$failures" -eq 0 ] || { echo "$failures failure(s)" >&2; exit 1; }
