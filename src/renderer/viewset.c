@@ -472,9 +472,8 @@ CloudStatus viewset_render(const VoxelGrid *grid, const RenderParams *params,
      * around its sunlit side. A sun straight overhead gives the unturned map. */
     for (int a = 0; a < 3; a++)
         m.axis[a] = -params->light_vector[a];
-    OctahedralFrame frame = {{1.0, 0.0, 0.0}, {0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}};
-    if (!viewset_octahedral_frame(m.axis, &frame))
-        status = diag_set(d, CLOUD_ERR_VALUE, NULL, 0, 0, "the light vector must not be zero");
+    OctahedralFrame frame;
+    viewset_octahedral_frame(m.axis, &frame); /* never zero: it points down (checked above) */
     if (status == CLOUD_OK && (!m.cloud_file || !m.views))
         status = diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
     memcpy(m.position, params->cloud_position, sizeof m.position);

@@ -182,42 +182,32 @@ static int sunlit_from(const Terrain *t, const float p[3], const double s[3], fl
     }
 }
 
-void world_terrain_sunlit(const Terrain *terrain, const double to_sun[3], float *share)
+void world_terrain_sunlit(const Terrain *terrain, const float *normals, const double to_sun[3], float *share)
 {
     const int size = terrain->size, cells = size - 1;
     const size_t faces = 2 * (size_t)cells * (size_t)cells, points = (size_t)size * (size_t)size;
+    if (!(to_sun[1] > 0.0) || (to_sun[0] == 0.0 && to_sun[2] == 0.0)) {
+        /* at or below the horizon nothing is lit; straight overhead nothing of a height
+         * field is above a face */
+        for (size_t f = 0; f < faces; f++)
+            share[f] = to_sun[1] > 0.0 ? 1.0f : 0.0f;
+        return;
+    }
     const float *pos = terrain->position;
     float top = -FLT_MAX;
     for (size_t k = 0; k < points; k++)
         top = pos[3 * k + 1] > top ? pos[3 * k + 1] : top;
-    double horizontal = sqrt(to_sun[0] * to_sun[0] + to_sun[2] * to_sun[2]);
+    const float lift = 0.01f * terrain->spacing;
     for (size_t f = 0; f < faces; f++) {
-        if (!(to_sun[1] > 0.0)) { /* a sun at or below the horizon */
-            share[f] = 0.0f;
-            continue;
-        }
-        if (horizontal == 0.0) { /* straight overhead: nothing of a height field is above */
-            share[f] = 1.0f;
-            continue;
-        }
         size_t cell = f / 2, i = cell % (size_t)cells, j = cell / (size_t)cells;
         size_t a = j * (size_t)size + i, b = a + 1, c = a + (size_t)size, d = c + 1;
         const float *p0 = pos + 3 * (f % 2 == 0 ? a : d), *p1 = pos + 3 * (f % 2 == 0 ? b : c),
-                    *p2 = pos + 3 * (f % 2 == 0 ? c : b);
-        float e1[3], e2[3], n[3];
-        for (int q = 0; q < 3; q++) {
-            e1[q] = p1[q] - p0[q];
-            e2[q] = p2[q] - p0[q];
-        }
-        n[0] = e1[1] * e2[2] - e1[2] * e2[1];
-        n[1] = e1[2] * e2[0] - e1[0] * e2[2];
-        n[2] = e1[0] * e2[1] - e1[1] * e2[0];
-        float len = sqrtf(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]), sign = n[1] < 0.0f ? -1.0f : 1.0f;
+                    *p2 = pos + 3 * (f % 2 == 0 ? c : b), *n = normals + 3 * f;
         int lit = 0;
         for (int k = 0; k < WORLD_SUN_SAMPLES; k++) {
             float u = world_sun_sample[k][0], v = world_sun_sample[k][1], p[3];
             for (int q = 0; q < 3; q++)
-                p[q] = p0[q] + u * e1[q] + v * e2[q] + 0.01f * terrain->spacing * sign * n[q] / len;
+                p[q] = p0[q] + u * (p1[q] - p0[q]) + v * (p2[q] - p0[q]) + lift * n[q];
             lit += sunlit_from(terrain, p, to_sun, top);
         }
         share[f] = (float)lit / WORLD_SUN_SAMPLES;
@@ -241,7 +231,7 @@ int world_terrain_light(const SceneDesc *desc, const SkyDome *sky, const Terrain
     world_irradiance_table(sky, t);
     double to_sun[3];
     world_to_sun(desc, to_sun);
-    world_terrain_sunlit(terrain, to_sun, sunlit);
+    world_terrain_sunlit(terrain, normal, to_sun, sunlit);
     memset(sun, 0, 6 * points * sizeof *sun);
     memset(sky_part, 0, 6 * points * sizeof *sky_part);
     /* The ground's own light: a face tilted by θ sees the ground below the horizon over

@@ -58,7 +58,8 @@ int world_terrain_light(const SceneDesc *desc, const SkyDome *sky, const Terrain
 
 /* Where the terrain shades itself: per face f (terrain_face_normals' order), the share of it
  * in sunlight, the mean over WORLD_SUN_SAMPLES points of the triangle of whether the ray
- * towards the sun from there (lifted a hundredth of the spacing along the face's normal)
+ * towards the sun from there (lifted a hundredth of the spacing along the face's normal,
+ * `normals` as terrain_face_normals gives them)
  * leaves the terrain without passing below its surface. The points: the centroids of the
  * triangle cut into 3 × 3, at p0 + u·(p1 − p0) + v·(p2 − p0) with (u, v) of
  * world_sun_sample, p0 p1 p2 the triangle's corners in terrain_face_normals' order. The ray
@@ -67,7 +68,7 @@ int world_terrain_light(const SceneDesc *desc, const SkyDome *sky, const Terrain
  * one straight overhead lights every face. */
 enum { WORLD_SUN_SAMPLES = 9 };
 extern const float world_sun_sample[WORLD_SUN_SAMPLES][2];
-void world_terrain_sunlit(const Terrain *terrain, const double to_sun[3], float *share);
+void world_terrain_sunlit(const Terrain *terrain, const float *normals, const double to_sun[3], float *share);
 
 /* E_sky(n) by the table (see above); `table` from world_irradiance_table. */
 typedef struct IrradianceTable {

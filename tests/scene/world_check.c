@@ -182,12 +182,16 @@ static int check_sunlit(int size, double spacing, double height, unsigned seed, 
         s[0] = s[2] = 0.0, s[1] = 1.0;
     const int cells = size - 1;
     const size_t faces = 2 * (size_t)cells * (size_t)cells;
-    float *share = malloc(faces * sizeof *share);
-    if (!share) {
+    float *share = malloc(faces * sizeof *share), *normals = malloc(3 * faces * sizeof *normals);
+    if (!share || !normals) {
+        free(share);
+        free(normals);
         terrain_free(&t);
         return 2;
     }
-    world_terrain_sunlit(&t, s, share);
+    terrain_face_normals(&t, normals);
+    world_terrain_sunlit(&t, normals, s, share);
+    free(normals);
     size_t same = 0, shaded = 0, worst_face = 0, facing = 0;
     double worst = 0.0;
     for (size_t f = 0; f < faces; f++) {
