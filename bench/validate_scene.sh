@@ -25,6 +25,9 @@
 # under the scene's sun and sky (its .render's light vector, sky and sun colour replaced by
 # the scene's); the page is docs/validation_world_<DIR's name>.md, its images
 # docs/images/<DIR's name>_*.png. bench/validation/heldout/ is such a world.
+# REF_SECOND=SEED also path-traces each reference with that seed (cached like the first)
+# and prints FLIP between the two: the reference's own noise, the floor of the measure
+# (the page is not changed by it).
 set -u
 export LC_ALL=C
 build=$(cd "${1:-build}" && pwd) || { echo "validate_scene: no build folder ${1:-build}" >&2; exit 2; }
@@ -143,6 +146,21 @@ for entry in "${views[@]}"; do
     share=$(echo "$line" | sed -n 's/.*flip_clouds [0-9.na]* *(\{0,1\}\([0-9.]*\) *%\{0,1\}.*/\1/p')
     ratio=$(echo "$line" | sed -n 's/.*mean_ratio \([0-9.]*\).*/\1/p')
     echo "$name: $line (reference $((t1 - t0)) s)"
+    if [ -n "${REF_SECOND:-}" ]; then
+        # the reference's own noise: a second one with another seed, against the first
+        key2=$(echo "$world_hash $camera $spp $size seed $REF_SECOND" | sha256sum | cut -c1-16)
+        cached2=${REF_CACHE:+$REF_CACHE/$name-$key2}
+        if [ -n "$cached2" ] && [ -s "$cached2.npz" ] && [ -s "$cached2.png" ]; then
+            cp "$cached2.npz" "$work/${name}_ref2.npz" && cp "$cached2.png" "$work/${name}_ref2.png" || exit 1
+        else
+            "$py" "$tools/world_ref.py" "$work/$scene" "$work/${name}_ref2" --size "$size" --camera "$camera" \
+                --spp "$spp" --seed "$REF_SECOND" >"$work/$name.ref2.log" 2>&1 ||
+                { echo "world_ref $name (seed $REF_SECOND) failed: $(tail -5 "$work/$name.ref2.log")" >&2; exit 1; }
+            [ -z "$cached2" ] || { cp "$work/${name}_ref2.npz" "$cached2.npz" && cp "$work/${name}_ref2.png" "$cached2.png"; } || exit 1
+        fi
+        line2=$("$py" "$tools/framecmp.py" "$work/${name}_ref2.png" "$work/${name}_ref.png" --clouds "$work/${name}_ref.npz")
+        echo "$name: a second reference (seed $REF_SECOND) against the first: $line2"
+    fi
     echo "| $name ($what, \`--camera $camera\`) | $flip | ${clouds:-—} | $ratio |" >>"$table"
     echo "| ![](images/${prefix}${name}.png) | ![](images/${prefix}${name}_ref.png) | ![](images/${prefix}${name}_flip.png) |" >>"$work/gallery.md"
 done
