@@ -32,8 +32,16 @@ typedef struct Picture {
 } Picture;
 
 /* An octahedral set's depth pictures, coarse: per view DEPTH_CELLS² alpha-weighted means
- * of the depth behind the plane through the cloud's centre (0 where no cloud is). */
-enum { DEPTH_CELLS = 32, OCT_QUAD_CELLS = 8 };
+ * of the depth behind the plane through the cloud's centre, an empty cell taking its
+ * covered neighbours' (scene_depth_fill_empty). The billboard's quad is OCT_QUAD_CELLS²
+ * cells, each vertex moved by the depth under it: measured with bench/impostor_fidelity.sh
+ * on the mediocris (mean / worst FLIP over the cloud), 8 × 8 quad cells 0.0626 / 0.0971,
+ * 16 × 16 0.0603 / 0.0918, 24 × 24 0.0597 / 0.0894, 32 × 32 0.0593 / 0.0866; the frame
+ * rate with 20 clouds (bench_scene.sh's, headless llvmpipe) pays for the small triangles,
+ * about 3, 11 and 22 % against 8 × 8 (the same with vertex arrays: it is the rasteriser's
+ * per-triangle cost, not the calls). 64² depth cells follow each view's noise (0.0627 /
+ * 0.116 under a 32² quad before the filling). */
+enum { DEPTH_CELLS = 32, OCT_QUAD_CELLS = 24 };
 
 struct SceneCloudState {
     ViewSetManifest m;
@@ -163,6 +171,36 @@ static void free_picture(Scene *s, Picture *p)
     memset(p, 0, sizeof *p);
 }
 
+/* (scene.h) In place: a cell's `known` is 2 while it is filled in this pass, so that a
+ * pass reads only the cells known before it and its result does not depend on the order
+ * the cells are visited in. */
+void scene_depth_fill_empty(float *depth, unsigned char *known, int side)
+{
+    for (int changed = 1; changed;) {
+        changed = 0;
+        for (int y = 0; y < side; y++)
+            for (int x = 0; x < side; x++) {
+                if (known[y * side + x])
+                    continue;
+                double sum = 0.0;
+                int n = 0;
+                for (int yy = y - 1; yy <= y + 1; yy++)
+                    for (int xx = x - 1; xx <= x + 1; xx++)
+                        if (xx >= 0 && yy >= 0 && xx < side && yy < side && known[yy * side + xx] == 1) {
+                            sum += depth[yy * side + xx];
+                            n++;
+                        }
+                if (n > 0) {
+                    depth[y * side + x] = (float)(sum / n);
+                    known[y * side + x] = 2;
+                    changed = 1;
+                }
+            }
+        for (int cell = 0; cell < side * side; cell++)
+            known[cell] = known[cell] != 0;
+    }
+}
+
 /* The depth pictures of an octahedral set, each averaged into DEPTH_CELLS² cells weighted
  * by alpha (so empty pixels do not pull the cloud's depth towards its centre). */
 static CloudStatus load_depths(SceneCloudState *c, Diagnostic *d)
@@ -193,8 +231,12 @@ static CloudStatus load_depths(SceneCloudState *c, Diagnostic *d)
                 sum[2 * cell] += a * px[0];
                 sum[2 * cell + 1] += a;
             }
-        for (size_t cell = 0; cell < cells; cell++)
-            c->depth[k * cells + cell] = sum[2 * cell + 1] > 1e-6 ? (float)(sum[2 * cell] / sum[2 * cell + 1]) : 0.0f;
+        unsigned char known[DEPTH_CELLS * DEPTH_CELLS];
+        for (size_t cell = 0; cell < cells; cell++) {
+            known[cell] = sum[2 * cell + 1] > 1e-6;
+            c->depth[k * cells + cell] = known[cell] ? (float)(sum[2 * cell] / sum[2 * cell + 1]) : 0.0f;
+        }
+        scene_depth_fill_empty(c->depth + k * cells, known, DEPTH_CELLS);
 
         image_free(&image);
     }
@@ -1518,6 +1560,10 @@ static void draw_cloud_octahedral(Scene *s, size_t ci, const float eye[3], float
     double tex[N * N][4][2];
     double vert[N * N][3];
     const size_t cells = DEPTH_CELLS * DEPTH_CELLS;
+    double eye_along[4]; /* the eye's depth in each view */
+    for (int q = 0; q < units; q++)
+        eye_along[q] = (e[0] - views[q].origin[0]) * views[q].forward[0] + (e[1] - views[q].origin[1]) * views[q].forward[1] +
+                       (e[2] - views[q].origin[2]) * views[q].forward[2];
     for (int j = 0; j < N; j++)
         for (int i = 0; i < N; i++) {
             double a = (2.0 * i / (N - 1) - 1.0) * half, b = (1.0 - 2.0 * j / (N - 1)) * half;
@@ -1534,9 +1580,7 @@ static void draw_cloud_octahedral(Scene *s, size_t ci, const float eye[3], float
                     oct_project(o, point, &u, &t, &along);
                     double z = depth_sample(c->depth + (size_t)k[q] * cells, u, t);
                     /* the point on the eye's ray whose depth in this view is centre + z */
-                    double eye_along = (e[0] - o->origin[0]) * o->forward[0] + (e[1] - o->origin[1]) * o->forward[1] +
-                                       (e[2] - o->origin[2]) * o->forward[2];
-                    double sray = (centre_along + z - eye_along) / dot;
+                    double sray = (centre_along + z - eye_along[q]) / dot;
                     if (!(sray > 0.0))
                         break;
                     for (int d = 0; d < 3; d++)

@@ -144,6 +144,17 @@ void scene_cloud_position(const Scene *scene, size_t cloud, double out[3]);
 void scene_cloud_weights(const Scene *scene, size_t cloud, int *k0, int *k1, double *w0, double *w1,
                          double *vertical, int *vertical_is_below);
 
+/* An octahedral view's coarse depth picture (side × side cells, row after row) with its
+ * empty cells filled from the covered ones (known[cell] nonzero): an empty cell has no
+ * depth, yet the billboard's vertices there carry the texture coordinates of the
+ * silhouette's texels beside it, and with the plane through the cloud's centre (0) the
+ * silhouette's parallax was pulled towards that plane and its edge came out doubled from
+ * close (bench/impostor_fidelity.sh's worst viewpoint on the mediocris 0.116 → 0.097).
+ * Pass after pass, each empty cell next to (of its 8 neighbours) cells known before the
+ * pass takes their mean, until none is empty; with no known cell nothing changes. known
+ * ends nonzero everywhere then. */
+void scene_depth_fill_empty(float *depth, unsigned char *known, int side);
+
 /* For an octahedral set: the four views blended for the current viewer and their
  * weights (bilinear in the octahedral map; they sum to 1). */
 void scene_cloud_octahedral_weights(const Scene *scene, size_t cloud, int k[4], double w[4]);

@@ -3,9 +3,12 @@
 # the viewer round the blob along great circles in 2° steps — the horizontal one, and a
 # vertical one from 60° below to 75° above — always looking at its centre, the cloud's
 # pixels change by at most 12/255 per step, mean 0.8/255, round it in the thesis look; by
-# at most 20/255, mean 0.5/255 (the sRGB curve is steep over black), round it and over it
+# at most 24/255, mean 0.5/255 (the sRGB curve is steep over black), round it and over it
 # in one world of a black sky and ground (where the pitch moves
 # nothing behind the cloud); and 30° apart they do change (so the bound means something).
+# (The 24 was 20 until the billboard's vertices followed its depth pictures more finely,
+# 2026-12-24: then the silhouette moves with the eye as it should, and from 50° below one
+# step moved the top edge by part of a pixel, 2 → 24 in the pixel it crossed.)
 # Usage: oct_continuity.sh CLOUDSCENE PNG_DIFF WORLD_DIR
 set -u
 cloudscene=$1
@@ -38,6 +41,6 @@ horizontal='BEGIN { for (i = 0; i < 46; i++) { a = 100 + 2 * i; r = a * 3.141592
 vertical='BEGIN { for (i = 0; i < 68; i++) { e = -60 + 2 * i; r = e * 3.14159265358979 / 180;
     printf "%.6f %.6f %.6f 0 %.6f\n", 256, 256 - 100 * cos(r), 220 + 100 * sin(r), -e } }'
 walk thesis_round oct_level.scene "$horizontal" 12 0.8
-walk world_round oct_black.scene "$horizontal" 20 0.5
-walk world_over oct_black.scene "$vertical" 20 0.5
+walk world_round oct_black.scene "$horizontal" 24 0.5
+walk world_over oct_black.scene "$vertical" 24 0.5
 finish cli.scene_octahedral

@@ -260,6 +260,33 @@ static void test_cube_coords(void)
     CHECK(worst < 1e-12);
 }
 
+/* scene_depth_fill_empty: known cells keep their depth; a pass reads only the cells known
+ * before it (between a 2 and an 8 the middle column is their mean 5, the corners beside
+ * one of them its depth); one known cell spreads to all; an empty picture stays 0. */
+static void test_depth_fill(void)
+{
+    float depth[9] = {0, 0, 0, 2, 0, 8, 0, 0, 0};
+    unsigned char known[9] = {0, 0, 0, 1, 0, 1, 0, 0, 0};
+    scene_depth_fill_empty(depth, known, 3);
+    static const float want[9] = {2, 5, 8, 2, 5, 8, 2, 5, 8};
+    for (int i = 0; i < 9; i++) {
+        CHECK_NEAR(depth[i], want[i], 1e-6);
+        CHECK(known[i] == 1);
+    }
+    float big[7 * 7] = {0};
+    unsigned char big_known[7 * 7] = {0};
+    big[0] = -3.5f;
+    big_known[0] = 1;
+    scene_depth_fill_empty(big, big_known, 7);
+    for (int i = 0; i < 49; i++)
+        CHECK_NEAR(big[i], -3.5, 1e-6);
+    float none[4] = {0};
+    unsigned char none_known[4] = {0};
+    scene_depth_fill_empty(none, none_known, 2);
+    for (int i = 0; i < 4; i++)
+        CHECK(none[i] == 0.0f && none_known[i] == 0);
+}
+
 int main(int argc, char **argv)
 {
     if (argc != 2) {
@@ -278,6 +305,7 @@ int main(int argc, char **argv)
     test_weights(&s);
     test_motion(&s);
     test_cube_coords();
+    test_depth_fill();
     scene_free(&s);
     CHECK_DONE();
 }
