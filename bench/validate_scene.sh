@@ -117,6 +117,23 @@ else
         "beside|1150,600,450,0,2|beside the congestus"
     )
 fi
+# reference NAME CAMERA TAG SEED: world_ref.py's picture of the viewpoint into
+# $work/NAME_TAG.{npz,png}, with SEED (empty: the tool's default), from REF_CACHE when it
+# holds one made from the same world, viewpoint, samples, size and seed
+reference() {
+    local name=$1 camera=$2 tag=$3 seed=$4 key cached
+    key=$(echo "$world_hash $camera $spp $size${seed:+ seed $seed}" | sha256sum | cut -c1-16)
+    cached=${REF_CACHE:+$REF_CACHE/$name-$key}
+    if [ -n "$cached" ] && [ -s "$cached.npz" ] && [ -s "$cached.png" ]; then
+        cp "$cached.npz" "$work/${name}_$tag.npz" && cp "$cached.png" "$work/${name}_$tag.png" || return 1
+        echo "$name: the reference${seed:+ (seed $seed)} from $cached"
+        return 0
+    fi
+    "$py" "$tools/world_ref.py" "$work/$scene" "$work/${name}_$tag" --size "$size" --camera "$camera" \
+        --spp "$spp" ${seed:+--seed "$seed"} >"$work/$name.$tag.log" 2>&1 ||
+        { echo "world_ref $name${seed:+ (seed $seed)} failed: $(tail -5 "$work/$name.$tag.log")" >&2; return 1; }
+    [ -z "$cached" ] || { cp "$work/${name}_$tag.npz" "$cached.npz" && cp "$work/${name}_$tag.png" "$cached.png"; }
+}
 mkdir -p "$images"
 table=$work/table.md
 only=" ${VIEWPOINTS:-} "
@@ -126,16 +143,7 @@ for entry in "${views[@]}"; do
     (cd "$work" && "$build/src/scene/cloudscene" "$scene" --headless --size "$size" --camera "$camera" \
         -o "$work/$name.png" 2>"$work/$name.err") || { echo "cloudscene $name failed: $(cat "$work/$name.err")" >&2; exit 1; }
     t0=$(date +%s)
-    key=$(echo "$world_hash $camera $spp $size" | sha256sum | cut -c1-16)
-    cached=${REF_CACHE:+$REF_CACHE/$name-$key}
-    if [ -n "$cached" ] && [ -s "$cached.npz" ] && [ -s "$cached.png" ]; then
-        cp "$cached.npz" "$work/${name}_ref.npz" && cp "$cached.png" "$work/${name}_ref.png" || exit 1
-        echo "$name: the reference from $cached"
-    else
-        "$py" "$tools/world_ref.py" "$work/$scene" "$work/${name}_ref" --size "$size" --camera "$camera" \
-            --spp "$spp" >"$work/$name.ref.log" 2>&1 || { echo "world_ref $name failed: $(tail -5 "$work/$name.ref.log")" >&2; exit 1; }
-        [ -z "$cached" ] || { cp "$work/${name}_ref.npz" "$cached.npz" && cp "$work/${name}_ref.png" "$cached.png"; } || exit 1
-    fi
+    reference "$name" "$camera" ref "" || exit 1
     t1=$(date +%s)
     line=$("$py" "$tools/framecmp.py" "$work/$name.png" "$work/${name}_ref.png" --clouds "$work/${name}_ref.npz" \
         --map "$images/${prefix}${name}_flip.png")
@@ -148,16 +156,7 @@ for entry in "${views[@]}"; do
     echo "$name: $line (reference $((t1 - t0)) s)"
     if [ -n "${REF_SECOND:-}" ]; then
         # the reference's own noise: a second one with another seed, against the first
-        key2=$(echo "$world_hash $camera $spp $size seed $REF_SECOND" | sha256sum | cut -c1-16)
-        cached2=${REF_CACHE:+$REF_CACHE/$name-$key2}
-        if [ -n "$cached2" ] && [ -s "$cached2.npz" ] && [ -s "$cached2.png" ]; then
-            cp "$cached2.npz" "$work/${name}_ref2.npz" && cp "$cached2.png" "$work/${name}_ref2.png" || exit 1
-        else
-            "$py" "$tools/world_ref.py" "$work/$scene" "$work/${name}_ref2" --size "$size" --camera "$camera" \
-                --spp "$spp" --seed "$REF_SECOND" >"$work/$name.ref2.log" 2>&1 ||
-                { echo "world_ref $name (seed $REF_SECOND) failed: $(tail -5 "$work/$name.ref2.log")" >&2; exit 1; }
-            [ -z "$cached2" ] || { cp "$work/${name}_ref2.npz" "$cached2.npz" && cp "$work/${name}_ref2.png" "$cached2.png"; } || exit 1
-        fi
+        reference "$name" "$camera" ref2 "$REF_SECOND" || exit 1
         line2=$("$py" "$tools/framecmp.py" "$work/${name}_ref2.png" "$work/${name}_ref.png" --clouds "$work/${name}_ref.npz")
         echo "$name: a second reference (seed $REF_SECOND) against the first: $line2"
     fi
