@@ -1392,7 +1392,7 @@ static void oct_view_of(const ViewPicture *v, const double centre[3], OctView *o
 
 /* Where world point x falls in the view's picture (texture coordinates, t down from the
  * top row); its depth along the view's axis in *along. */
-static void oct_project(const OctView *o, const double x[3], double *u, double *t, double *along)
+static inline void oct_project(const OctView *o, const double x[3], double *u, double *t, double *along)
 {
     double v[3] = {x[0] - o->origin[0], x[1] - o->origin[1], x[2] - o->origin[2]};
     double f = v[0] * o->forward[0] + v[1] * o->forward[1] + v[2] * o->forward[2];
@@ -1404,7 +1404,7 @@ static void oct_project(const OctView *o, const double x[3], double *u, double *
     *along = f;
 }
 
-static double depth_sample(const float *depth, double u, double t)
+static inline double depth_sample(const float *depth, double u, double t)
 {
     double x = u * DEPTH_CELLS - 0.5, y = t * DEPTH_CELLS - 0.5;
     x = x < 0.0 ? 0.0 : (x > DEPTH_CELLS - 1 ? DEPTH_CELLS - 1 : x);
@@ -1466,25 +1466,29 @@ void scene_cloud_octahedral_weights(const Scene *s, size_t cloud, int k[4], doub
 }
 
 /* Whether any of the four blended views shows cloud within the quad cell whose corners
- * take texture coordinates tex[corner[m]][q]: GL interpolates them linearly, so the
- * cell's texels lie within the corners' bounding rectangle, widened by `reach` depth
- * cells for the filters' footprint (bilinear, and the mipmap level in use). */
-static int quad_cell_covered(const SceneCloudState *c, const int k[4], const double w[4],
-                             double (*tex)[4][2], const int corner[4], int reach)
+ * fall in depth cells cell[corner[m]][q] (floor of the texture coordinate times
+ * DEPTH_CELLS): GL interpolates the coordinates linearly, so the cell's texels lie within
+ * the corners' bounding rectangle, widened by `reach` depth cells for the filters'
+ * footprint (bilinear, and the mipmap level in use). Integers, since floor is monotonic:
+ * the rectangle of the corners' cells is the cells of the corners' rectangle, and a
+ * frame takes 576 cells × 4 views × 4 corners of these a cloud. */
+static int quad_cell_covered(const SceneCloudState *c, const int k[4], const double w[4], int (*cell)[4][2],
+                             const int corner[4], int reach)
 {
     if (!c->covered)
         return 1;
     for (int q = 0; q < 4; q++) {
         if (!(w[q] > 0.0))
             continue;
-        double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
-        for (int m = 0; m < 4; m++)
+        int lo[2] = {cell[corner[0]][q][0], cell[corner[0]][q][1]}, hi[2] = {lo[0], lo[1]};
+        for (int m = 1; m < 4; m++)
             for (int a = 0; a < 2; a++) {
-                lo[a] = fmin(lo[a], tex[corner[m]][q][a]);
-                hi[a] = fmax(hi[a], tex[corner[m]][q][a]);
+                int v = cell[corner[m]][q][a];
+                lo[a] = v < lo[a] ? v : lo[a];
+                hi[a] = v > hi[a] ? v : hi[a];
             }
-        int x0 = (int)floor(lo[0] * DEPTH_CELLS) - reach, x1 = (int)floor(hi[0] * DEPTH_CELLS) + 1 + reach;
-        int y0 = (int)floor(lo[1] * DEPTH_CELLS) - reach, y1 = (int)floor(hi[1] * DEPTH_CELLS) + 1 + reach;
+        int x0 = lo[0] - reach, x1 = hi[0] + 1 + reach;
+        int y0 = lo[1] - reach, y1 = hi[1] + 1 + reach;
         /* beyond the picture the texture's edge repeats (GL_CLAMP_TO_EDGE): the edge cells */
         x0 = x0 < 0 ? 0 : (x0 > DEPTH_CELLS - 1 ? DEPTH_CELLS - 1 : x0);
         x1 = x1 < 1 ? 1 : (x1 > DEPTH_CELLS ? DEPTH_CELLS : x1);
@@ -1497,6 +1501,14 @@ static int quad_cell_covered(const SceneCloudState *c, const int k[4], const dou
             return 1;
     }
     return 0;
+}
+
+/* The depth cell of texture coordinate u: floor(u · DEPTH_CELLS), held within the range
+ * an int keeps (a point behind a view's camera projects far out). */
+static int depth_cell_of(double u)
+{
+    double x = floor(u * DEPTH_CELLS);
+    return x < -1e6 ? -1000000 : (x > 1e6 ? 1000000 : (int)x);
 }
 
 /* An octahedral set: the four views around the viewer's direction, bilinear in the
@@ -1558,6 +1570,7 @@ static void draw_cloud_octahedral(Scene *s, size_t ci, const float eye[3], float
     double footprint = texels_per_pixel > 1.0 ? exp2(ceil(log2(texels_per_pixel)) + 1.0) : 2.0;
     int reach = 1 + (int)ceil(footprint * DEPTH_CELLS / c->views[k[0]].width);
     double tex[N * N][4][2];
+    int cell[N * N][4][2]; /* tex's depth cells (quad_cell_covered) */
     double vert[N * N][3];
     const size_t cells = DEPTH_CELLS * DEPTH_CELLS;
     double eye_along[4]; /* the eye's depth in each view */
@@ -1589,13 +1602,15 @@ static void draw_cloud_octahedral(Scene *s, size_t ci, const float eye[3], float
                 oct_project(o, point, &u, &t, &along);
                 tex[j * N + i][q][0] = u;
                 tex[j * N + i][q][1] = t;
+                cell[j * N + i][q][0] = depth_cell_of(u);
+                cell[j * N + i][q][1] = depth_cell_of(t);
             }
         }
     gl->Begin(GL_QUADS);
     for (int j = 0; j + 1 < N; j++)
         for (int i = 0; i + 1 < N; i++) {
             int corner[4] = {j * N + i, j * N + i + 1, (j + 1) * N + i + 1, (j + 1) * N + i};
-            if (!quad_cell_covered(c, k, w, tex, corner, reach))
+            if (!quad_cell_covered(c, k, w, cell, corner, reach))
                 continue; /* empty in every view blended: no fragment to shade */
             for (int m = 0; m < 4; m++) {
                 int at = corner[m];
