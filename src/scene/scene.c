@@ -1550,23 +1550,32 @@ static void draw_cloud_octahedral(Scene *s, size_t ci, const float eye[3], float
         right[a] /= rl;
     double up[3] = {right[1] * fwd[2] - right[2] * fwd[1], right[2] * fwd[0] - right[0] * fwd[2],
                     right[0] * fwd[1] - right[1] * fwd[0]};
+    /* Texels per pixel ρ across the quad (the pictures frame it as the quad does). Where
+     * ρ ≤ 1/2 every pixel of the cloud magnifies its pictures, even where the parallax
+     * squeezes them (by well under 2) or the quad lies off the screen's centre (which only
+     * magnifies more): the rasteriser takes the magnification filter, level 0, and a
+     * minification filter without mipmaps gives the same pixels (llvmpipe's two paths
+     * round differently: a few hundred pixels of a 1280 × 720 frame differ by one code).
+     * It spares each of the four units its level of detail and second level: 10–15 %
+     * of the frame time with 20 clouds near enough to fill the screen. */
+    double texels_per_pixel = c->views[k[0]].width / fmax(1e-9, 2.0 * half / dist * pixel_scale);
+    GLint min_filter = texels_per_pixel <= 0.5 ? GL_LINEAR : GL_LINEAR_MIPMAP_LINEAR;
     /* the combiners' chain: lerp(previous, this, w_q / (w_0 + … + w_q)) */
     double sum = 0.0;
     for (int q = 0; q < 4; q++) {
         sum += w[q];
         float f = q == 0 ? 1.0f : (float)(sum > 0.0 ? w[q] / sum : 0.0);
         setup_unit(gl, q, c->views[k[q]].textures[0], f);
+        gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, min_filter);
     }
     int weighted = weight < 1.0f;
     if (weighted)
         weight_unit(gl, 4, c->views[k[0]].textures[0], weight);
     enum { N = OCT_QUAD_CELLS + 1 };
     static const int units = 4;
-    /* The filters' footprint: texels per pixel ρ across the quad (the pictures frame it),
-     * the mipmap levels up to ⌈log2 ρ⌉ blended and one more for safety (the rasteriser's
-     * level of detail is its own), each texel of level l 2^l wide; in depth cells, plus
-     * one for the bilinear filter's neighbour. */
-    double texels_per_pixel = c->views[k[0]].width / fmax(1e-9, 2.0 * half / dist * pixel_scale);
+    /* The filters' footprint: the mipmap levels up to ⌈log2 ρ⌉ blended and one more for
+     * safety (the rasteriser's level of detail is its own), each texel of level l 2^l
+     * wide; in depth cells, plus one for the bilinear filter's neighbour. */
     double footprint = texels_per_pixel > 1.0 ? exp2(ceil(log2(texels_per_pixel)) + 1.0) : 2.0;
     int reach = 1 + (int)ceil(footprint * DEPTH_CELLS / c->views[k[0]].width);
     double tex[N * N][4][2];
