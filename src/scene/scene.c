@@ -43,12 +43,24 @@ typedef struct Picture {
  * 0.116 under a 32² quad before the filling). */
 enum { DEPTH_CELLS = 32, OCT_QUAD_CELLS = 24 };
 
+/* A view's camera, from the manifest: it stands at `distance` from the cloud's centre in
+ * the direction of its azimuth and elevation, looks at the centre with SPEC §5's up. */
+typedef struct OctView {
+    double origin[3], forward[3], right[3], up[3];
+    double scale_u, scale_v; /* texture units per unit of tangent */
+} OctView;
+
+static void oct_view_of(const ViewPicture *v, const double centre[3], OctView *o);
+
 struct SceneCloudState {
     ViewSetManifest m;
     Picture *views;
     float *depth;           /* octahedral: view_count · DEPTH_CELLS², or NULL */
     unsigned *covered;      /* octahedral: per view, the summed-area table ((DEPTH_CELLS + 1)²)
                                of its depth cells where the picture is not empty; or NULL */
+    float *cell_light;      /* octahedral, one world: per view, the mean premultiplied RGB of
+                               each of its DEPTH_CELLS² cells (light_correction); or NULL */
+    OctView *oct_views;     /* with cell_light: each view's camera about a centre at 0 */
     Picture below, above;
     float *shadow;          /* transmittance, shadow_width × shadow_height, row 0 at z1 */
     int shadow_width, shadow_height;
@@ -296,6 +308,8 @@ static void free_cloud(Scene *s, SceneCloudState *c)
     free(c->views);
     free(c->depth);
     free(c->covered);
+    free(c->cell_light);
+    free(c->oct_views);
     free_picture(s, &c->below);
     free_picture(s, &c->above);
     free(c->shadow);
@@ -628,6 +642,44 @@ static void picture_coverage(const Picture *p, unsigned *sat)
                                          sat[(y + 1) * row + x] - sat[y * row + x];
 }
 
+/* The mean premultiplied radiance (RGB) of each of the DEPTH_CELLS² cells of linear
+ * picture p, rows from the top like its texels (light_correction's light). */
+static void picture_cell_light(const Picture *p, float *out)
+{
+    double sum[DEPTH_CELLS * DEPTH_CELLS][3];
+    unsigned count[DEPTH_CELLS * DEPTH_CELLS];
+    memset(sum, 0, sizeof sum);
+    memset(count, 0, sizeof count);
+    for (int y = 0; y < p->height; y++)
+        for (int x = 0; x < p->width; x++) {
+            size_t cell = (size_t)(y * DEPTH_CELLS / p->height) * DEPTH_CELLS + (size_t)(x * DEPTH_CELLS / p->width);
+            const float *texel = p->linear + 4 * ((size_t)y * (size_t)p->width + (size_t)x);
+            for (int ch = 0; ch < 3; ch++)
+                sum[cell][ch] += texel[ch];
+            count[cell]++;
+        }
+    for (size_t cell = 0; cell < (size_t)DEPTH_CELLS * DEPTH_CELLS; cell++)
+        for (int ch = 0; ch < 3; ch++)
+            out[3 * cell + (size_t)ch] = count[cell] ? (float)(sum[cell][ch] / count[cell]) : 0.0f;
+    /* then once over 3 × 3 cells: the correction is of low frequency, and a cell of 4 × 4
+     * texels still holds its view's photon noise */
+    float mean[DEPTH_CELLS * DEPTH_CELLS * 3];
+    memcpy(mean, out, sizeof mean);
+    for (int y = 0; y < DEPTH_CELLS; y++)
+        for (int x = 0; x < DEPTH_CELLS; x++)
+            for (int ch = 0; ch < 3; ch++) {
+                double acc = 0.0;
+                int n = 0;
+                for (int yy = y - 1; yy <= y + 1; yy++)
+                    for (int xx = x - 1; xx <= x + 1; xx++)
+                        if (xx >= 0 && yy >= 0 && xx < DEPTH_CELLS && yy < DEPTH_CELLS) {
+                            acc += mean[3 * (yy * DEPTH_CELLS + xx) + ch];
+                            n++;
+                        }
+                out[3 * (y * DEPTH_CELLS + x) + ch] = (float)(acc / n);
+            }
+}
+
 static CloudStatus upload_picture(const GLApi *gl, Picture *p, int limit, Diagnostic *d)
 {
     return upload_picture_mip(gl, p, limit, 0, d);
@@ -691,6 +743,7 @@ struct SceneWorld {
     float *terrain_sun, *terrain_sky; /* A/π·E_sun·max(0,n·s) and A/π·E_sky(n), RGB per vertex of
                                          terrain_position, each triangle's own (world_terrain_light) */
     unsigned sky_face[6];             /* the sky's radiance, a cube map's faces as 2D textures */
+    unsigned white;                   /* 1 × 1, white: a combiner stage for per-vertex colour */
     unsigned fbo, colour, depth;      /* the linear frame */
     int width, height;                /* its size; 0: none yet */
     uint16_t *frame;                  /* read back, RGBA half floats */
@@ -755,6 +808,8 @@ static void world_free(const GLApi *gl, SceneWorld *w)
     world_release_frame(gl, w);
     if (gl && w->sky_face[0])
         gl->DeleteTextures(6, w->sky_face);
+    if (gl && w->white)
+        gl->DeleteTextures(1, &w->white);
     free(w->terrain_position);
     free(w->terrain_sun);
     free(w->terrain_sky);
@@ -808,6 +863,12 @@ static CloudStatus world_gl_init(Scene *s, const GLApi *gl, Diagnostic *d)
         gl->TexImage2D(GL_TEXTURE_2D, 0, GL_RGB16F_ARB, SKY_CUBE_SIZE, SKY_CUBE_SIZE, 0, GL_RGB, GL_FLOAT,
                        texels + (size_t)f * face * 3);
     }
+    static const unsigned char white[4] = {255, 255, 255, 255};
+    gl->GenTextures(1, &w->white);
+    gl->BindTexture(GL_TEXTURE_2D, w->white);
+    gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    gl->TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, 1, 1, 0, GL_RGBA, GL_UNSIGNED_BYTE, white);
     gl->BindTexture(GL_TEXTURE_2D, 0);
     free(texels);
     return CLOUD_OK;
@@ -1031,6 +1092,18 @@ CloudStatus scene_gl_init(Scene *s, const GLApi *gl, int max_texture, Diagnostic
                 return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
             for (size_t k = 0; k < c->m.view_count; k++)
                 picture_coverage(&c->views[k], c->covered + k * table);
+            if (c->views[0].linear) {
+                size_t cells = (size_t)DEPTH_CELLS * DEPTH_CELLS * 3;
+                c->cell_light = malloc(c->m.view_count * cells * sizeof *c->cell_light);
+                c->oct_views = malloc(c->m.view_count * sizeof *c->oct_views);
+                if (!c->cell_light || !c->oct_views)
+                    return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
+                static const double origin[3] = {0.0, 0.0, 0.0};
+                for (size_t k = 0; k < c->m.view_count; k++) {
+                    picture_cell_light(&c->views[k], c->cell_light + k * cells);
+                    oct_view_of(&c->m.views[k], origin, &c->oct_views[k]);
+                }
+            }
         }
         for (size_t k = 0; k < c->m.view_count && status == CLOUD_OK; k++)
             status = upload_picture_mip(gl, &c->views[k], limit, octahedral, d);
@@ -1358,13 +1431,6 @@ static int farther_first(const void *a, const void *b)
     return da < db ? 1 : (da > db ? -1 : 0);
 }
 
-/* A view's camera, from the manifest: it stands at `distance` from the cloud's centre in
- * the direction of its azimuth and elevation, looks at the centre with SPEC §5's up. */
-typedef struct OctView {
-    double origin[3], forward[3], right[3], up[3];
-    double scale_u, scale_v; /* texture units per unit of tangent */
-} OctView;
-
 static void oct_view_of(const ViewPicture *v, const double centre[3], OctView *o)
 {
     double az = v->azimuth_deg * CLOUD_PI / 180.0, el = v->elevation_deg * CLOUD_PI / 180.0;
@@ -1404,7 +1470,9 @@ static inline void oct_project(const OctView *o, const double x[3], double *u, d
     *along = f;
 }
 
-static inline double depth_sample(const float *depth, double u, double t)
+/* Bilinear between the centres of a DEPTH_CELLS² grid of `channels` floats a cell (a
+ * depth picture, or cell_light), at texture coordinates (u, t), clamped to its edge. */
+static inline void cell_bilinear(const float *grid, int channels, double u, double t, double *out)
 {
     double x = u * DEPTH_CELLS - 0.5, y = t * DEPTH_CELLS - 0.5;
     x = x < 0.0 ? 0.0 : (x > DEPTH_CELLS - 1 ? DEPTH_CELLS - 1 : x);
@@ -1412,8 +1480,17 @@ static inline double depth_sample(const float *depth, double u, double t)
     int i = (int)x, j = (int)y;
     int i1 = i + 1 < DEPTH_CELLS ? i + 1 : i, j1 = j + 1 < DEPTH_CELLS ? j + 1 : j;
     double fx = x - i, fy = y - j;
-    return (1 - fy) * ((1 - fx) * depth[j * DEPTH_CELLS + i] + fx * depth[j * DEPTH_CELLS + i1]) +
-           fy * ((1 - fx) * depth[j1 * DEPTH_CELLS + i] + fx * depth[j1 * DEPTH_CELLS + i1]);
+    const float *a = grid + channels * (j * DEPTH_CELLS + i), *b = grid + channels * (j * DEPTH_CELLS + i1);
+    const float *c = grid + channels * (j1 * DEPTH_CELLS + i), *d = grid + channels * (j1 * DEPTH_CELLS + i1);
+    for (int ch = 0; ch < channels; ch++)
+        out[ch] = (1 - fy) * ((1 - fx) * a[ch] + fx * b[ch]) + fy * ((1 - fx) * c[ch] + fx * d[ch]);
+}
+
+static inline double depth_sample(const float *depth, double u, double t)
+{
+    double z;
+    cell_bilinear(depth, 1, u, t, &z);
+    return z;
 }
 
 /* Cell (i, j) of an n × n octahedral grid, indices one past either edge folded back the
@@ -1437,6 +1514,24 @@ static int oct_cell(int n, int i, int j)
     return j * n + i;
 }
 
+/* The four views around direction dir (unit, from the cloud's centre) and their
+ * bilinear weights in the set's octahedral map. */
+static void octahedral_weights_in(const SceneCloudState *c, const OctahedralFrame *frame, const double dir[3], int k[4],
+                                  double w[4])
+{
+    double u, t;
+    viewset_octahedral_point_in(frame, dir, &u, &t);
+    int n = c->m.grid;
+    double gx = u * n - 0.5, gy = t * n - 0.5;
+    int i0 = (int)floor(gx), j0 = (int)floor(gy);
+    double fx = gx - i0, fy = gy - j0;
+    for (int q = 0; q < 4; q++) {
+        int di = q & 1, dj = q >> 1;
+        k[q] = oct_cell(n, i0 + di, j0 + dj);
+        w[q] = (di ? fx : 1.0 - fx) * (dj ? fy : 1.0 - fy);
+    }
+}
+
 void scene_cloud_octahedral_weights(const Scene *s, size_t cloud, int k[4], double w[4])
 {
     const SceneCloudState *c = &s->clouds[cloud];
@@ -1450,20 +1545,35 @@ void scene_cloud_octahedral_weights(const Scene *s, size_t cloud, int k[4], doub
         dir[1] = len = 1.0;
     for (int a = 0; a < 3; a++)
         dir[a] /= len;
-    double u, t;
     OctahedralFrame frame; /* the set's turned map (its axis was checked when it was read) */
     viewset_octahedral_frame(c->m.axis, &frame);
-    viewset_octahedral_point_in(&frame, dir, &u, &t);
-    int n = c->m.grid;
-    double gx = u * n - 0.5, gy = t * n - 0.5;
-    int i0 = (int)floor(gx), j0 = (int)floor(gy);
-    double fx = gx - i0, fy = gy - j0;
-    for (int q = 0; q < 4; q++) {
-        int di = q & 1, dj = q >> 1;
-        k[q] = oct_cell(n, i0 + di, j0 + dj);
-        w[q] = (di ? fx : 1.0 - fx) * (dj ? fy : 1.0 - fy);
-    }
+    octahedral_weights_in(c, &frame, dir, k, w);
 }
+
+/* Where the eye's ray through x (ray = x − e) meets view o's picture: the point on the
+ * ray whose depth in the view is the centre's plus the view's depth picture there (two
+ * fixed-point steps), its texture coordinates in *u, *t and the point in point[]. */
+static void reproject(const OctView *o, const float *depth, const double e[3], const double x[3],
+                      const double ray[3], double centre_along, double *u, double *t, double point[3])
+{
+    double eye_along = (e[0] - o->origin[0]) * o->forward[0] + (e[1] - o->origin[1]) * o->forward[1] +
+                       (e[2] - o->origin[2]) * o->forward[2];
+    double dot = ray[0] * o->forward[0] + ray[1] * o->forward[1] + ray[2] * o->forward[2], along;
+    for (int d = 0; d < 3; d++)
+        point[d] = x[d];
+    for (int step = 0; step < 2 && depth && fabs(dot) > 1e-6; step++) {
+        oct_project(o, point, u, t, &along);
+        double z = depth_sample(depth, *u, *t);
+        /* the point on the eye's ray whose depth in this view is centre + z */
+        double sray = (centre_along + z - eye_along) / dot;
+        if (!(sray > 0.0))
+            break;
+        for (int d = 0; d < 3; d++)
+            point[d] = e[d] + sray * ray[d];
+    }
+    oct_project(o, point, u, t, &along);
+}
+
 
 /* Whether any of the four blended views shows cloud within the quad cell whose corners
  * fall in depth cells cell[corner[m]][q] (floor of the texture coordinate times
@@ -1509,6 +1619,90 @@ static int depth_cell_of(double u)
 {
     double x = floor(u * DEPTH_CELLS);
     return x < -1e6 ? -1000000 : (x > 1e6 ? 1000000 : (int)x);
+}
+
+int scene_line_on_sphere(const double centre[3], double radius, const double point[3], const double eye[3],
+                         double dir[3])
+{
+    double d[3] = {eye[0] - point[0], eye[1] - point[1], eye[2] - point[2]};
+    double len = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    if (!(len > 1e-9) || !(radius > 0.0))
+        return 0;
+    double o[3] = {point[0] - centre[0], point[1] - centre[1], point[2] - centre[2]};
+    for (int a = 0; a < 3; a++)
+        d[a] /= len;
+    /* |o + s·d|² = R²: s² + 2bs + c = 0, the larger root */
+    double b = o[0] * d[0] + o[1] * d[1] + o[2] * d[2];
+    double c = o[0] * o[0] + o[1] * o[1] + o[2] * o[2] - radius * radius;
+    double disc = b * b - c;
+    if (!(disc >= 0.0))
+        return 0;
+    double s = -b + sqrt(disc);
+    if (!(s >= 0.0))
+        return 0;
+    for (int a = 0; a < 3; a++)
+        dir[a] = (o[a] + s * d[a]) / radius;
+    return 1;
+}
+
+double scene_light_factor(double line, double central)
+{
+    double f = (line + SCENE_LIGHT_FLOOR) / (central + SCENE_LIGHT_FLOOR);
+    return f < 0.5 ? 0.5 : (f > 2.0 ? 2.0 : f);
+}
+
+/* Vertex x's light correction (seen: where the views put x's ray, weighted; tex: x's
+ * texture coordinates in the central views k). The light of a pixel comes from the four
+ * views around the direction of the cloud's centre; its ray, though, leaves the cloud in
+ * its own direction, and the baked views' cameras see each point along their own rays,
+ * which from near (or, at the edges, from far) differ from the eye's by tens of degrees.
+ * The radiance along the eye's ray is the radiance along the same line, which the views
+ * whose cameras lie nearest that line see: around where the line from seen towards the
+ * eye meets the sphere of the cameras. Their light at seen, at the resolution of the
+ * depth cells, over the central views' light at x's coordinates, gives the vertex a
+ * factor per channel that keeps the central views' detail and takes the line's light
+ * (a light field's interpolation at low frequency): scene_light_factor. Where the eye
+ * is on the cameras' sphere the line's views are the central ones, read at seen rather
+ * than at their own depths: the factor then carries the views' mean depth to each
+ * (edge-on to a flat base, where the views disagree, that is the better guess). */
+static void light_correction(const SceneCloudState *c, const OctahedralFrame *frame, const double pos[3],
+                             const double e[3], const double seen[3], const int k[4], const double w[4],
+                             double (*tex)[2], float out[3])
+{
+    const size_t cells = DEPTH_CELLS * DEPTH_CELLS;
+    double central[3] = {0.0, 0.0, 0.0};
+    for (int q = 0; q < 4; q++) {
+        if (!(w[q] > 0.0))
+            continue;
+        double rgb[3];
+        cell_bilinear(c->cell_light + (size_t)k[q] * cells * 3, 3, tex[q][0], tex[q][1], rgb);
+        for (int ch = 0; ch < 3; ch++)
+            central[ch] += w[q] * rgb[ch];
+    }
+    /* the line from the point towards the eye, to the cameras' sphere */
+    double dir[3];
+    if (!scene_line_on_sphere(pos, c->m.views[0].distance, seen, e, dir))
+        return;
+    int kl[4];
+    double wl[4];
+    octahedral_weights_in(c, frame, dir, kl, wl);
+    double line[3] = {0.0, 0.0, 0.0};
+    for (int q = 0; q < 4; q++) {
+        if (!(wl[q] > 0.0))
+            continue;
+        OctView view = c->oct_views[kl[q]]; /* its camera, about the cloud's centre */
+        for (int a = 0; a < 3; a++)
+            view.origin[a] += pos[a];
+        /* the point where the central views put it: these cameras lie near its line,
+         * where its depth hardly moves it in their pictures (a third of the walks) */
+        double u, t, along, rgb[3];
+        oct_project(&view, seen, &u, &t, &along);
+        cell_bilinear(c->cell_light + (size_t)kl[q] * cells * 3, 3, u, t, rgb);
+        for (int ch = 0; ch < 3; ch++)
+            line[ch] += wl[q] * rgb[ch];
+    }
+    for (int ch = 0; ch < 3; ch++)
+        out[ch] = (float)scene_light_factor(line[ch], central[ch]);
 }
 
 /* An octahedral set: the four views around the viewer's direction, bilinear in the
@@ -1569,9 +1763,9 @@ static void draw_cloud_octahedral(Scene *s, size_t ci, const float eye[3], float
         gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, min_filter);
     }
     int weighted = weight < 1.0f;
-    if (weighted)
+    if (weighted && !(c->cell_light && s->world && s->world->white))
         weight_unit(gl, 4, c->views[k[0]].textures[0], weight);
-    enum { N = OCT_QUAD_CELLS + 1 };
+    enum { N = OCT_QUAD_CELLS + 1, LIGHT_STEP = 1 };
     static const int units = 4;
     /* The filters' footprint: the mipmap levels up to ⌈log2 ρ⌉ blended and one more for
      * safety (the rasteriser's level of detail is its own), each texel of level l 2^l
@@ -1581,11 +1775,12 @@ static void draw_cloud_octahedral(Scene *s, size_t ci, const float eye[3], float
     double tex[N * N][4][2];
     int cell[N * N][4][2]; /* tex's depth cells (quad_cell_covered) */
     double vert[N * N][3];
+    float light[N * N][3]; /* per vertex, light_correction's factor, RGB */
     const size_t cells = DEPTH_CELLS * DEPTH_CELLS;
-    double eye_along[4]; /* the eye's depth in each view */
-    for (int q = 0; q < units; q++)
-        eye_along[q] = (e[0] - views[q].origin[0]) * views[q].forward[0] + (e[1] - views[q].origin[1]) * views[q].forward[1] +
-                       (e[2] - views[q].origin[2]) * views[q].forward[2];
+    double centre_along = v0->distance; /* the centre's depth in every view */
+    int correcting = c->cell_light && s->world && s->world->white;
+    OctahedralFrame frame; /* the set's turned map (its axis was checked when it was read) */
+    viewset_octahedral_frame(c->m.axis, &frame);
     for (int j = 0; j < N; j++)
         for (int i = 0; i < N; i++) {
             double a = (2.0 * i / (N - 1) - 1.0) * half, b = (1.0 - 2.0 * j / (N - 1)) * half;
@@ -1593,28 +1788,41 @@ static void draw_cloud_octahedral(Scene *s, size_t ci, const float eye[3], float
             for (int d = 0; d < 3; d++)
                 x[d] = pos[d] + a * right[d] + b * up[d];
             double ray[3] = {x[0] - e[0], x[1] - e[1], x[2] - e[2]};
+            /* where the views put the ray's point, weighted as they are: continuous in the
+             * viewer's direction, as the weights are */
+            double seen[3] = {0.0, 0.0, 0.0};
             for (int q = 0; q < units; q++) {
-                const OctView *o = &views[q];
-                double dot = ray[0] * o->forward[0] + ray[1] * o->forward[1] + ray[2] * o->forward[2];
-                double centre_along = v0->distance; /* the centre's depth in every view */
-                double point[3] = {x[0], x[1], x[2]}, u, t, along;
-                for (int step = 0; step < 2 && c->depth && fabs(dot) > 1e-6; step++) {
-                    oct_project(o, point, &u, &t, &along);
-                    double z = depth_sample(c->depth + (size_t)k[q] * cells, u, t);
-                    /* the point on the eye's ray whose depth in this view is centre + z */
-                    double sray = (centre_along + z - eye_along[q]) / dot;
-                    if (!(sray > 0.0))
-                        break;
-                    for (int d = 0; d < 3; d++)
-                        point[d] = e[d] + sray * ray[d];
-                }
-                oct_project(o, point, &u, &t, &along);
+                double u, t, point[3];
+                reproject(&views[q], c->depth ? c->depth + (size_t)k[q] * cells : NULL, e, x, ray, centre_along, &u,
+                          &t, point);
+                for (int d = 0; d < 3; d++)
+                    seen[d] += w[q] * point[d];
                 tex[j * N + i][q][0] = u;
                 tex[j * N + i][q][1] = t;
                 cell[j * N + i][q][0] = depth_cell_of(u);
                 cell[j * N + i][q][1] = depth_cell_of(t);
             }
+            float *f = light[j * N + i];
+            f[0] = f[1] = f[2] = 1.0f;
+            if (correcting && i % LIGHT_STEP == 0 && j % LIGHT_STEP == 0)
+                light_correction(c, &frame, pos, e, seen, k, w, tex[j * N + i], f);
         }
+    /* the factor is of low frequency (cells of 4 × 4 texels, blurred over 3 × 3): at
+     * every LIGHT_STEP-th vertex, bilinear between (the correction's walks were a fifth
+     * of the 20 clouds' frame time at every vertex) */
+    for (int j = 0; correcting && j < N; j++)
+        for (int i = 0; i < N; i++) {
+            if (i % LIGHT_STEP == 0 && j % LIGHT_STEP == 0)
+                continue;
+            int i0 = i - i % LIGHT_STEP, j0 = j - j % LIGHT_STEP;
+            int i1 = i0 + LIGHT_STEP < N ? i0 + LIGHT_STEP : i0, j1 = j0 + LIGHT_STEP < N ? j0 + LIGHT_STEP : j0;
+            float fx = (float)(i - i0) / LIGHT_STEP, fy = (float)(j - j0) / LIGHT_STEP;
+            for (int ch = 0; ch < 3; ch++)
+                light[j * N + i][ch] = (1 - fy) * ((1 - fx) * light[j0 * N + i0][ch] + fx * light[j0 * N + i1][ch]) +
+                                       fy * ((1 - fx) * light[j1 * N + i0][ch] + fx * light[j1 * N + i1][ch]);
+        }
+    if (correcting)
+        weight_unit(gl, 4, s->world->white, weight);
     gl->Begin(GL_QUADS);
     for (int j = 0; j + 1 < N; j++)
         for (int i = 0; i + 1 < N; i++) {
@@ -1625,11 +1833,13 @@ static void draw_cloud_octahedral(Scene *s, size_t ci, const float eye[3], float
                 int at = corner[m];
                 for (int q = 0; q < units; q++)
                     gl->MultiTexCoord2f(GL_TEXTURE0 + (GLenum)q, (float)tex[at][q][0], (float)tex[at][q][1]);
+                if (correcting)
+                    gl->Color4f(weight * light[at][0], weight * light[at][1], weight * light[at][2], weight);
                 gl->Vertex3f((float)vert[at][0], (float)vert[at][1], (float)vert[at][2]);
             }
         }
     gl->End();
-    disable_units(gl, units + weighted);
+    disable_units(gl, units + (weighted || correcting));
     gl->Color4f(1.0f, 1.0f, 1.0f, 1.0f);
 }
 

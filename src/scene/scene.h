@@ -155,6 +155,28 @@ void scene_cloud_weights(const Scene *scene, size_t cloud, int *k0, int *k1, dou
  * ends nonzero everywhere then. */
 void scene_depth_fill_empty(float *depth, unsigned char *known, int side);
 
+/* The light correction of an octahedral set's billboard in one world (scene.c,
+ * light_correction): a pixel's light comes from the four views around the direction of
+ * the cloud's centre, but the radiance along the eye's ray is that along the same line,
+ * which the views whose cameras lie nearest the line see. scene_line_on_sphere gives in
+ * dir the unit direction from centre to where the line from point (inside the sphere of
+ * the cameras, radius radius about centre) towards eye meets that sphere, beyond the
+ * eye where the eye is inside it; 0 when there is no such point (point outside, or on
+ * the eye). For an eye on the sphere that is the eye's direction, for a far eye the
+ * direction of the parallel line through point. */
+int scene_line_on_sphere(const double centre[3], double radius, const double point[3], const double eye[3],
+                         double dir[3]);
+
+/* A vertex's factor, per channel: the line's views' light over the central views', both
+ * at the depth cells' resolution and above a floor, held within [1/2, 2]. The floor:
+ * at the silhouette the views' edges do not meet exactly, and the factor of two faint
+ * lights would be their misregistration (0.1, a third of a sunlit side's radiance:
+ * 0.02 made the valley's congestus from beside worse, 0.3 undid most of the gain from
+ * below). */
+enum { SCENE_LIGHT_FLOOR_PERCENT = 10 };
+#define SCENE_LIGHT_FLOOR (SCENE_LIGHT_FLOOR_PERCENT / 100.0)
+double scene_light_factor(double line, double central);
+
 /* For an octahedral set: the four views blended for the current viewer and their
  * weights (bilinear in the octahedral map; they sum to 1). */
 void scene_cloud_octahedral_weights(const Scene *scene, size_t cloud, int k[4], double w[4]);

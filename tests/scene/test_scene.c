@@ -2,7 +2,8 @@
  * normals against the thesis' formula and a hand computation, the pictures' weights
  * (sum, continuity round a cloud, which view wins where), and the motion (frame-rate
  * independence, F1 moves the clouds, the pitch's clamp), and the sky box's texture
- * coordinates on each cube face against the cube map's directions.
+ * coordinates on each cube face against the cube map's directions, the depth pictures'
+ * filling and the light correction's line and factor against closed forms.
  * Usage: test_scene WORLD.scene   (the fixture of tests/scene/make_fixture.sh: terrain
  * size 33 spacing 16 height 20 seed 1; cloud 0 at <256, 220, 256> with 8 views 45° apart
  * from azimuth 180°, elevation 0, and pictures from below and above)
@@ -287,6 +288,42 @@ static void test_depth_fill(void)
         CHECK(none[i] == 0.0f && none_known[i] == 0);
 }
 
+/* The light correction's two parts. scene_line_on_sphere: from an eye on the sphere the
+ * line meets it at the eye, whatever the point; from a far eye the line through a point
+ * 300 off the axis of a sphere of 700 meets it at (3/7, 0, √(1 − 9/49)); from an eye
+ * inside, beyond the eye; no point outside. scene_light_factor: 1 for equal lights and
+ * for none, (line + floor)/(central + floor) between, held within [1/2, 2]. */
+static void test_light_correction(void)
+{
+    const double centre[3] = {1, 2, 3}, R = 700;
+    double dir[3];
+    double on[3] = {centre[0] + 0.6 * R, centre[1], centre[2] + 0.8 * R}, near[3] = {11, -18, 8};
+    CHECK(scene_line_on_sphere(centre, R, near, on, dir));
+    CHECK_NEAR(dir[0], 0.6, 1e-12);
+    CHECK_NEAR(dir[1], 0.0, 1e-12);
+    CHECK_NEAR(dir[2], 0.8, 1e-12);
+    double off_axis[3] = {centre[0] + 300, centre[1], centre[2]}, far[3] = {off_axis[0], off_axis[1], off_axis[2] + 1e7};
+    CHECK(scene_line_on_sphere(centre, R, off_axis, far, dir));
+    CHECK_NEAR(dir[0], 3.0 / 7.0, 1e-12);
+    CHECK_NEAR(dir[1], 0.0, 1e-12);
+    CHECK_NEAR(dir[2], sqrt(1.0 - 9.0 / 49.0), 1e-12);
+    double inside[3] = {centre[0], centre[1] + 100, centre[2]};
+    CHECK(scene_line_on_sphere(centre, R, centre, inside, dir));
+    CHECK_NEAR(dir[0], 0.0, 1e-12);
+    CHECK_NEAR(dir[1], 1.0, 1e-12);
+    CHECK_NEAR(dir[2], 0.0, 1e-12);
+    double outside[3] = {centre[0] + 2 * R, centre[1], centre[2]};
+    CHECK(!scene_line_on_sphere(centre, R, outside, far, dir));
+    CHECK(!scene_line_on_sphere(centre, R, near, near, dir));
+    const double fl = SCENE_LIGHT_FLOOR;
+    CHECK_NEAR(scene_light_factor(0.37, 0.37), 1.0, 1e-15);
+    CHECK_NEAR(scene_light_factor(0.0, 0.0), 1.0, 1e-15);
+    CHECK_NEAR(scene_light_factor(0.2, 0.3), (0.2 + fl) / (0.3 + fl), 1e-15);
+    CHECK_NEAR(scene_light_factor(0.3, 0.2), (0.3 + fl) / (0.2 + fl), 1e-15);
+    CHECK_NEAR(scene_light_factor(5.0, 0.1), 2.0, 1e-15);
+    CHECK_NEAR(scene_light_factor(0.0, 5.0), 0.5, 1e-15);
+}
+
 int main(int argc, char **argv)
 {
     if (argc != 2) {
@@ -306,6 +343,7 @@ int main(int argc, char **argv)
     test_motion(&s);
     test_cube_coords();
     test_depth_fill();
+    test_light_correction();
     scene_free(&s);
     CHECK_DONE();
 }
