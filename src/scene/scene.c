@@ -60,7 +60,7 @@ struct SceneCloudState {
                                of its depth cells where the picture is not empty; or NULL */
     float *cell_light;      /* octahedral, one world: per view, the mean premultiplied RGB of
                                each of its DEPTH_CELLS² cells (light_correction); or NULL */
-    OctView *oct_views;     /* with cell_light: each view's camera about a centre at 0 */
+    OctView *oct_views;     /* octahedral: each view's camera about a centre at 0 (cloud_camera) */
     Picture below, above;
     float *shadow;          /* transmittance, shadow_width × shadow_height, row 0 at z1 */
     int shadow_width, shadow_height;
@@ -1090,19 +1090,21 @@ CloudStatus scene_gl_init(Scene *s, const GLApi *gl, int max_texture, Diagnostic
             c->covered = malloc(c->m.view_count * table * sizeof *c->covered);
             if (!c->covered)
                 return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
-            for (size_t k = 0; k < c->m.view_count; k++)
+            c->oct_views = malloc(c->m.view_count * sizeof *c->oct_views);
+            if (!c->oct_views)
+                return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
+            static const double origin[3] = {0.0, 0.0, 0.0};
+            for (size_t k = 0; k < c->m.view_count; k++) {
                 picture_coverage(&c->views[k], c->covered + k * table);
+                oct_view_of(&c->m.views[k], origin, &c->oct_views[k]);
+            }
             if (c->views[0].linear) {
                 size_t cells = (size_t)DEPTH_CELLS * DEPTH_CELLS * 3;
                 c->cell_light = malloc(c->m.view_count * cells * sizeof *c->cell_light);
-                c->oct_views = malloc(c->m.view_count * sizeof *c->oct_views);
-                if (!c->cell_light || !c->oct_views)
+                if (!c->cell_light)
                     return diag_set(d, CLOUD_ERR_NOMEM, NULL, 0, 0, "out of memory");
-                static const double origin[3] = {0.0, 0.0, 0.0};
-                for (size_t k = 0; k < c->m.view_count; k++) {
+                for (size_t k = 0; k < c->m.view_count; k++)
                     picture_cell_light(&c->views[k], c->cell_light + k * cells);
-                    oct_view_of(&c->m.views[k], origin, &c->oct_views[k]);
-                }
             }
         }
         for (size_t k = 0; k < c->m.view_count && status == CLOUD_OK; k++)
@@ -1456,6 +1458,15 @@ static void oct_view_of(const ViewPicture *v, const double centre[3], OctView *o
     o->scale_v = v->distance / v->height;
 }
 
+/* View k's camera for the cloud at pos (the set's cameras are kept about a centre at 0). */
+static OctView cloud_camera(const SceneCloudState *c, int k, const double pos[3])
+{
+    OctView o = c->oct_views[k];
+    for (int a = 0; a < 3; a++)
+        o.origin[a] += pos[a];
+    return o;
+}
+
 /* Where world point x falls in the view's picture (texture coordinates, t down from the
  * top row); its depth along the view's axis in *along. */
 static inline void oct_project(const OctView *o, const double x[3], double *u, double *t, double *along)
@@ -1574,7 +1585,6 @@ static void reproject(const OctView *o, const float *depth, const double e[3], c
     oct_project(o, point, u, t, &along);
 }
 
-
 /* Whether any of the four blended views shows cloud within the quad cell whose corners
  * fall in depth cells cell[corner[m]][q] (floor of the texture coordinate times
  * DEPTH_CELLS): GL interpolates the coordinates linearly, so the cell's texels lie within
@@ -1690,9 +1700,7 @@ static void light_correction(const SceneCloudState *c, const OctahedralFrame *fr
     for (int q = 0; q < 4; q++) {
         if (!(wl[q] > 0.0))
             continue;
-        OctView view = c->oct_views[kl[q]]; /* its camera, about the cloud's centre */
-        for (int a = 0; a < 3; a++)
-            view.origin[a] += pos[a];
+        OctView view = cloud_camera(c, kl[q], pos);
         /* the point where the central views put it: these cameras lie near its line,
          * where its depth hardly moves it in their pictures (a third of the walks) */
         double u, t, along, rgb[3];
@@ -1721,7 +1729,7 @@ static void draw_cloud_octahedral(Scene *s, size_t ci, const float eye[3], float
     scene_cloud_position(s, ci, pos);
     OctView views[4];
     for (int q = 0; q < 4; q++)
-        oct_view_of(&c->m.views[k[q]], pos, &views[q]);
+        views[q] = cloud_camera(c, k[q], pos);
     /* the quad: facing the eye through the centre, as wide as the bounding sphere the
      * pictures frame, seen from the eye's distance */
     const ViewPicture *v0 = &c->m.views[0];
@@ -1763,9 +1771,12 @@ static void draw_cloud_octahedral(Scene *s, size_t ci, const float eye[3], float
         gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, min_filter);
     }
     int weighted = weight < 1.0f;
-    if (weighted && !(c->cell_light && s->world && s->world->white))
+    /* one world's light correction (light_correction) takes the fifth stage, the
+     * weight with it */
+    int correcting = c->cell_light && s->world && s->world->white;
+    if (weighted && !correcting)
         weight_unit(gl, 4, c->views[k[0]].textures[0], weight);
-    enum { N = OCT_QUAD_CELLS + 1, LIGHT_STEP = 1 };
+    enum { N = OCT_QUAD_CELLS + 1 };
     static const int units = 4;
     /* The filters' footprint: the mipmap levels up to ⌈log2 ρ⌉ blended and one more for
      * safety (the rasteriser's level of detail is its own), each texel of level l 2^l
@@ -1778,7 +1789,6 @@ static void draw_cloud_octahedral(Scene *s, size_t ci, const float eye[3], float
     float light[N * N][3]; /* per vertex, light_correction's factor, RGB */
     const size_t cells = DEPTH_CELLS * DEPTH_CELLS;
     double centre_along = v0->distance; /* the centre's depth in every view */
-    int correcting = c->cell_light && s->world && s->world->white;
     OctahedralFrame frame; /* the set's turned map (its axis was checked when it was read) */
     viewset_octahedral_frame(c->m.axis, &frame);
     for (int j = 0; j < N; j++)
@@ -1804,22 +1814,8 @@ static void draw_cloud_octahedral(Scene *s, size_t ci, const float eye[3], float
             }
             float *f = light[j * N + i];
             f[0] = f[1] = f[2] = 1.0f;
-            if (correcting && i % LIGHT_STEP == 0 && j % LIGHT_STEP == 0)
+            if (correcting)
                 light_correction(c, &frame, pos, e, seen, k, w, tex[j * N + i], f);
-        }
-    /* the factor is of low frequency (cells of 4 × 4 texels, blurred over 3 × 3): at
-     * every LIGHT_STEP-th vertex, bilinear between (the correction's walks were a fifth
-     * of the 20 clouds' frame time at every vertex) */
-    for (int j = 0; correcting && j < N; j++)
-        for (int i = 0; i < N; i++) {
-            if (i % LIGHT_STEP == 0 && j % LIGHT_STEP == 0)
-                continue;
-            int i0 = i - i % LIGHT_STEP, j0 = j - j % LIGHT_STEP;
-            int i1 = i0 + LIGHT_STEP < N ? i0 + LIGHT_STEP : i0, j1 = j0 + LIGHT_STEP < N ? j0 + LIGHT_STEP : j0;
-            float fx = (float)(i - i0) / LIGHT_STEP, fy = (float)(j - j0) / LIGHT_STEP;
-            for (int ch = 0; ch < 3; ch++)
-                light[j * N + i][ch] = (1 - fy) * ((1 - fx) * light[j0 * N + i0][ch] + fx * light[j0 * N + i1][ch]) +
-                                       fy * ((1 - fx) * light[j1 * N + i0][ch] + fx * light[j1 * N + i1][ch]);
         }
     if (correcting)
         weight_unit(gl, 4, s->world->white, weight);

@@ -173,8 +173,7 @@ int scene_line_on_sphere(const double centre[3], double radius, const double poi
  * lights would be their misregistration (0.1, a third of a sunlit side's radiance:
  * 0.02 made the valley's congestus from beside worse, 0.3 undid most of the gain from
  * below). */
-enum { SCENE_LIGHT_FLOOR_PERCENT = 10 };
-#define SCENE_LIGHT_FLOOR (SCENE_LIGHT_FLOOR_PERCENT / 100.0)
+#define SCENE_LIGHT_FLOOR 0.1
 double scene_light_factor(double line, double central);
 
 /* For an octahedral set: the four views blended for the current viewer and their
