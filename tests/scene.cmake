@@ -58,7 +58,7 @@ if(CLOUD_SANITIZE)
     list(APPEND window_env "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 endif()
 set_tests_properties(cli.scene_window PROPERTIES LABELS "scene;cli" FIXTURES_REQUIRED scene_world
-    ENVIRONMENT "${window_env}" SKIP_RETURN_CODE 77 TIMEOUT 60)
+    ENVIRONMENT "${window_env}" SKIP_RETURN_CODE 77 TIMEOUT 150)
 
 # The command line's cameras, paths and keys (flight.h), checked without a scene.
 # A cloud's inside field (inside.h): the fog's arithmetic against closed forms.

@@ -46,10 +46,15 @@ for try in 1 2 3 4 5 6 7 8 9 10; do
     done
 done
 [ -s "$work/shot.png" ] || echo "F12 wrote no screenshot" >"$work/drive.err"
-xdotool key --window "$win" Escape 2>/dev/null || xdotool key Escape
-for wait in $(seq 1 50); do
+# A key sent to the window can be lost (a busy server under a sanitizer build, focus not
+# yet settled), as F12 above can: Escape is sent again each second, up to 20 tries.
+for try in $(seq 1 20); do
     kill -0 "$pid" 2>/dev/null || break
-    sleep 0.1
+    xdotool key --window "$win" Escape 2>/dev/null || xdotool key Escape 2>/dev/null
+    for wait in 1 2 3 4 5 6 7 8 9 10; do
+        kill -0 "$pid" 2>/dev/null || break 2
+        sleep 0.1
+    done
 done
 if kill -0 "$pid" 2>/dev/null; then
     echo "Escape did not quit cloudscene" >>"$work/drive.err"
@@ -64,7 +69,7 @@ for scene in world.scene one_cloud.scene; do
     rm -f "$work"/shot.png "$work"/scene.rc "$work"/drive.err "$work"/headless.png
     "$cloudscene" "$world/$scene" --headless --size 320x180 --camera "$camera" -o "$work/headless.png" ||
         { echo "FAIL: the headless frame of $scene" >&2; exit 1; }
-    timeout 60 xvfb-run -a -s "-screen 0 1024x768x24" bash "$work/drive.sh" "$work" "$cloudscene" "$world" "$camera" "$scene" \
+    timeout 70 xvfb-run -a -s "-screen 0 1024x768x24" bash "$work/drive.sh" "$work" "$cloudscene" "$world" "$camera" "$scene" \
         >"$work/xvfb.out" 2>&1
     rc=$?
     if [ ! -f "$work/scene.rc" ] && [ ! -f "$work/drive.err" ]; then
