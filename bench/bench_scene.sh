@@ -2,7 +2,9 @@
 # bench_scene.sh — cloudscene's headless frame rate at 1280x720 (issue 6's figure):
 #   1. examples/valley.scene with its 4 clouds;
 #   2. the same terrain under 20 clouds (the 4 view sets placed 5 times each);
-#   and the floor under them: the valley without clouds, and that with a one-quad terrain.
+#   and the floor under them: the valley without clouds, and that with a one-quad terrain;
+#   both scenes again with the clouds in a layer of half the frame's size (--cloud-layer
+#   half), and what that layer changes in the valley's frames (FLIP, below).
 # The view sets are baked into a temporary copy of examples/ (cloudgen each NAME.cloud,
 # then `cloudrender NAME.render $VIEWS`, VIEWS by default `--views oct:16 --view-size 128`,
 # the example's layout; VIEWS='--views 8' for the ring), so the checkout is left as it is.
@@ -41,8 +43,11 @@ for row in 0 1 2 3 4; do
         k=$((k + 1))
     done
 done
-fps() { # fps SCENE : the frames per second cloudscene reports
-    "$cloudscene" "$1" --headless --size 1280x720 --benchmark 120 | sed -n 's/.*: \([0-9.]*\) frames per second/\1/p'
+fps() { # fps SCENE [OPTION...] : the frames per second cloudscene reports
+    local scene=$1
+    shift
+    "$cloudscene" "$scene" --headless --size 1280x720 --benchmark 120 "$@" |
+        sed -n 's/.*: \([0-9.]*\) frames per second/\1/p'
 }
 # The floor under the targets: the valley without its clouds, and the same with the
 # terrain cut to one quad of the same extent (sky, one quad, read-back and tone map: what
@@ -52,13 +57,45 @@ awk '$1 == "terrain" && $2 == "size" && $4 == "spacing" { $5 = ($3 - 1) * $5; $3
     "$work/cloudless.scene" >"$work/flat.scene"
 valley=$(cd "$work" && fps valley.scene)
 twenty=$(cd "$work" && fps twenty.scene)
+valley_half=$(cd "$work" && fps valley.scene --cloud-layer half)
+twenty_half=$(cd "$work" && fps twenty.scene --cloud-layer half)
 cloudless=$(cd "$work" && fps cloudless.scene)
 # (a terrain line the awk does not know leaves flat.scene the cloudless one: no figure then)
 cmp -s "$work/cloudless.scene" "$work/flat.scene" || flat=$(cd "$work" && fps flat.scene)
 echo "cloudscene --headless 1280x720 (GALLIUM_DRIVER=$GALLIUM_DRIVER, $(nproc) CPUs):"
 echo "  valley.scene, 4 clouds:  ${valley:-?} frames per second"
 echo "  20 clouds:               ${twenty:-?} frames per second"
+echo "  the clouds in a layer of half the size (--cloud-layer half): ${valley_half:-?} and"
+echo "  ${twenty_half:-?} frames per second"
 echo "  targets:                 >= 100 (4 clouds) and >= 60 (20 clouds) frames per second"
 echo "  floor: no clouds ${cloudless:-?}, no clouds and a one-quad terrain ${flat:-?} frames per second"
+# What the half layer changes: the valley's frames from the five viewpoints of
+# validate_scene.sh at 1280x720, half against full, FLIP over the frame and over the
+# clouds' pixels (where the full frame differs from the cloudless one by more than 2
+# codes). Two path-traced frames of one world differ by 0.013-0.018. Needs the reference
+# Python (../shared/tools/setup_reference.sh); without it, skipped.
+tools=$src/../shared/tools
+[ -d "$tools" ] || tools=/work/shared/tools
+if py=$("$tools/setup_reference.sh" 2>/dev/null) && [ -x "$py" ]; then
+    echo "  the half layer against the full one at 1280x720 (FLIP, frame / clouds' pixels):"
+    for entry in "observer|700,20,90,10,12" "horizon|300,300,25,45,3" "below|520,620,20,0,80" \
+        "above|520,380,700,0,-55" "beside|1150,600,450,0,2"; do
+        name=${entry%%|*} camera=${entry#*|}
+        for where in full half; do
+            (cd "$work" && "$cloudscene" valley.scene --headless --size 1280x720 --camera "$camera" \
+                --cloud-layer "$where" -o "$work/$name-$where.png") >/dev/null 2>&1
+        done
+        (cd "$work" && "$cloudscene" cloudless.scene --headless --size 1280x720 --camera "$camera" \
+            -o "$work/$name-bare.png") >/dev/null 2>&1
+        "$py" - "$work/$name-full.png" "$work/$name-bare.png" "$work/$name-mask.npz" <<'PY'
+import sys, numpy as np
+from PIL import Image
+full, bare = (np.asarray(Image.open(p).convert("RGB")).astype(int) for p in sys.argv[1:3])
+np.savez(sys.argv[3], cloud_depth=(np.abs(full - bare).max(axis=2) > 2).astype(float))
+PY
+        r=$("$py" "$tools/framecmp.py" "$work/$name-half.png" "$work/$name-full.png" --clouds "$work/$name-mask.npz")
+        echo "    $name: $(echo "$r" | awk '{ for (i = 1; i < NF; i++) if ($i == "flip" || $i == "flip_clouds") printf "%s ", $(i + 1) }')"
+    done
+fi
 [ -n "$valley" ] && [ -n "$twenty" ] || exit 1
 awk -v a="$valley" -v b="$twenty" 'BEGIN { exit !(a >= 100 && b >= 60) }' || { echo "below the target"; exit 1; }

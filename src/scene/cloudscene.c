@@ -49,6 +49,11 @@ static void print_usage(FILE *stream)
           "      --screenshot=FILE   window: F12 writes the window's picture to FILE\n"
           "      --max-texture=N     tile pictures larger than N x N (default: the GL\n"
           "                          limit)\n"
+          "      --cloud-layer=WHERE one world: draw the clouds into the frame (full,\n"
+          "                          the default) or into a layer of half its width\n"
+          "                          and height, composited over sky and terrain\n"
+          "                          (half: faster where clouds fill the screen, their\n"
+          "                          edges a little softer)\n"
           "  -h, --help              show this help and exit\n"
           "  -V, --version           show the version and exit\n"
           "\n"
@@ -245,11 +250,13 @@ int main(int argc, char **argv)
         {"path", required_argument, NULL, 'p'},     {"keys", required_argument, NULL, 'k'},
         {"step", required_argument, NULL, 't'},     {"benchmark", required_argument, NULL, 'b'},
         {"screenshot", required_argument, NULL, 'S'}, {"max-texture", required_argument, NULL, 'm'},
+        {"cloud-layer", required_argument, NULL, 'L'},
         {"help", no_argument, NULL, 'h'},           {"version", no_argument, NULL, 'V'},
         {NULL, 0, NULL, 0},
     };
     cleanup_install_signal_handlers(); /* no temporary outlives Ctrl-C */
     int headless = 0, width = 0, height = 0, have_camera = 0, benchmark = 0, max_texture = 0;
+    int cloud_layer = SCENE_LAYER_FULL;
     const char *output = "frame.png", *path_file = NULL, *keys_text = NULL, *screenshot = NULL;
     Viewer camera;
     double step = 1.0 / 30.0;
@@ -313,6 +320,16 @@ int main(int argc, char **argv)
             max_texture = (int)v;
             break;
         }
+        case 'L':
+            if (strcmp(optarg, "full") == 0)
+                cloud_layer = SCENE_LAYER_FULL;
+            else if (strcmp(optarg, "half") == 0)
+                cloud_layer = SCENE_LAYER_HALF;
+            else {
+                fprintf(stderr, "cloudscene: --cloud-layer wants full or half, not '%s'\n", optarg);
+                return 2;
+            }
+            break;
         case 'h': print_usage(stdout); return 0;
         case 'V': printf("cloudscene (cloudtools) %s\n", CLOUD_VERSION); return 0;
         default:
@@ -398,6 +415,7 @@ int main(int argc, char **argv)
     if (status == CLOUD_OK)
         status = scene_gl_init(&scene, &gl, max_texture, &diag);
     scene.frame_in_memory = headless;
+    scene.cloud_layer = cloud_layer;
     if (status != CLOUD_OK) {
         diag_write(stderr, &diag);
         goto done;

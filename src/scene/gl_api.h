@@ -74,7 +74,9 @@
  * object to draw in linear light (EXT_framebuffer_object), the secondary colour that adds
  * the terrain's sky light after texturing (EXT_secondary_color, GL 1.4), a raster position
  * in window coordinates for the tone-mapped frame (ARB_window_pos, GL 1.4), and unclamped
- * vertex colours (ARB_color_buffer_float). And for any scene, fog coordinates per vertex
+ * vertex colours (ARB_color_buffer_float); for the clouds' layer of half the frame's size,
+ * a copy of the frame's depth into it (EXT_framebuffer_blit: without it the clouds are
+ * drawn into the frame itself). And for any scene, fog coordinates per vertex
  * (EXT_fog_coord, GL 1.4), the optical depth of the cloud the eye is inside (inside.h);
  * without them the billboard fades as the eye enters but no fog is drawn. */
 #define GL_API_OPTIONAL(X)                                                               \
@@ -87,6 +89,7 @@
     X(void, DeleteRenderbuffersEXT, (GLsizei, const GLuint *))                           \
     X(void, BindRenderbufferEXT, (GLenum, GLuint))                                       \
     X(void, RenderbufferStorageEXT, (GLenum, GLenum, GLsizei, GLsizei))                  \
+    X(void, BlitFramebufferEXT, (GLint, GLint, GLint, GLint, GLint, GLint, GLint, GLint, GLbitfield, GLenum)) \
     X(void, SecondaryColorPointer, (GLint, GLenum, GLsizei, const GLvoid *))             \
     X(void, WindowPos2i, (GLint, GLint))                                                 \
     X(void, ClampColorARB, (GLenum, GLenum))                                             \

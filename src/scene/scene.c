@@ -751,6 +751,11 @@ struct SceneWorld {
     int read_half;                    /* GL_ARB_half_float_pixel */
     unsigned char *bytes;             /* tone-mapped */
     int bytes_hold_frame;             /* bytes are the last frame, not drawn (frame_in_memory) */
+    /* the clouds' layer (SceneCloudLayer), when it is half the frame's size */
+    unsigned layer_fbo, layer_colour, layer_depth;
+    int layer_width, layer_height;    /* 0: none */
+    float *layer;                     /* read back, RGBA floats */
+    int layer_in_use;                 /* this frame's clouds are in the layer */
 };
 
 static int has_extension(const GLApi *gl, const char *name)
@@ -783,16 +788,27 @@ static CloudStatus world_alloc(Scene *s, Diagnostic *d)
     return CLOUD_OK;
 }
 
+/* A framebuffer and its two renderbuffers deleted (none: nothing), the names zeroed. */
+static void free_framebuffer(const GLApi *gl, unsigned *fbo, unsigned *colour, unsigned *depth)
+{
+    if (gl && *fbo) {
+        gl->DeleteFramebuffersEXT(1, fbo);
+        gl->DeleteRenderbuffersEXT(1, colour);
+        gl->DeleteRenderbuffersEXT(1, depth);
+    }
+    *fbo = *colour = *depth = 0;
+}
+
 static void world_release_frame(const GLApi *gl, SceneWorld *w)
 {
-    if (gl && w->fbo) {
-        gl->DeleteFramebuffersEXT(1, &w->fbo);
-        gl->DeleteRenderbuffersEXT(1, &w->colour);
-        gl->DeleteRenderbuffersEXT(1, &w->depth);
-    }
-    w->fbo = w->colour = w->depth = 0;
+    free_framebuffer(gl, &w->fbo, &w->colour, &w->depth);
     w->width = w->height = 0;
     w->bytes_hold_frame = 0;
+    free_framebuffer(gl, &w->layer_fbo, &w->layer_colour, &w->layer_depth);
+    w->layer_width = w->layer_height = 0;
+    w->layer_in_use = 0;
+    free(w->layer);
+    w->layer = NULL;
     free(w->frame);
     free(w->frame_float);
     free(w->bytes);
@@ -874,6 +890,35 @@ static CloudStatus world_gl_init(Scene *s, const GLApi *gl, Diagnostic *d)
     return CLOUD_OK;
 }
 
+/* A framebuffer of a half-float colour and a 24-bit depth of width × height, bound; 0
+ * when the driver cannot make it. */
+static int make_framebuffer(const GLApi *gl, int width, int height, unsigned *fbo, unsigned *colour, unsigned *depth)
+{
+    gl->GenFramebuffersEXT(1, fbo);
+    gl->GenRenderbuffersEXT(1, colour);
+    gl->GenRenderbuffersEXT(1, depth);
+    gl->BindFramebufferEXT(GL_FRAMEBUFFER_EXT, *fbo);
+    gl->BindRenderbufferEXT(GL_RENDERBUFFER_EXT, *colour);
+    /* half floats: radiance to 0.05 %, half the memory traffic of 32-bit floats in a
+     * software rasteriser's blending, and the tone map one table load per channel */
+    gl->RenderbufferStorageEXT(GL_RENDERBUFFER_EXT, GL_RGBA16F_ARB, width, height);
+    gl->FramebufferRenderbufferEXT(GL_FRAMEBUFFER_EXT, GL_COLOR_ATTACHMENT0_EXT, GL_RENDERBUFFER_EXT, *colour);
+    gl->BindRenderbufferEXT(GL_RENDERBUFFER_EXT, *depth);
+    gl->RenderbufferStorageEXT(GL_RENDERBUFFER_EXT, GL_DEPTH_COMPONENT24, width, height);
+    gl->FramebufferRenderbufferEXT(GL_FRAMEBUFFER_EXT, GL_DEPTH_ATTACHMENT_EXT, GL_RENDERBUFFER_EXT, *depth);
+    gl->BindRenderbufferEXT(GL_RENDERBUFFER_EXT, 0);
+    return gl->CheckFramebufferStatusEXT(GL_FRAMEBUFFER_EXT) == GL_FRAMEBUFFER_COMPLETE_EXT;
+}
+
+/* Whether this frame's clouds go into a layer of half its size: asked for, there are
+ * clouds, and the driver can copy depth between framebuffers and read half floats (the
+ * composite reads the frame as halves); otherwise into the frame. */
+static int world_wants_layer(const Scene *s)
+{
+    const SceneWorld *w = s->world;
+    return s->cloud_layer == SCENE_LAYER_HALF && w->read_half && s->gl->BlitFramebufferEXT && s->cloud_count > 0;
+}
+
 /* Binds the linear frame of width × height, made anew when the size changed. */
 static int world_begin(Scene *s, int width, int height)
 {
@@ -892,26 +937,26 @@ static int world_begin(Scene *s, int width, int height)
             world_release_frame(gl, w);
             return 0;
         }
-        gl->GenFramebuffersEXT(1, &w->fbo);
-        gl->GenRenderbuffersEXT(1, &w->colour);
-        gl->GenRenderbuffersEXT(1, &w->depth);
-        gl->BindFramebufferEXT(GL_FRAMEBUFFER_EXT, w->fbo);
-        gl->BindRenderbufferEXT(GL_RENDERBUFFER_EXT, w->colour);
-        /* half floats: radiance to 0.05 %, half the memory traffic of 32-bit floats in a
-         * software rasteriser's blending, and the tone map one table load per channel */
-        gl->RenderbufferStorageEXT(GL_RENDERBUFFER_EXT, GL_RGBA16F_ARB, width, height);
-        gl->FramebufferRenderbufferEXT(GL_FRAMEBUFFER_EXT, GL_COLOR_ATTACHMENT0_EXT, GL_RENDERBUFFER_EXT, w->colour);
-        gl->BindRenderbufferEXT(GL_RENDERBUFFER_EXT, w->depth);
-        gl->RenderbufferStorageEXT(GL_RENDERBUFFER_EXT, GL_DEPTH_COMPONENT24, width, height);
-        gl->FramebufferRenderbufferEXT(GL_FRAMEBUFFER_EXT, GL_DEPTH_ATTACHMENT_EXT, GL_RENDERBUFFER_EXT, w->depth);
-        gl->BindRenderbufferEXT(GL_RENDERBUFFER_EXT, 0);
-        if (gl->CheckFramebufferStatusEXT(GL_FRAMEBUFFER_EXT) != GL_FRAMEBUFFER_COMPLETE_EXT) {
+        if (!make_framebuffer(gl, width, height, &w->fbo, &w->colour, &w->depth)) {
             gl->BindFramebufferEXT(GL_FRAMEBUFFER_EXT, 0);
             world_release_frame(gl, w);
             return 0;
         }
         w->width = width;
         w->height = height;
+    }
+    w->layer_in_use = 0;
+    if (world_wants_layer(s) && !w->layer_fbo) {
+        int lw = (width + 1) / 2, lh = (height + 1) / 2;
+        w->layer = malloc((size_t)lw * (size_t)lh * 4 * sizeof *w->layer);
+        if (w->layer && make_framebuffer(gl, lw, lh, &w->layer_fbo, &w->layer_colour, &w->layer_depth)) {
+            w->layer_width = lw;
+            w->layer_height = lh;
+        } else { /* no layer to be had: the clouds go into the frame */
+            free_framebuffer(gl, &w->layer_fbo, &w->layer_colour, &w->layer_depth);
+            free(w->layer);
+            w->layer = NULL;
+        }
     }
     gl->BindFramebufferEXT(GL_FRAMEBUFFER_EXT, w->fbo);
     if (gl->ClampColorARB) { /* radiance is not limited to 1 (a float buffer never clamps) */
@@ -922,6 +967,27 @@ static int world_begin(Scene *s, int width, int height)
     return 1;
 }
 
+/* The clouds' layer for this frame, bound: the frame's depth (terrain, or the far plane)
+ * copied into it, nearest (a depth has no mean), and its colour cleared to zero. Returns
+ * the layer's rows, or 0 when the clouds stay in the frame. */
+static int world_layer_begin(Scene *s)
+{
+    const GLApi *gl = s->gl;
+    SceneWorld *w = s->world;
+    if (!w->layer_fbo || !world_wants_layer(s))
+        return 0;
+    gl->BindFramebufferEXT(GL_READ_FRAMEBUFFER_EXT, w->fbo);
+    gl->BindFramebufferEXT(GL_DRAW_FRAMEBUFFER_EXT, w->layer_fbo);
+    gl->BlitFramebufferEXT(0, 0, w->width, w->height, 0, 0, w->layer_width, w->layer_height, GL_DEPTH_BUFFER_BIT,
+                           GL_NEAREST);
+    gl->BindFramebufferEXT(GL_FRAMEBUFFER_EXT, w->layer_fbo);
+    gl->Viewport(0, 0, w->layer_width, w->layer_height);
+    gl->ClearColor(0.0f, 0.0f, 0.0f, 0.0f);
+    gl->Clear(GL_COLOR_BUFFER_BIT);
+    w->layer_in_use = 1;
+    return w->layer_height;
+}
+
 /* The linear frame read back, tone-mapped once per pixel, drawn into the window's buffer. */
 static void world_end(Scene *s)
 {
@@ -929,7 +995,14 @@ static void world_end(Scene *s)
     SceneWorld *w = s->world;
     gl->PixelStorei(GL_PACK_ALIGNMENT, 4);
     size_t pixels = (size_t)w->width * (size_t)w->height;
-    if (w->read_half) {
+    if (w->layer_in_use) {
+        gl->ReadPixels(0, 0, w->layer_width, w->layer_height, GL_RGBA, GL_FLOAT, w->layer);
+        gl->BindFramebufferEXT(GL_FRAMEBUFFER_EXT, w->fbo);
+        gl->Viewport(0, 0, w->width, w->height);
+        gl->ReadPixels(0, 0, w->width, w->height, GL_RGBA, GL_HALF_FLOAT_ARB, w->frame);
+        world_composite_tonemap(&w->tone, w->frame, w->width, w->height, w->layer, w->layer_width, w->layer_height,
+                                w->bytes);
+    } else if (w->read_half) {
         gl->ReadPixels(0, 0, w->width, w->height, GL_RGBA, GL_HALF_FLOAT_ARB, w->frame);
         world_tonemap_half(&w->tone, w->frame, pixels, w->bytes);
     } else {
@@ -2206,6 +2279,9 @@ void scene_draw(Scene *s, int width, int height)
     gl->Enable(GL_ALPHA_TEST);
     gl->AlphaFunc(GL_GREATER, 0.0f);
     gl->DepthMask(GL_FALSE);
+    int layer_rows = s->world ? world_layer_begin(s) : 0;
+    if (layer_rows > 0)
+        pixel_scale = 0.5 * layer_rows / tan(30.0 * CLOUD_PI / 180.0);
     for (size_t i = 0; i < s->cloud_count; i++)
         draw_cloud(s, order[i].index, eye, fog.weight[order[i].index], pixel_scale);
     gl->DepthMask(GL_TRUE);

@@ -110,8 +110,16 @@ typedef struct Scene {
     int frame_in_memory;      /* one world: keep the tone-mapped frame for scene_frame_pixels
                                  rather than draw it into the default framebuffer, where
                                  nobody would see it (headless); the bytes are the same */
+    int cloud_layer;          /* one world: where the clouds are drawn (SceneCloudLayer) */
     char *warnings;           /* what scene_load found doubtful, one message a line; owned or NULL */
 } Scene;
+
+/* One world draws its clouds either into the frame itself (full, the default) or into a
+ * layer of half its width and height (half), composited over the frame's sky and terrain
+ * before the tone map (world_composite_tonemap): a quarter of the clouds' fragments, for
+ * the price of copying the depth into the layer and of the composite (docs/internals.md:
+ * it pays where clouds fill the screen). */
+typedef enum SceneCloudLayer { SCENE_LAYER_FULL, SCENE_LAYER_HALF } SceneCloudLayer;
 
 /* Reads the scene file, its terrain and every cloud's manifest and pictures. */
 CloudStatus scene_load(Scene *scene, const char *path, Diagnostic *d);

@@ -325,7 +325,10 @@ void world_tone_table(double exposure_ev, ToneTable *table)
     }
 #pragma omp parallel for schedule(static)
     for (int h = 0; h < 1 << 16; h++)
-        table->half_code[h] = image_tonemap_byte((double)world_half_to_float((uint16_t)h), exposure_ev);
+    {
+        table->half_value[h] = world_half_to_float((uint16_t)h);
+        table->half_code[h] = image_tonemap_byte((double)table->half_value[h], exposure_ev);
+    }
 }
 
 float world_half_to_float(uint16_t half)
@@ -379,6 +382,162 @@ void world_tonemap_half(const ToneTable *t, const uint16_t *rgba, size_t pixels,
     }
     tonemap_half_job(&head);
     pthread_join(thread, NULL);
+}
+
+typedef struct CompositeJob {
+    const ToneTable *table;
+    const uint16_t *frame;
+    int width, height, first_row, row_step; /* rows first_row, + row_step, ... */
+    const float *layer;
+    int layer_width, layer_height;
+    const int *column;   /* per pixel column: its left texel column (the right one is + 1, clamped) */
+    const float *across; /* and the right one's weight */
+    const int *span;     /* per layer row: the first and last column of alpha > 0 (first > last: none) */
+    const int *first_x;  /* per layer column c: the first pixel column whose texels reach c */
+    const int *last_x;   /* and the last one */
+    unsigned char *out;
+} CompositeJob;
+
+/* Where the centre of pixel i of n falls between the texels of a layer of m: texel *first
+ * and the next (the last one doubled at the edge), the next weighing *weight. */
+static void layer_taps(int i, int n, int m, int *first, float *weight)
+{
+    double u = ((double)i + 0.5) * (double)m / (double)n - 0.5;
+    int k = (int)floor(u);
+    double f = u - k;
+    if (k < 0) {
+        k = 0;
+        f = 0.0;
+    }
+    if (k >= m - 1) {
+        k = m - 1;
+        f = 0.0;
+    }
+    *first = k;
+    *weight = (float)f;
+}
+
+static void tonemap_half_run(const unsigned char *code, const uint16_t *in, unsigned char *o, int count)
+{
+    for (int x = 0; x < count; x++, in += 4, o += 4) {
+        o[0] = code[in[0]];
+        o[1] = code[in[1]];
+        o[2] = code[in[2]];
+        o[3] = 255;
+    }
+}
+
+static void *composite_job(void *arg)
+{
+    const CompositeJob *job = arg;
+    const ToneTable *t = job->table;
+    const int lw = job->layer_width;
+    for (int y = job->first_row; y < job->height; y += job->row_step) {
+        int r0;
+        float fy;
+        layer_taps(y, job->height, job->layer_height, &r0, &fy);
+        int r1 = r0 + 1 < job->layer_height ? r0 + 1 : r0;
+        const uint16_t *in = job->frame + 4 * (size_t)y * (size_t)job->width;
+        unsigned char *o = job->out + 4 * (size_t)y * (size_t)job->width;
+        /* Most of a frame has no cloud: the pixels outside the columns the two rows' clouds
+         * reach are the frame's own tone map. */
+        int lo = job->span[2 * r0] < job->span[2 * r1] ? job->span[2 * r0] : job->span[2 * r1];
+        int hi = job->span[2 * r0 + 1] > job->span[2 * r1 + 1] ? job->span[2 * r0 + 1] : job->span[2 * r1 + 1];
+        if (lo > hi) {
+            tonemap_half_run(t->half_code, in, o, job->width);
+            continue;
+        }
+        int x_lo = job->first_x[lo], x_hi = job->last_x[hi];
+        tonemap_half_run(t->half_code, in, o, x_lo);
+        tonemap_half_run(t->half_code, in + 4 * (size_t)(x_hi + 1), o + 4 * (size_t)(x_hi + 1), job->width - 1 - x_hi);
+        const float *row0 = job->layer + 4 * (size_t)r0 * (size_t)lw, *row1 = job->layer + 4 * (size_t)r1 * (size_t)lw;
+        in += 4 * (size_t)x_lo;
+        o += 4 * (size_t)x_lo;
+        for (int x = x_lo; x <= x_hi; x++, in += 4, o += 4) {
+            int c0 = job->column[x], c1 = c0 + 1 < lw ? c0 + 1 : c0;
+            float fx = job->across[x];
+            const float *a = row0 + 4 * c0, *b = row0 + 4 * c1, *c = row1 + 4 * c0, *d = row1 + 4 * c1;
+            /* the alpha test keeps a cloud's fragments of alpha 0 out of the layer, so
+             * alpha 0 is a texel no cloud touched: colour 0 as cleared */
+            if (a[3] == 0.0f && b[3] == 0.0f && c[3] == 0.0f && d[3] == 0.0f) {
+                o[0] = t->half_code[in[0]];
+                o[1] = t->half_code[in[1]];
+                o[2] = t->half_code[in[2]];
+                o[3] = 255;
+                continue;
+            }
+            float w00 = (1.0f - fx) * (1.0f - fy), w01 = fx * (1.0f - fy), w10 = (1.0f - fx) * fy, w11 = fx * fy;
+            float cloud[4];
+            for (int k = 0; k < 4; k++)
+                cloud[k] = w00 * a[k] + w01 * b[k] + w10 * c[k] + w11 * d[k];
+            float behind = 1.0f - cloud[3];
+            for (int k = 0; k < 3; k++)
+                o[k] = world_tone_lookup(t, cloud[k] + behind * t->half_value[in[k]]);
+            o[3] = 255;
+        }
+    }
+    return NULL;
+}
+
+void world_composite_tonemap(const ToneTable *table, const uint16_t *frame, int width, int height,
+                             const float *layer, int layer_width, int layer_height, unsigned char *out)
+{
+    int *column = malloc((size_t)width * sizeof *column);
+    float *across = malloc((size_t)width * sizeof *across);
+    int *span = malloc(2 * (size_t)layer_height * sizeof *span);
+    int *first_x = malloc(2 * (size_t)layer_width * sizeof *first_x);
+    if (!column || !across || !span || !first_x) { /* no memory for the taps: the clouds are left out */
+        free(column);
+        free(across);
+        free(span);
+        free(first_x);
+        world_tonemap_half(table, frame, (size_t)width * (size_t)height, out);
+        return;
+    }
+    int *last_x = first_x + layer_width;
+    for (int c = 0; c < layer_width; c++) {
+        first_x[c] = width - 1;
+        last_x[c] = 0;
+    }
+    for (int x = 0; x < width; x++) {
+        layer_taps(x, width, layer_width, &column[x], &across[x]);
+        /* pixel x reads texels column[x] and the next: it is reached from either */
+        int c0 = column[x], c1 = c0 + 1 < layer_width ? c0 + 1 : c0;
+        first_x[c0] = x < first_x[c0] ? x : first_x[c0];
+        first_x[c1] = x < first_x[c1] ? x : first_x[c1];
+        last_x[c0] = x > last_x[c0] ? x : last_x[c0];
+        last_x[c1] = x > last_x[c1] ? x : last_x[c1];
+    }
+    for (int r = 0; r < layer_height; r++) {
+        const float *row = layer + 4 * (size_t)r * (size_t)layer_width;
+        int lo = layer_width, hi = -1;
+        for (int c = 0; c < layer_width; c++)
+            if (row[4 * c + 3] != 0.0f) {
+                lo = c < lo ? c : lo;
+                hi = c;
+            }
+        span[2 * r] = lo;
+        span[2 * r + 1] = hi;
+    }
+    /* every other row to each thread: the clouds often fill one half of a frame (the sky
+     * over the horizon), which a split into halves would leave to one thread */
+    CompositeJob head = {table, frame, width, height, 0, 2, layer, layer_width, layer_height,
+                         column, across, span, first_x, last_x, out};
+    CompositeJob tail = head;
+    tail.first_row = 1;
+    pthread_t thread;
+    if ((size_t)width * (size_t)height < WORLD_TONE_THREAD_PIXELS ||
+        pthread_create(&thread, NULL, composite_job, &tail) != 0) {
+        head.row_step = 1;
+        composite_job(&head);
+    } else {
+        composite_job(&head);
+        pthread_join(thread, NULL);
+    }
+    free(column);
+    free(across);
+    free(span);
+    free(first_x);
 }
 
 unsigned char world_tone_lookup(const ToneTable *t, float radiance)

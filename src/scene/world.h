@@ -96,6 +96,7 @@ typedef struct ToneTable {
     /* The code of every half-float value (IEEE binary16 bits): the frame is a half-float
      * buffer, so this is the exact tone map of what it holds, one load per channel. */
     unsigned char half_code[1 << 16];
+    float half_value[1 << 16]; /* and every half-float value as a float */
 } ToneTable;
 void world_tone_table(double exposure_ev, ToneTable *table);
 void world_tonemap(const ToneTable *table, const float *rgba, size_t pixels, unsigned char *out);
@@ -105,6 +106,15 @@ unsigned char world_tone_lookup(const ToneTable *table, float radiance);
  * two threads (the caller's and one made for the call). */
 enum { WORLD_TONE_THREAD_PIXELS = 1 << 16 };
 void world_tonemap_half(const ToneTable *table, const uint16_t *rgba, size_t pixels, unsigned char *out);
+
+/* The clouds drawn apart, in a layer of layer_width × layer_height RGBA floats (radiance
+ * premultiplied, alpha 1 − their transmittance, both summed by the "over" blend from a
+ * clear of zero), composited over the half-float frame of width × height and tone-mapped
+ * into RGBA bytes: each pixel L_clouds + (1 − alpha)·L_frame, the layer read bilinearly
+ * at the pixel's centre (clamped at its edges). A pixel whose four texels have alpha 0
+ * gets the frame's own code, as world_tonemap_half gives it. Two threads as there. */
+void world_composite_tonemap(const ToneTable *table, const uint16_t *frame, int width, int height,
+                             const float *layer, int layer_width, int layer_height, unsigned char *out);
 
 /* A binary16 value as a float (exact). */
 float world_half_to_float(uint16_t half);

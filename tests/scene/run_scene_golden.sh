@@ -9,6 +9,8 @@
 #   world_sky      the sky alone, looking up away from the sun
 #   world_terrain  the terrain under sun and sky from 300 above it, looking down at 40°
 #   world_cloud    the blob baked under that sky (method full), seen beside it over the sky
+#   world_cloud_half  the same with the clouds in a layer of half the frame's size
+#                  (--cloud-layer half), composited over sky and terrain
 #
 # Compared on the 8-bit bytes with png_diff (not cloudcompare, which reads a PNG back as
 # linear radiance through the inverse tone curve and so magnifies differences in bright
@@ -45,7 +47,7 @@ trap 'rm -rf "$work"' EXIT
 failures=0
 fail() { echo "FAIL: $*" >&2; failures=$((failures + 1)); }
 
-names=(beside under shadow world_sky world_terrain world_cloud)
+names=(beside under shadow world_sky world_terrain world_cloud world_cloud_half)
 camera_of() {
     case $1 in
         beside) echo 256,156,220,0,0 ;;
@@ -53,13 +55,19 @@ camera_of() {
         shadow) echo 330,330,600,0,-89 ;;
         world_sky) echo 256,256,20,60,35 ;;
         world_terrain) echo 100,100,300,45,-40 ;;
-        world_cloud) echo 256,156,220,0,5 ;;
+        world_cloud | world_cloud_half) echo 256,156,220,0,5 ;;
+    esac
+}
+options_of() {
+    case $1 in
+        world_cloud_half) echo --cloud-layer half ;;
+        *) echo --cloud-layer full ;;
     esac
 }
 scene_of() {
     case $1 in
         world_sky | world_terrain) echo one_sky.scene ;;
-        world_cloud) echo one_cloud.scene ;;
+        world_cloud | world_cloud_half) echo one_cloud.scene ;;
         *) echo world.scene ;;
     esac
 }
@@ -67,7 +75,7 @@ mkdir -p "$golden_dir" 2>/dev/null
 for name in "${names[@]}"; do
     frame=$work/$name.png
     if ! "$cloudscene" "$world/$(scene_of "$name")" --headless --size 320x180 --camera "$(camera_of "$name")" \
-        -o "$frame" 2>"$work/$name.err"; then
+        $(options_of "$name") -o "$frame" 2>"$work/$name.err"; then
         fail "$name: cloudscene failed: $(head -c 500 "$work/$name.err")"
         continue
     fi

@@ -164,4 +164,31 @@ sky preetham turbidity 3"   # one world; the ring set in the thesis look
         fail "$set placed twice differs from a copy placed beside it: $(cat "$work/out")"
 done
 
+# The clouds' layer (--cloud-layer): half draws them at half the frame's width and height
+# and composites them over sky and terrain. Its frame of one_cloud.scene is within 48
+# codes and a mean of 0.08 of the full one's (measured: 44 and 0.039 at 320x180, where a
+# layer misplaced by one of its pixels gives 84 and 0.28); also at 640x480, within 24 and
+# 0.02 (measured 22 and 0.010). Without the option the frame is the full layer's, byte
+# for byte; a word other than the two is refused, and no frame is written.
+mkdir "$work/layer"
+cam=(--camera 256,156,220,0,5)
+for run in "320x180 full" "320x180 half" "320x180 -" "640x480 full" "640x480 half"; do
+    read -r frame_size where <<<"$run"
+    option=(--cloud-layer "$where")
+    [ "$where" = - ] && option=()
+    expect 0 "$cloudscene" "$world/one_cloud.scene" --headless --size "$frame_size" "${cam[@]}" "${option[@]}" \
+        -o "$work/layer/$frame_size-$where.png"
+done
+"$png_diff" --max 48 --mean 0.08 "$work/layer/320x180-half.png" "$work/layer/320x180-full.png" >"$work/out" 2>&1 ||
+    fail "the half layer's frame is too far from the full one's: $(cat "$work/out")"
+"$png_diff" --max 24 --mean 0.02 "$work/layer/640x480-half.png" "$work/layer/640x480-full.png" >"$work/out" 2>&1 ||
+    fail "the half layer's frame at 640x480 is too far from the full one's: $(cat "$work/out")"
+"$png_diff" --max 0 "$work/layer/320x180-half.png" "$work/layer/320x180-full.png" >/dev/null 2>&1 &&
+    fail "--cloud-layer half gives the full layer's frame"
+"$png_diff" --max 0 "$work/layer/320x180--.png" "$work/layer/320x180-full.png" >/dev/null 2>&1 ||
+    fail "without --cloud-layer the frame is not the full layer's"
+expect 2 "$cloudscene" "$world/one_cloud.scene" --headless "${size[@]}" --cloud-layer quarter -o "$work/layer/bad.png"
+err_has "--cloud-layer wants full or half, not 'quarter'"
+[ ! -e "$work/layer/bad.png" ] || fail "a refused --cloud-layer left a frame"
+
 finish cli.scene

@@ -3,7 +3,8 @@
  * (sum, continuity round a cloud, which view wins where), and the motion (frame-rate
  * independence, F1 moves the clouds, the pitch's clamp), and the sky box's texture
  * coordinates on each cube face against the cube map's directions, the depth pictures'
- * filling and the light correction's line and factor against closed forms.
+ * filling, the light correction's line and factor, and the clouds' layer's composite
+ * against closed forms.
  * Usage: test_scene WORLD.scene   (the fixture of tests/scene/make_fixture.sh: terrain
  * size 33 spacing 16 height 20 seed 1; cloud 0 at <256, 220, 256> with 8 views 45° apart
  * from azimuth 180°, elevation 0, and pictures from below and above)
@@ -324,6 +325,65 @@ static void test_light_correction(void)
     CHECK_NEAR(scene_light_factor(0.0, 5.0), 0.5, 1e-15);
 }
 
+/* world_composite_tonemap against closed forms, frames of 7 × 5 over layers of 4 × 3 (odd
+ * sizes: the layer is (n + 1)/2, the last texel doubled at the edge). An empty layer gives
+ * world_tonemap_half's bytes; a uniform layer (C, A) gives tone(C + (1 − A)·L) at every
+ * pixel; one texel of colour and alpha 1 gives its bilinear weight at each pixel, the
+ * tent max(0, 1 − |u − 1|)·max(0, 1 − |v − 1|), where pixel x of 7 falls at texel
+ * u = (x + ½)·4/7 − ½ (held at 0 before the first texel's centre), and so for rows. */
+static void test_composite(void)
+{
+    enum { W = 7, H = 5, LW = 4, LH = 3 };
+    static ToneTable table;
+    world_tone_table(0.0, &table);
+    uint16_t frame[W * H * 4];
+    for (int i = 0; i < W * H * 4; i++)
+        frame[i] = (uint16_t)(0x2c00 + 37 * i); /* halves from 1/16 upwards */
+    float layer[LW * LH * 4];
+    unsigned char got[W * H * 4], want[W * H * 4];
+    memset(layer, 0, sizeof layer);
+    world_tonemap_half(&table, frame, W * H, want);
+    world_composite_tonemap(&table, frame, W, H, layer, LW, LH, got);
+    CHECK(memcmp(got, want, sizeof got) == 0);
+
+    const float C[3] = {0.3f, 0.5f, 0.9f}, A = 0.6f;
+    for (int i = 0; i < LW * LH; i++) {
+        memcpy(layer + 4 * i, C, sizeof C);
+        layer[4 * i + 3] = A;
+    }
+    world_composite_tonemap(&table, frame, W, H, layer, LW, LH, got);
+    int uniform_ok = 1;
+    for (int i = 0; i < W * H; i++)
+        for (int c = 0; c < 3; c++) {
+            float l = C[c] + (1.0f - A) * world_half_to_float(frame[4 * i + c]);
+            uniform_ok &= got[4 * i + c] == world_tone_lookup(&table, l) && got[4 * i + 3] == 255;
+        }
+    CHECK(uniform_ok);
+
+    /* one texel (1, 1) of colour 1 and alpha 1 over a black frame: each pixel's red is the
+     * texel's bilinear weight there, tone-mapped */
+    memset(layer, 0, sizeof layer);
+    memset(frame, 0, sizeof frame);
+    for (int c = 0; c < 4; c++)
+        layer[4 * (1 * LW + 1) + c] = 1.0f;
+    world_composite_tonemap(&table, frame, W, H, layer, LW, LH, got);
+    int weights_ok = 1;
+    for (int y = 0; y < H; y++)
+        for (int x = 0; x < W; x++) {
+            double u = (x + 0.5) * LW / W - 0.5, v = (y + 0.5) * LH / H - 0.5;
+            u = u < 0 ? 0 : u;
+            v = v < 0 ? 0 : v;
+            double wx = fabs(u - 1.0) < 1.0 ? 1.0 - fabs(u - 1.0) : 0.0;
+            double wy = fabs(v - 1.0) < 1.0 ? 1.0 - fabs(v - 1.0) : 0.0;
+            unsigned char expect = world_tone_lookup(&table, (float)(wx * wy));
+            weights_ok &= got[4 * (y * W + x)] == expect;
+            if (got[4 * (y * W + x)] != expect)
+                fprintf(stderr, "composite: pixel %d,%d: %d, want %d (weight %g)\n", x, y, got[4 * (y * W + x)],
+                        expect, wx * wy);
+        }
+    CHECK(weights_ok);
+}
+
 int main(int argc, char **argv)
 {
     if (argc != 2) {
@@ -344,6 +404,7 @@ int main(int argc, char **argv)
     test_cube_coords();
     test_depth_fill();
     test_light_correction();
+    test_composite();
     scene_free(&s);
     CHECK_DONE();
 }
