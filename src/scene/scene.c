@@ -1634,14 +1634,20 @@ void scene_cloud_octahedral_weights(const Scene *s, size_t cloud, int k[4], doub
     octahedral_weights_in(c, &frame, dir, k, w);
 }
 
-/* Where the eye's ray through x (ray = x − e) meets view o's picture: the point on the
- * ray whose depth in the view is the centre's plus the view's depth picture there (two
- * fixed-point steps), its texture coordinates in *u, *t and the point in point[]. */
-static void reproject(const OctView *o, const float *depth, const double e[3], const double x[3],
+/* The depth of eye e in view o. */
+static double eye_depth(const OctView *o, const double e[3])
+{
+    return (e[0] - o->origin[0]) * o->forward[0] + (e[1] - o->origin[1]) * o->forward[1] +
+           (e[2] - o->origin[2]) * o->forward[2];
+}
+
+/* Where the eye's ray through x (ray = x − e; eye_along: the eye's depth in the view, the
+ * same for every vertex) meets view o's picture: the point on the ray whose depth in the
+ * view is the centre's plus the view's depth picture there (two fixed-point steps), its
+ * texture coordinates in *u, *t and the point in point[]. */
+static void reproject(const OctView *o, const float *depth, const double e[3], double eye_along, const double x[3],
                       const double ray[3], double centre_along, double *u, double *t, double point[3])
 {
-    double eye_along = (e[0] - o->origin[0]) * o->forward[0] + (e[1] - o->origin[1]) * o->forward[1] +
-                       (e[2] - o->origin[2]) * o->forward[2];
     double dot = ray[0] * o->forward[0] + ray[1] * o->forward[1] + ray[2] * o->forward[2], along;
     for (int d = 0; d < 3; d++)
         point[d] = x[d];
@@ -1862,6 +1868,9 @@ static void draw_cloud_octahedral(Scene *s, size_t ci, const float eye[3], float
     float light[N * N][3]; /* per vertex, light_correction's factor, RGB */
     const size_t cells = DEPTH_CELLS * DEPTH_CELLS;
     double centre_along = v0->distance; /* the centre's depth in every view */
+    double eye_along[4];                /* the eye's in each */
+    for (int q = 0; q < units; q++)
+        eye_along[q] = eye_depth(&views[q], e);
     OctahedralFrame frame; /* the set's turned map (its axis was checked when it was read) */
     viewset_octahedral_frame(c->m.axis, &frame);
     for (int j = 0; j < N; j++)
@@ -1876,8 +1885,8 @@ static void draw_cloud_octahedral(Scene *s, size_t ci, const float eye[3], float
             double seen[3] = {0.0, 0.0, 0.0};
             for (int q = 0; q < units; q++) {
                 double u, t, point[3];
-                reproject(&views[q], c->depth ? c->depth + (size_t)k[q] * cells : NULL, e, x, ray, centre_along, &u,
-                          &t, point);
+                reproject(&views[q], c->depth ? c->depth + (size_t)k[q] * cells : NULL, e, eye_along[q], x, ray,
+                          centre_along, &u, &t, point);
                 for (int d = 0; d < 3; d++)
                     seen[d] += w[q] * point[d];
                 tex[j * N + i][q][0] = u;
@@ -2211,7 +2220,6 @@ void scene_draw(Scene *s, int width, int height)
     float far = 4.0f * extent + 4000.0f;
     mat4 projection, view;
     glm_perspective(glm_rad(60.0f), (float)width / (float)height, 1.0f, far, projection);
-    double pixel_scale = 0.5 * height / tan(30.0 * CLOUD_PI / 180.0); /* pixels per unit of tangent */
     double h = s->viewer.heading_deg * CLOUD_PI / 180.0, p = s->viewer.pitch_deg * CLOUD_PI / 180.0;
     vec3 e = {eye[0], eye[1], eye[2]};
     vec3 target = {eye[0] + (float)(sin(h) * cos(p)), eye[1] + (float)sin(p), eye[2] + (float)(cos(h) * cos(p))};
@@ -2280,8 +2288,8 @@ void scene_draw(Scene *s, int width, int height)
     gl->AlphaFunc(GL_GREATER, 0.0f);
     gl->DepthMask(GL_FALSE);
     int layer_rows = s->world ? world_layer_begin(s) : 0;
-    if (layer_rows > 0)
-        pixel_scale = 0.5 * layer_rows / tan(30.0 * CLOUD_PI / 180.0);
+    /* pixels per unit of tangent, in what the clouds are drawn into */
+    double pixel_scale = 0.5 * (layer_rows > 0 ? layer_rows : height) / tan(30.0 * CLOUD_PI / 180.0);
     for (size_t i = 0; i < s->cloud_count; i++)
         draw_cloud(s, order[i].index, eye, fog.weight[order[i].index], pixel_scale);
     gl->DepthMask(GL_TRUE);

@@ -351,18 +351,21 @@ typedef struct ToneJob {
     unsigned char *out;
 } ToneJob;
 
+/* count RGBA half-float pixels from in, tone-mapped into RGBA bytes at o (alpha 255) */
+static void tonemap_half_run(const unsigned char *code, const uint16_t *in, unsigned char *o, size_t count)
+{
+    for (size_t x = 0; x < count; x++, in += 4, o += 4) {
+        o[0] = code[in[0]];
+        o[1] = code[in[1]];
+        o[2] = code[in[2]];
+        o[3] = 255;
+    }
+}
+
 static void *tonemap_half_job(void *arg)
 {
     const ToneJob *job = arg;
-    const unsigned char *code = job->table->half_code;
-    for (size_t i = 0; i < job->pixels; i++) {
-        const uint16_t *p = job->rgba + 4 * i;
-        unsigned char *o = job->out + 4 * i;
-        o[0] = code[p[0]];
-        o[1] = code[p[1]];
-        o[2] = code[p[2]];
-        o[3] = 255;
-    }
+    tonemap_half_run(job->table->half_code, job->rgba, job->out, job->pixels);
     return NULL;
 }
 
@@ -417,16 +420,6 @@ static void layer_taps(int i, int n, int m, int *first, float *weight)
     *weight = (float)f;
 }
 
-static void tonemap_half_run(const unsigned char *code, const uint16_t *in, unsigned char *o, int count)
-{
-    for (int x = 0; x < count; x++, in += 4, o += 4) {
-        o[0] = code[in[0]];
-        o[1] = code[in[1]];
-        o[2] = code[in[2]];
-        o[3] = 255;
-    }
-}
-
 static void *composite_job(void *arg)
 {
     const CompositeJob *job = arg;
@@ -444,12 +437,13 @@ static void *composite_job(void *arg)
         int lo = job->span[2 * r0] < job->span[2 * r1] ? job->span[2 * r0] : job->span[2 * r1];
         int hi = job->span[2 * r0 + 1] > job->span[2 * r1 + 1] ? job->span[2 * r0 + 1] : job->span[2 * r1 + 1];
         if (lo > hi) {
-            tonemap_half_run(t->half_code, in, o, job->width);
+            tonemap_half_run(t->half_code, in, o, (size_t)job->width);
             continue;
         }
         int x_lo = job->first_x[lo], x_hi = job->last_x[hi];
-        tonemap_half_run(t->half_code, in, o, x_lo);
-        tonemap_half_run(t->half_code, in + 4 * (size_t)(x_hi + 1), o + 4 * (size_t)(x_hi + 1), job->width - 1 - x_hi);
+        tonemap_half_run(t->half_code, in, o, (size_t)x_lo);
+        tonemap_half_run(t->half_code, in + 4 * (size_t)(x_hi + 1), o + 4 * (size_t)(x_hi + 1),
+                         (size_t)(job->width - 1 - x_hi));
         const float *row0 = job->layer + 4 * (size_t)r0 * (size_t)lw, *row1 = job->layer + 4 * (size_t)r1 * (size_t)lw;
         in += 4 * (size_t)x_lo;
         o += 4 * (size_t)x_lo;
@@ -460,10 +454,7 @@ static void *composite_job(void *arg)
             /* the alpha test keeps a cloud's fragments of alpha 0 out of the layer, so
              * alpha 0 is a texel no cloud touched: colour 0 as cleared */
             if (a[3] == 0.0f && b[3] == 0.0f && c[3] == 0.0f && d[3] == 0.0f) {
-                o[0] = t->half_code[in[0]];
-                o[1] = t->half_code[in[1]];
-                o[2] = t->half_code[in[2]];
-                o[3] = 255;
+                tonemap_half_run(t->half_code, in, o, 1);
                 continue;
             }
             float w00 = (1.0f - fx) * (1.0f - fy), w01 = fx * (1.0f - fy), w10 = (1.0f - fx) * fy, w11 = fx * fy;
