@@ -28,7 +28,16 @@ xdpyinfo >/dev/null 2>&1 || [ -n "${DISPLAY:-}" ] || exit 77
 "$cloudscene" "$world/$scene" --size 320x180 --camera "$camera" --screenshot "$work/shot.png" \
     >"$work/scene.out" 2>"$work/scene.err" &
 pid=$!
-win=$(timeout 15 xdotool search --sync --onlyvisible --name cloudscene 2>/dev/null | head -n 1)
+# Asked again every 0.2 s for up to 15 s rather than once with --sync: a search that
+# cannot reach the server yet (just started by xvfb-run, the previous one just gone)
+# fails at once instead of waiting, as it did once in a clean clone's CI.
+win=
+for wait in $(seq 1 75); do
+    win=$(xdotool search --onlyvisible --name cloudscene 2>/dev/null | head -n 1)
+    [ -n "$win" ] && break
+    kill -0 "$pid" 2>/dev/null || break
+    sleep 0.2
+done
 if [ -z "$win" ]; then
     echo "no cloudscene window appeared" >"$work/drive.err"
     kill "$pid" 2>/dev/null; wait "$pid" 2>/dev/null
