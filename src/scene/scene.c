@@ -3,6 +3,7 @@
 
 #include <cglm/cglm.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -65,6 +66,7 @@ struct SceneCloudState {
     float *shadow;          /* transmittance, shadow_width × shadow_height, row 0 at z1 */
     int shadow_width, shadow_height;
     InsideField inside;     /* the light inside (rgba NULL: the set has none) */
+    struct OctBatch *batch; /* octahedral: this frame's billboard, prepared (scene_draw); or NULL */
     int borrowed;           /* all of the above is cloud `owner`'s, whose set this is too */
     size_t owner;
 };
@@ -299,6 +301,8 @@ static CloudStatus load_cloud(const SceneCloud *sc, SceneCloudState *c, int line
 
 static void free_cloud(Scene *s, SceneCloudState *c)
 {
+    free(c->batch); /* each cloud's own, borrowed or not */
+    c->batch = NULL;
     if (c->borrowed) { /* its owner frees what they share */
         memset(c, 0, sizeof *c);
         return;
@@ -1797,11 +1801,35 @@ static void light_correction(const SceneCloudState *c, const OctahedralFrame *fr
  * reprojected per vertex of a subdivided quad: the viewer's ray through the vertex is
  * carried to the depth the view's depth picture gives there (two fixed-point steps), and
  * the vertex takes, in that view's texture unit, where that point falls in its picture. */
-static void draw_cloud_octahedral(Scene *s, size_t ci, const float eye[3], float weight, double pixel_scale)
+/* An octahedral billboard prepared for drawing: everything its GL calls need, computed
+ * from the scene alone (no GL), so that scene_draw prepares all clouds' at once on every
+ * thread and then draws them in order on the GL's. With 20 clouds the vertices'
+ * reprojection and light were half of the main thread's time, while the rasteriser's
+ * threads waited for its calls. */
+enum { OCT_BATCH_VERTICES = 4 * OCT_QUAD_CELLS * OCT_QUAD_CELLS, OCT_UNITS = 4 };
+typedef struct OctVertex {
+    float tex[OCT_UNITS][2];
+    float colour[4]; /* drawn only when `correcting` */
+    float position[3];
+} OctVertex;
+typedef struct OctBatch {
+    int ready;             /* 1: prepared for this frame and not yet drawn; 2: to be prepared */
+    int visible;           /* 0: nothing to draw (the eye at the cloud's centre) */
+    int k[OCT_UNITS];      /* the views blended … */
+    float fraction[OCT_UNITS]; /* … and the combiners' chain: lerp(previous, this, fraction) */
+    int min_filter;        /* GL_LINEAR where every pixel magnifies, else mipmapped */
+    int weighted, correcting;
+    float weight;
+    size_t count;          /* vertices, four a quad cell */
+    OctVertex vertex[OCT_BATCH_VERTICES];
+} OctBatch;
+
+static void oct_prepare(const Scene *s, size_t ci, const float eye[3], float weight, double pixel_scale, OctBatch *b)
 {
-    const GLApi *gl = s->gl;
-    SceneCloudState *c = &s->clouds[ci];
-    int k[4];
+    const SceneCloudState *c = &s->clouds[ci];
+    b->visible = 0;
+    b->count = 0;
+    int *k = b->k;
     double w[4];
     scene_cloud_octahedral_weights(s, ci, k, w);
     double pos[3];
@@ -1818,6 +1846,7 @@ static void draw_cloud_octahedral(Scene *s, size_t ci, const float eye[3], float
     double dist = sqrt(to[0] * to[0] + to[1] * to[1] + to[2] * to[2]);
     if (dist <= 1e-6)
         return;
+    b->visible = 1;
     double fwd[3] = {to[0] / dist, to[1] / dist, to[2] / dist};
     double ratio = radius / dist < 0.95 ? radius / dist : 0.95;
     double half = dist * tan(asin(ratio));
@@ -1840,23 +1869,19 @@ static void draw_cloud_octahedral(Scene *s, size_t ci, const float eye[3], float
      * It spares each of the four units its level of detail and second level: 10–15 %
      * of the frame time with 20 clouds near enough to fill the screen. */
     double texels_per_pixel = c->views[k[0]].width / fmax(1e-9, 2.0 * half / dist * pixel_scale);
-    GLint min_filter = texels_per_pixel <= 0.5 ? GL_LINEAR : GL_LINEAR_MIPMAP_LINEAR;
-    /* the combiners' chain: lerp(previous, this, w_q / (w_0 + … + w_q)) */
+    b->min_filter = texels_per_pixel <= 0.5 ? GL_LINEAR : GL_LINEAR_MIPMAP_LINEAR;
     double sum = 0.0;
     for (int q = 0; q < 4; q++) {
         sum += w[q];
-        float f = q == 0 ? 1.0f : (float)(sum > 0.0 ? w[q] / sum : 0.0);
-        setup_unit(gl, q, c->views[k[q]].textures[0], f);
-        gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, min_filter);
+        b->fraction[q] = q == 0 ? 1.0f : (float)(sum > 0.0 ? w[q] / sum : 0.0);
     }
-    int weighted = weight < 1.0f;
+    b->weight = weight;
+    b->weighted = weight < 1.0f;
     /* one world's light correction (light_correction) takes the fifth stage, the
      * weight with it */
-    int correcting = c->cell_light && s->world && s->world->white;
-    if (weighted && !correcting)
-        weight_unit(gl, 4, c->views[k[0]].textures[0], weight);
+    b->correcting = c->cell_light && s->world && s->world->white;
     enum { N = OCT_QUAD_CELLS + 1 };
-    static const int units = 4;
+    static const int units = OCT_UNITS;
     /* The filters' footprint: the mipmap levels up to ⌈log2 ρ⌉ blended and one more for
      * safety (the rasteriser's level of detail is its own), each texel of level l 2^l
      * wide; in depth cells, plus one for the bilinear filter's neighbour. */
@@ -1875,10 +1900,10 @@ static void draw_cloud_octahedral(Scene *s, size_t ci, const float eye[3], float
     viewset_octahedral_frame(c->m.axis, &frame);
     for (int j = 0; j < N; j++)
         for (int i = 0; i < N; i++) {
-            double a = (2.0 * i / (N - 1) - 1.0) * half, b = (1.0 - 2.0 * j / (N - 1)) * half;
+            double a = (2.0 * i / (N - 1) - 1.0) * half, bb = (1.0 - 2.0 * j / (N - 1)) * half;
             double *x = vert[j * N + i];
             for (int d = 0; d < 3; d++)
-                x[d] = pos[d] + a * right[d] + b * up[d];
+                x[d] = pos[d] + a * right[d] + bb * up[d];
             double ray[3] = {x[0] - e[0], x[1] - e[1], x[2] - e[2]};
             /* where the views put the ray's point, weighted as they are: continuous in the
              * viewer's direction, as the weights are */
@@ -1896,12 +1921,9 @@ static void draw_cloud_octahedral(Scene *s, size_t ci, const float eye[3], float
             }
             float *f = light[j * N + i];
             f[0] = f[1] = f[2] = 1.0f;
-            if (correcting)
+            if (b->correcting)
                 light_correction(c, &frame, pos, e, seen, k, w, tex[j * N + i], f);
         }
-    if (correcting)
-        weight_unit(gl, 4, s->world->white, weight);
-    gl->Begin(GL_QUADS);
     for (int j = 0; j + 1 < N; j++)
         for (int i = 0; i + 1 < N; i++) {
             int corner[4] = {j * N + i, j * N + i + 1, (j + 1) * N + i + 1, (j + 1) * N + i};
@@ -1909,16 +1931,109 @@ static void draw_cloud_octahedral(Scene *s, size_t ci, const float eye[3], float
                 continue; /* empty in every view blended: no fragment to shade */
             for (int m = 0; m < 4; m++) {
                 int at = corner[m];
-                for (int q = 0; q < units; q++)
-                    gl->MultiTexCoord2f(GL_TEXTURE0 + (GLenum)q, (float)tex[at][q][0], (float)tex[at][q][1]);
-                if (correcting)
-                    gl->Color4f(weight * light[at][0], weight * light[at][1], weight * light[at][2], weight);
-                gl->Vertex3f((float)vert[at][0], (float)vert[at][1], (float)vert[at][2]);
+                OctVertex *o = &b->vertex[b->count++];
+                for (int q = 0; q < units; q++) {
+                    o->tex[q][0] = (float)tex[at][q][0];
+                    o->tex[q][1] = (float)tex[at][q][1];
+                }
+                o->colour[0] = weight * light[at][0];
+                o->colour[1] = weight * light[at][1];
+                o->colour[2] = weight * light[at][2];
+                o->colour[3] = weight;
+                for (int d = 0; d < 3; d++)
+                    o->position[d] = (float)vert[at][d];
             }
         }
+}
+
+/* Draws a prepared billboard: the four views in the combiners' chain, the weight (or the
+ * light correction, which carries it) in the fifth stage. */
+static void oct_submit(Scene *s, size_t ci, const OctBatch *b)
+{
+    const GLApi *gl = s->gl;
+    const SceneCloudState *c = &s->clouds[ci];
+    if (!b->visible)
+        return;
+    for (int q = 0; q < OCT_UNITS; q++) {
+        setup_unit(gl, q, c->views[b->k[q]].textures[0], b->fraction[q]);
+        gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, b->min_filter);
+    }
+    if (b->correcting)
+        weight_unit(gl, OCT_UNITS, s->world->white, b->weight);
+    else if (b->weighted)
+        weight_unit(gl, OCT_UNITS, c->views[b->k[0]].textures[0], b->weight);
+    gl->Begin(GL_QUADS);
+    for (size_t v = 0; v < b->count; v++) {
+        const OctVertex *o = &b->vertex[v];
+        for (int q = 0; q < OCT_UNITS; q++)
+            gl->MultiTexCoord2f(GL_TEXTURE0 + (GLenum)q, o->tex[q][0], o->tex[q][1]);
+        if (b->correcting)
+            gl->Color4f(o->colour[0], o->colour[1], o->colour[2], o->colour[3]);
+        gl->Vertex3f(o->position[0], o->position[1], o->position[2]);
+    }
     gl->End();
-    disable_units(gl, units + (weighted || correcting));
+    disable_units(gl, OCT_UNITS + (b->weighted || b->correcting));
     gl->Color4f(1.0f, 1.0f, 1.0f, 1.0f);
+}
+
+/* One octahedral billboard: as scene_draw prepared it, or prepared now. */
+static void draw_cloud_octahedral(Scene *s, size_t ci, const float eye[3], float weight, double pixel_scale)
+{
+    SceneCloudState *c = &s->clouds[ci];
+    if (!c->batch && !(c->batch = malloc(sizeof *c->batch)))
+        return; /* out of memory: the cloud is missing from this frame, tried again next */
+    if (c->batch->ready != 1)
+        oct_prepare(s, ci, eye, weight, pixel_scale, c->batch);
+    oct_submit(s, ci, c->batch);
+    c->batch->ready = 0;
+}
+
+/* All octahedral billboards of the frame prepared (oct_prepare) on two threads, this one
+ * and one made for the frame, each taking the next cloud from a shared counter: the
+ * rasteriser's threads wait for the GL calls meanwhile. A thread that ends leaves no
+ * waiting worker behind (an OpenMP team spins after its loop and took the rasteriser's
+ * cores: a fifth slower with 20 clouds). */
+typedef struct OctPrepareJob {
+    Scene *s;
+    const float *eye, *weight;
+    double pixel_scale;
+    size_t next; /* the next cloud to take (atomic) */
+} OctPrepareJob;
+
+static void *oct_prepare_job(void *arg)
+{
+    OctPrepareJob *job = arg;
+    Scene *s = job->s;
+    for (;;) {
+        size_t i = __atomic_fetch_add(&job->next, 1, __ATOMIC_RELAXED);
+        if (i >= s->cloud_count)
+            return NULL;
+        SceneCloudState *c = &s->clouds[i];
+        if (c->batch && c->batch->ready == 2) {
+            oct_prepare(s, i, job->eye, job->weight[i], job->pixel_scale, c->batch);
+            c->batch->ready = 1;
+        }
+    }
+}
+
+static void oct_prepare_all(Scene *s, const float eye[3], const float *weight, double pixel_scale)
+{
+    size_t wanted = 0;
+    for (size_t i = 0; i < s->cloud_count; i++) {
+        SceneCloudState *c = &s->clouds[i];
+        if (c->m.layout != VIEWSET_LAYOUT_OCTAHEDRAL || weight[i] < 1.0f / 1024.0f)
+            continue; /* drawn otherwise, or not at all (draw_cloud) */
+        if (!c->batch && !(c->batch = malloc(sizeof *c->batch)))
+            continue; /* prepared when drawn, or missing there */
+        c->batch->ready = 2; /* to be prepared */
+        wanted++;
+    }
+    OctPrepareJob job = {s, eye, weight, pixel_scale, 0};
+    pthread_t thread;
+    int helper = wanted >= 2 && pthread_create(&thread, NULL, oct_prepare_job, &job) == 0;
+    oct_prepare_job(&job);
+    if (helper)
+        pthread_join(thread, NULL);
 }
 
 /* Cloud ci's billboard, drawn with opacity `weight` (1: as baked; inside.h). */
@@ -2290,6 +2405,7 @@ void scene_draw(Scene *s, int width, int height)
     int layer_rows = s->world ? world_layer_begin(s) : 0;
     /* pixels per unit of tangent, in what the clouds are drawn into */
     double pixel_scale = 0.5 * (layer_rows > 0 ? layer_rows : height) / tan(30.0 * CLOUD_PI / 180.0);
+    oct_prepare_all(s, eye, fog.weight, pixel_scale);
     for (size_t i = 0; i < s->cloud_count; i++)
         draw_cloud(s, order[i].index, eye, fog.weight[order[i].index], pixel_scale);
     gl->DepthMask(GL_TRUE);
