@@ -2,7 +2,8 @@
 # bench_scene.sh — cloudscene's headless frame rate at 1280x720 (issue 6's figure):
 #   1. examples/valley.scene with its 4 clouds;
 #   2. the same terrain under 20 clouds (the 4 view sets placed 5 times each);
-#   and the floor under them: the valley without clouds, and that with a one-quad terrain;
+#   and the floor under them: the valley without clouds, that with a one-quad terrain,
+#   and a frame of nothing but sky; both scenes in the thesis look (8-bit, painted sky);
 #   both scenes again with the clouds in a layer of half the frame's size (--cloud-layer
 #   half), and what that layer changes in the valley's frames (FLIP, below).
 # The view sets are baked into a temporary copy of examples/ (cloudgen each NAME.cloud,
@@ -55,6 +56,12 @@ fps() { # fps SCENE [OPTION...] : the frames per second cloudscene reports
 grep -v '^[[:space:]]*cloud ' "$work/valley.scene" >"$work/cloudless.scene"
 awk '$1 == "terrain" && $2 == "size" && $4 == "spacing" { $5 = ($3 - 1) * $5; $3 = 2 } { print }' \
     "$work/cloudless.scene" >"$work/flat.scene"
+# The thesis look of the same scenes and sets (their one-world items left out: 8-bit
+# frame, painted sky, fixed-function terrain), and a frame of nothing but sky (looking
+# straight up: the clear, the sky box, the read-back and the tone map of one world).
+for scene in valley twenty; do
+    grep -v '^[[:space:]]*\(sky\|sun colour\|ground albedo\|exposure\)[[:space:]]' "$work/$scene.scene" >"$work/$scene-thesis.scene"
+done
 valley=$(cd "$work" && fps valley.scene)
 twenty=$(cd "$work" && fps twenty.scene)
 valley_half=$(cd "$work" && fps valley.scene --cloud-layer half)
@@ -62,13 +69,19 @@ twenty_half=$(cd "$work" && fps twenty.scene --cloud-layer half)
 cloudless=$(cd "$work" && fps cloudless.scene)
 # (a terrain line the awk does not know leaves flat.scene the cloudless one: no figure then)
 cmp -s "$work/cloudless.scene" "$work/flat.scene" || flat=$(cd "$work" && fps flat.scene)
+sky_only=$(cd "$work" && fps cloudless.scene --camera 700,20,90,10,89)
+valley_thesis=$(cd "$work" && fps valley-thesis.scene)
+twenty_thesis=$(cd "$work" && fps twenty-thesis.scene)
 echo "cloudscene --headless 1280x720 (GALLIUM_DRIVER=$GALLIUM_DRIVER, $(nproc) CPUs):"
 echo "  valley.scene, 4 clouds:  ${valley:-?} frames per second"
 echo "  20 clouds:               ${twenty:-?} frames per second"
 echo "  the clouds in a layer of half the size (--cloud-layer half): ${valley_half:-?} and"
 echo "  ${twenty_half:-?} frames per second"
 echo "  targets:                 >= 100 (4 clouds) and >= 60 (20 clouds) frames per second"
-echo "  floor: no clouds ${cloudless:-?}, no clouds and a one-quad terrain ${flat:-?} frames per second"
+echo "  floor: no clouds ${cloudless:-?}, no clouds and a one-quad terrain ${flat:-?}, nothing but"
+echo "  sky ${sky_only:-?} frames per second"
+echo "  the thesis look (8-bit frame, painted sky) of the same scenes and sets: ${valley_thesis:-?} (4 clouds)"
+echo "  and ${twenty_thesis:-?} (20 clouds) frames per second"
 # What the half layer changes: the valley's frames from the five viewpoints of
 # validate_scene.sh at 1280x720, half against full, FLIP over the frame and over the
 # clouds' pixels (where the full frame differs from the cloudless one by more than 2
