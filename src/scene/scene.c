@@ -1796,11 +1796,6 @@ static void light_correction(const SceneCloudState *c, const OctahedralFrame *fr
         out[ch] = (float)scene_light_factor(line[ch], central[ch]);
 }
 
-/* An octahedral set: the four views around the viewer's direction, bilinear in the
- * octahedral map (continuous over the whole sphere, the folded edges included), each
- * reprojected per vertex of a subdivided quad: the viewer's ray through the vertex is
- * carried to the depth the view's depth picture gives there (two fixed-point steps), and
- * the vertex takes, in that view's texture unit, where that point falls in its picture. */
 /* An octahedral billboard prepared for drawing: everything its GL calls need, computed
  * from the scene alone (no GL), so that scene_draw prepares all clouds' at once on every
  * thread and then draws them in order on the GL's. With 20 clouds the vertices'
@@ -1812,18 +1807,24 @@ typedef struct OctVertex {
     float colour[4]; /* drawn only when `correcting` */
     float position[3];
 } OctVertex;
+enum { BATCH_STALE, BATCH_WANTED, BATCH_READY }; /* OctBatch.ready */
 typedef struct OctBatch {
-    int ready;             /* 1: prepared for this frame and not yet drawn; 2: to be prepared */
+    int ready;             /* WANTED: to be prepared for this frame; READY: prepared, not drawn */
     int visible;           /* 0: nothing to draw (the eye at the cloud's centre) */
     int k[OCT_UNITS];      /* the views blended … */
     float fraction[OCT_UNITS]; /* … and the combiners' chain: lerp(previous, this, fraction) */
     int min_filter;        /* GL_LINEAR where every pixel magnifies, else mipmapped */
-    int weighted, correcting;
-    float weight;
+    int correcting;        /* the light correction in the fifth stage, the weight with it */
+    float weight;          /* below 1: drawn fading (the fifth stage) */
     size_t count;          /* vertices, four a quad cell */
     OctVertex vertex[OCT_BATCH_VERTICES];
 } OctBatch;
 
+/* An octahedral set: the four views around the viewer's direction, bilinear in the
+ * octahedral map (continuous over the whole sphere, the folded edges included), each
+ * reprojected per vertex of a subdivided quad: the viewer's ray through the vertex is
+ * carried to the depth the view's depth picture gives there (two fixed-point steps), and
+ * the vertex takes, in that view's texture unit, where that point falls in its picture. */
 static void oct_prepare(const Scene *s, size_t ci, const float eye[3], float weight, double pixel_scale, OctBatch *b)
 {
     const SceneCloudState *c = &s->clouds[ci];
@@ -1876,7 +1877,6 @@ static void oct_prepare(const Scene *s, size_t ci, const float eye[3], float wei
         b->fraction[q] = q == 0 ? 1.0f : (float)(sum > 0.0 ? w[q] / sum : 0.0);
     }
     b->weight = weight;
-    b->weighted = weight < 1.0f;
     /* one world's light correction (light_correction) takes the fifth stage, the
      * weight with it */
     b->correcting = c->cell_light && s->world && s->world->white;
@@ -1958,9 +1958,10 @@ static void oct_submit(Scene *s, size_t ci, const OctBatch *b)
         setup_unit(gl, q, c->views[b->k[q]].textures[0], b->fraction[q]);
         gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, b->min_filter);
     }
+    int weighted = b->weight < 1.0f;
     if (b->correcting)
         weight_unit(gl, OCT_UNITS, s->world->white, b->weight);
-    else if (b->weighted)
+    else if (weighted)
         weight_unit(gl, OCT_UNITS, c->views[b->k[0]].textures[0], b->weight);
     gl->Begin(GL_QUADS);
     for (size_t v = 0; v < b->count; v++) {
@@ -1972,7 +1973,7 @@ static void oct_submit(Scene *s, size_t ci, const OctBatch *b)
         gl->Vertex3f(o->position[0], o->position[1], o->position[2]);
     }
     gl->End();
-    disable_units(gl, OCT_UNITS + (b->weighted || b->correcting));
+    disable_units(gl, OCT_UNITS + (weighted || b->correcting));
     gl->Color4f(1.0f, 1.0f, 1.0f, 1.0f);
 }
 
@@ -1980,12 +1981,12 @@ static void oct_submit(Scene *s, size_t ci, const OctBatch *b)
 static void draw_cloud_octahedral(Scene *s, size_t ci, const float eye[3], float weight, double pixel_scale)
 {
     SceneCloudState *c = &s->clouds[ci];
-    if (!c->batch && !(c->batch = malloc(sizeof *c->batch)))
+    if (!c->batch && !(c->batch = calloc(1, sizeof *c->batch)))
         return; /* out of memory: the cloud is missing from this frame, tried again next */
-    if (c->batch->ready != 1)
+    if (c->batch->ready != BATCH_READY)
         oct_prepare(s, ci, eye, weight, pixel_scale, c->batch);
     oct_submit(s, ci, c->batch);
-    c->batch->ready = 0;
+    c->batch->ready = BATCH_STALE;
 }
 
 /* All octahedral billboards of the frame prepared (oct_prepare) on two threads, this one
@@ -2009,9 +2010,9 @@ static void *oct_prepare_job(void *arg)
         if (i >= s->cloud_count)
             return NULL;
         SceneCloudState *c = &s->clouds[i];
-        if (c->batch && c->batch->ready == 2) {
+        if (c->batch && c->batch->ready == BATCH_WANTED) {
             oct_prepare(s, i, job->eye, job->weight[i], job->pixel_scale, c->batch);
-            c->batch->ready = 1;
+            c->batch->ready = BATCH_READY;
         }
     }
 }
@@ -2023,9 +2024,9 @@ static void oct_prepare_all(Scene *s, const float eye[3], const float *weight, d
         SceneCloudState *c = &s->clouds[i];
         if (c->m.layout != VIEWSET_LAYOUT_OCTAHEDRAL || weight[i] < 1.0f / 1024.0f)
             continue; /* drawn otherwise, or not at all (draw_cloud) */
-        if (!c->batch && !(c->batch = malloc(sizeof *c->batch)))
+        if (!c->batch && !(c->batch = calloc(1, sizeof *c->batch)))
             continue; /* prepared when drawn, or missing there */
-        c->batch->ready = 2; /* to be prepared */
+        c->batch->ready = BATCH_WANTED;
         wanted++;
     }
     OctPrepareJob job = {s, eye, weight, pixel_scale, 0};
