@@ -10,6 +10,19 @@ void diag_clear(Diagnostic *d)
     memset(d, 0, sizeof *d);
 }
 
+/* Control bytes in place of themselves would reach the terminal: a message can quote what
+ * a file holds (an OpenVDB grid's name, its library's exception text), and an escape
+ * sequence in it would recolour or retitle the user's terminal. They become '?', as in a
+ * quoted source line. */
+static void replace_control_bytes(char *text)
+{
+    for (; *text; text++) {
+        unsigned char c = (unsigned char)*text;
+        if (c < 0x20 || c == 0x7f)
+            *text = '?';
+    }
+}
+
 static void copy_truncated(char *dst, size_t size, const char *src)
 {
     if (!src)
@@ -35,6 +48,8 @@ CloudStatus diag_vset(Diagnostic *d, CloudStatus status, const char *path, int l
     d->line = line;
     d->column = column;
     vsnprintf(d->message, sizeof d->message, format, args);
+    replace_control_bytes(d->path);
+    replace_control_bytes(d->message);
     return status;
 }
 

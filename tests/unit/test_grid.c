@@ -201,8 +201,24 @@ static void test_summary(void)
     grid_free(&g);
 }
 
+/* A message or path that quotes a file's bytes reaches the terminal without its control
+ * bytes: an escape sequence becomes '?' and the rest stays (UTF-8 too). */
+static void test_message_control_bytes(void)
+{
+    Diagnostic d;
+    diag_clear(&d);
+    CHECK(diag_set(&d, CLOUD_ERR_VALUE, "a\tb\033.vdb", 0, 0, "grid '%s' has no active voxel",
+                   "\033[31mred\x7f\xc3\xbc\n") == CLOUD_ERR_VALUE);
+    CHECK(strcmp(d.message, "grid '?[31mred?\xc3\xbc?' has no active voxel") == 0);
+    CHECK(strcmp(d.path, "a?b?.vdb") == 0);
+    char line[DIAG_PATH_MAX + DIAG_MESSAGE_MAX + 64];
+    diag_format(&d, line, sizeof line);
+    CHECK(strchr(line, '\033') == NULL && strchr(line, '\n') == NULL);
+}
+
 int main(void)
 {
+    test_message_control_bytes();
     test_not_text();
     test_round_trip();
     test_index_order();

@@ -26,7 +26,7 @@ static openvdb::FloatGrid::Ptr ball(const char *name, float peak)
 int main(int argc, char **argv)
 {
     if (argc != 3) {
-        std::fputs("usage: make_vdb rotated|nonuniform|nofloat|dense|named|negative OUT.vdb\n", stderr);
+        std::fputs("usage: make_vdb rotated|nonuniform|nofloat|dense|named|negative|escape OUT.vdb\n", stderr);
         return 2;
     }
     openvdb::initialize();
@@ -53,6 +53,10 @@ int main(int argc, char **argv)
         grids.push_back(ball("density", 2.5f));
     } else if (kind == "negative") {
         grids.push_back(ball("density", -0.5f));
+    } else if (kind == "escape") {
+        // a grid whose name holds a terminal escape sequence, dense enough to be refused
+        // with its name quoted
+        grids.push_back(ball("\033[31mred", 2.5f));
     } else if (kind == "named") {
         grids.push_back(ball("temperature", 0.25f)); // first, but not the one read
         grids.push_back(ball("density", 1.0f));

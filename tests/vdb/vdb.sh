@@ -78,6 +78,9 @@ refuse nonuniform "has a rotated, sheared, non-uniform or non-linear transform"
 refuse nofloat "holds no float grid"
 refuse dense "is not within [0, 1]"
 refuse negative "is not within [0, 1]"
+# a grid's name is quoted without its control bytes: no escape sequence reaches the terminal
+refuse escape "grid '?[31mred': density "
+grep -q $'\033' "$work/err" && fail "a grid's name put an escape byte on stderr"
 expect 0 "$make_vdb" named named.vdb
 render named named.vdb   # reads 'density', not the first grid
 head -c 200 tiny.vdb >truncated.vdb
