@@ -1808,6 +1808,8 @@ typedef struct OctVertex {
     float position[3];
 } OctVertex;
 enum { BATCH_STALE, BATCH_WANTED, BATCH_READY }; /* OctBatch.ready */
+/* Below this weight a cloud is not drawn: the eye is deep inside it, or fog hides it. */
+#define CLOUD_FADED_OUT (1.0f / 1024.0f)
 typedef struct OctBatch {
     int ready;             /* WANTED: to be prepared for this frame; READY: prepared, not drawn */
     int visible;           /* 0: nothing to draw (the eye at the cloud's centre) */
@@ -1977,11 +1979,19 @@ static void oct_submit(Scene *s, size_t ci, const OctBatch *b)
     gl->Color4f(1.0f, 1.0f, 1.0f, 1.0f);
 }
 
+/* The cloud's batch, made zeroed (BATCH_STALE) on first use; NULL when out of memory. */
+static OctBatch *oct_batch(SceneCloudState *c)
+{
+    if (!c->batch)
+        c->batch = calloc(1, sizeof *c->batch);
+    return c->batch;
+}
+
 /* One octahedral billboard: as scene_draw prepared it, or prepared now. */
 static void draw_cloud_octahedral(Scene *s, size_t ci, const float eye[3], float weight, double pixel_scale)
 {
     SceneCloudState *c = &s->clouds[ci];
-    if (!c->batch && !(c->batch = calloc(1, sizeof *c->batch)))
+    if (!oct_batch(c))
         return; /* out of memory: the cloud is missing from this frame, tried again next */
     if (c->batch->ready != BATCH_READY)
         oct_prepare(s, ci, eye, weight, pixel_scale, c->batch);
@@ -2022,9 +2032,9 @@ static void oct_prepare_all(Scene *s, const float eye[3], const float *weight, d
     size_t wanted = 0;
     for (size_t i = 0; i < s->cloud_count; i++) {
         SceneCloudState *c = &s->clouds[i];
-        if (c->m.layout != VIEWSET_LAYOUT_OCTAHEDRAL || weight[i] < 1.0f / 1024.0f)
+        if (c->m.layout != VIEWSET_LAYOUT_OCTAHEDRAL || weight[i] < CLOUD_FADED_OUT)
             continue; /* drawn otherwise, or not at all (draw_cloud) */
-        if (!c->batch && !(c->batch = calloc(1, sizeof *c->batch)))
+        if (!oct_batch(c))
             continue; /* prepared when drawn, or missing there */
         c->batch->ready = BATCH_WANTED;
         wanted++;
@@ -2042,8 +2052,8 @@ static void draw_cloud(Scene *s, size_t ci, const float eye[3], float weight, do
 {
     const GLApi *gl = s->gl;
     SceneCloudState *c = &s->clouds[ci];
-    if (weight < 1.0f / 1024.0f)
-        return; /* faded out: the eye is deep inside, or fog hides it */
+    if (weight < CLOUD_FADED_OUT)
+        return;
     if (c->m.layout == VIEWSET_LAYOUT_OCTAHEDRAL) {
         draw_cloud_octahedral(s, ci, eye, weight, pixel_scale);
         return;
